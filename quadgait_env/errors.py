@@ -1,0 +1,59 @@
+"""One exception hierarchy for the whole package.
+
+Every message names what was wrong, the value received and what is allowed, so a user can fix
+the call without reading the source.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from typing import Any
+
+__all__ = [
+    "ConfigError",
+    "QuadGaitError",
+    "check_choice",
+    "check_finite",
+    "check_in_range",
+]
+
+
+class QuadGaitError(ValueError):
+    """Base class of every error raised on bad input by quadgait."""
+
+
+class ConfigError(QuadGaitError):
+    """A parameter, configuration key or keyword argument is invalid."""
+
+
+def check_finite(name: str, value: Any) -> None:
+    """Raises `QuadGaitError` unless ``value`` (a number or a sequence of numbers) is finite.
+
+    Args:
+        name: the field's name, used in the message.
+        value: a scalar or an iterable of scalars.
+    """
+    values = value if isinstance(value, Iterable) else (value,)
+    for v in values:
+        try:
+            ok = math.isfinite(float(v))
+        except (TypeError, ValueError):
+            raise QuadGaitError(f"{name} must be a finite number, got {value!r}") from None
+        if not ok:
+            raise QuadGaitError(f"{name} must be finite, got {value!r}")
+
+
+def check_in_range(name: str, value: float, low: float, high: float) -> None:
+    """Raises `ConfigError` unless ``low <= value <= high`` (and finite)."""
+    check_finite(name, value)
+    if not low <= value <= high:
+        raise ConfigError(f"{name} must be in [{low}, {high}], got {value!r}")
+
+
+def check_choice(name: str, value: object, choices: Iterable[object]) -> None:
+    """Raises `ConfigError` unless ``value`` is one of ``choices`` (listed in the message)."""
+    options = list(choices)
+    if value not in options:
+        listed = ", ".join(repr(c) for c in options)
+        raise ConfigError(f"unknown {name} {value!r}; allowed: {listed}")

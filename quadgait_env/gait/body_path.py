@@ -1,0 +1,310 @@
+"""The body path B(t) = [x, y, θ] in the odometry frame, stitched at every request (seed §2.1).
+
+A request is planned from the path's *current* state: the new segment starts at the current
+time with the current position and velocity (and acceleration, for the quintic order), so the
+path is C¹ (C²) at every stitch, however often requests come (every tick is allowed). After its
+transition segment the path continues on the exact arc of the requested body twist, so it can be
+evaluated at any future time: foot placement uses it as its predictor.
+
+A velocity request ``(vx, vy, ω)`` is given in the body frame at the time of the request. Its
+transition segment ramps the odometry-frame velocity linearly from the current velocity to the
+target (the cubic's end positions are chosen so that its velocity has no overshoot), over the
+shortest time the acceleration limits allow.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.errors import ConfigError, QuadGaitError, check_finite
+from quadgait_env.gait.spline import PolySegment, cubic_hermite, quintic_hermite
+
+__all__ = [
+    "BodyPath",
+    "BodyPathLimits",
+    "BodyState",
+    "PathOrder",
+    "StitchReport",
+    "arc_state",
+    "wrap_angle",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+class PathOrder(StrEnum):
+    """Continuity of the body path at a stitch."""
+
+    CUBIC = "cubic"  # C¹: the seed's Hermite cubic
+    QUINTIC = "quintic"  # C²: the "higher order smoothness" the seed names as future work
+
+
+def wrap_angle(angle: float) -> float:
+    """``angle`` wrapped into ``[-π, π)``."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True)
+class BodyPathLimits:
+    """Limits the body path enforces on requests.
+
+    Attributes:
+        max_velocity: ``(vx, vy, ω)`` maxima of a velocity request, m/s and rad/s (> 0).
+        max_acceleration: ``(ax, ay, α)`` used to size a transition segment, m/s² and rad/s².
+        min_duration_s: the shortest transition segment, s.
+        order: `PathOrder.CUBIC` (C¹, the seed) or `PathOrder.QUINTIC` (C²).
+    """
+
+    max_velocity: tuple[float, float, float] = (0.35, 0.25, 2.0)
+    max_acceleration: tuple[float, float, float] = (0.6, 0.6, 6.0)
+    min_duration_s: float = 0.12
+    order: PathOrder = PathOrder.CUBIC
+
+    def __post_init__(self) -> None:
+        for name in ("max_velocity", "max_acceleration"):
+            value = getattr(self, name)
+            if len(value) != 3:
+                raise ConfigError(f"{name} must have 3 entries (vx, vy, ω), got {value!r}")
+            check_finite(name, value)
+            if min(value) <= 0.0:
+                raise ConfigError(f"{name} entries must be > 0, got {value!r}")
+        check_finite("min_duration_s", self.min_duration_s)
+        if self.min_duration_s <= 0.0:
+            raise ConfigError(f"min_duration_s must be > 0 s, got {self.min_duration_s!r}")
+        try:
+            object.__setattr__(self, "order", PathOrder(self.order))
+        except ValueError:
+            allowed = ", ".join(repr(o.value) for o in PathOrder)
+            raise ConfigError(f"unknown path order {self.order!r}; allowed: {allowed}") from None
+
+
+@dataclass(frozen=True)
+class BodyState:
+    """The body path at one time: odometry-frame pose, velocity and acceleration, each (3,)."""
+
+    t: float
+    pose: FloatArray
+    velocity: FloatArray
+    acceleration: FloatArray
+
+    @property
+    def velocity_b(self) -> FloatArray:
+        """(3,) ``(vx, vy, ω)`` in the body frame."""
+        c, s = math.cos(self.pose[2]), math.sin(self.pose[2])
+        vx, vy, w = self.velocity
+        return np.array([c * vx + s * vy, -s * vx + c * vy, w])
+
+
+@dataclass(frozen=True)
+class StitchReport:
+    """What a request did: the stitch time, the accepted body twist and whether it was clamped."""
+
+    t: float
+    velocity_b: FloatArray
+    clamped: bool
+    duration_s: float
+
+
+def arc_state(pose: FloatArray, twist_b: FloatArray, tau: float, nu: int = 0) -> FloatArray:
+    """Exact motion under a constant body twist ``(vx, vy, ω)`` for ``tau`` seconds.
+
+    Args:
+        pose: (3,) start pose ``(x, y, θ)`` in the odometry frame.
+        twist_b: (3,) body-frame twist.
+        tau: elapsed time, s.
+        nu: 0 pose, 1 odometry-frame velocity, 2 acceleration.
+
+    Returns:
+        (3,) the requested quantity at ``tau``.
+    """
+    vx, vy, w = twist_b
+    theta = pose[2] + w * tau
+    if nu == 0:
+        half = 0.5 * w * tau
+        mid = pose[2] + half
+        k = tau * float(np.sinc(half / math.pi))
+        c, s = math.cos(mid), math.sin(mid)
+        return np.array([pose[0] + k * (c * vx - s * vy), pose[1] + k * (s * vx + c * vy), theta])
+    c, s = math.cos(theta), math.sin(theta)
+    if nu == 1:
+        return np.array([c * vx - s * vy, s * vx + c * vy, w])
+    return np.array([-w * (s * vx + c * vy), w * (c * vx - s * vy), 0.0])
+
+
+@dataclass
+class _Tail:
+    t0: float
+    pose: FloatArray
+    twist_b: FloatArray
+
+
+@dataclass
+class BodyPath:
+    """The stitched body path.
+
+    Args:
+        limits: request limits and the path's order.
+
+    The path always answers ``evaluate(t, nu)`` for any ``t`` at or after its last stitch.
+    """
+
+    limits: BodyPathLimits = field(default_factory=BodyPathLimits)
+    stitch_count: int = field(init=False, default=0)
+    clamp_count: int = field(init=False, default=0)
+    last_stitch_t: float = field(init=False, default=0.0)
+
+    def __post_init__(self) -> None:
+        self._max_v = np.array(self.limits.max_velocity)
+        self._max_a = np.array(self.limits.max_acceleration)
+        self.reset()
+
+    def reset(self, t: float = 0.0, pose: npt.ArrayLike = (0.0, 0.0, 0.0)) -> None:
+        """Standing still at ``pose`` from time ``t``; counters cleared."""
+        check_finite("t", t)
+        p = np.asarray(pose, dtype=np.float64).reshape(-1)
+        if p.shape != (3,):
+            raise QuadGaitError(f"pose must be (x, y, θ), got shape {p.shape}")
+        check_finite("pose", p)
+        self._segment: PolySegment | None = None
+        self._tail = _Tail(float(t), p.copy(), np.zeros(3))
+        self.stitch_count = 0
+        self.clamp_count = 0
+        self.last_stitch_t = float(t)
+
+    @property
+    def segment(self) -> PolySegment | None:
+        """The current transition segment, or None once it is over or never planned."""
+        return self._segment
+
+    @property
+    def target_twist_b(self) -> FloatArray:
+        """(3,) the body twist the path settles on after its transition segment."""
+        return self._tail.twist_b.copy()
+
+    def evaluate(self, t: float, nu: int = 0) -> FloatArray:
+        """Pose (``nu=0``), odometry-frame velocity (1) or acceleration (2) at time ``t``; (3,)."""
+        if t < self.last_stitch_t - 1e-12:
+            raise QuadGaitError(
+                f"the body path starts at its last stitch t={self.last_stitch_t:.6f} s; "
+                f"cannot evaluate it at the earlier t={t:.6f} s"
+            )
+        seg = self._segment
+        if seg is not None and t <= seg.t1:
+            return seg(t, nu)
+        return arc_state(self._tail.pose, self._tail.twist_b, t - self._tail.t0, nu)
+
+    def state(self, t: float) -> BodyState:
+        """Pose, velocity and acceleration at time ``t``."""
+        return BodyState(t, self.evaluate(t, 0), self.evaluate(t, 1), self.evaluate(t, 2))
+
+    def clamp_velocity(self, velocity_b: npt.ArrayLike) -> tuple[FloatArray, bool]:
+        """Clamps a body twist to ``limits.max_velocity``; returns it and whether it changed."""
+        v = np.asarray(velocity_b, dtype=np.float64).reshape(-1)
+        if v.shape != (3,):
+            raise QuadGaitError(f"velocity must be (vx, vy, omega), got shape {v.shape}")
+        check_finite("velocity", v)
+        clipped = np.clip(v, -self._max_v, self._max_v)
+        return clipped, bool(np.any(clipped != v))
+
+    def request_velocity(self, t: float, velocity_b: npt.ArrayLike) -> StitchReport:
+        """Stitches a body-twist request ``(vx, vy, ω)`` (body frame, m/s, rad/s) at time ``t``.
+
+        The twist is clamped to ``limits.max_velocity`` (reported, never turned into a jump).
+        Raises `QuadGaitError` on NaN / inf or a time before the last stitch, leaving the path
+        unchanged.
+        """
+        check_finite("t", t)
+        target, clamped = self.clamp_velocity(velocity_b)
+        now = self.state(t)
+        dv = np.abs(target - now.velocity_b)
+        duration = max(self.limits.min_duration_s, float(np.max(dv / self._max_a)))
+        p0, v0, a0 = now.pose, now.velocity, now.acceleration
+        quintic = self.limits.order is PathOrder.QUINTIC
+        # Ramp θ̇ linearly (or as a cubic Hermite for the quintic order): no overshoot.
+        theta1 = p0[2] + duration * (v0[2] + target[2]) / 2.0
+        if quintic:
+            theta1 += duration**2 * a0[2] / 12.0
+        end_pose = np.array([0.0, 0.0, theta1])
+        v1 = arc_state(end_pose, target, 0.0, 1)
+        a1 = arc_state(end_pose, target, 0.0, 2)
+        p1 = p0 + duration * (v0 + v1) / 2.0
+        if quintic:
+            p1 += duration**2 * (a0 - a1) / 12.0
+        p1[2] = theta1
+        self._install(t, duration, p0, p1, v0, v1, a0, a1, target)
+        if clamped:
+            self.clamp_count += 1
+        return StitchReport(t, target, clamped, duration)
+
+    def request_pose(
+        self,
+        t: float,
+        pose: npt.ArrayLike,
+        duration_s: float,
+        end_velocity_b: npt.ArrayLike = (0.0, 0.0, 0.0),
+    ) -> StitchReport:
+        """Stitches a path to an odometry-frame ``pose`` reached ``duration_s`` after ``t``.
+
+        The heading target is taken modulo 2π, nearest to the current heading. If the segment's
+        mean speed would exceed the velocity limits, its duration is stretched (reported as a
+        clamp). The path then continues with ``end_velocity_b`` (clamped like a velocity request).
+        """
+        check_finite("t", t)
+        check_finite("duration_s", duration_s)
+        if duration_s <= 0.0:
+            raise QuadGaitError(f"duration_s must be > 0 s, got {duration_s!r}")
+        target = np.asarray(pose, dtype=np.float64).reshape(-1)
+        if target.shape != (3,):
+            raise QuadGaitError(f"pose must be (x, y, θ), got shape {target.shape}")
+        check_finite("pose", target)
+        end_twist, clamped = self.clamp_velocity(end_velocity_b)
+        now = self.state(t)
+        p0, v0, a0 = now.pose, now.velocity, now.acceleration
+        p1 = target.copy()
+        p1[2] = p0[2] + wrap_angle(target[2] - p0[2])
+        delta = np.abs(p1 - p0)
+        c, s = math.cos(p0[2]), math.sin(p0[2])
+        delta_b = np.array(
+            [
+                abs(c * (p1[0] - p0[0]) + s * (p1[1] - p0[1])),
+                abs(-s * (p1[0] - p0[0]) + c * (p1[1] - p0[1])),
+                delta[2],
+            ]
+        )
+        # A rest-to-rest cubic peaks at 1.5 times its mean speed.
+        needed = float(np.max(1.5 * delta_b / self._max_v))
+        duration = max(duration_s, self.limits.min_duration_s)
+        if needed > duration:
+            duration, clamped = needed, True
+        v1 = arc_state(p1, end_twist, 0.0, 1)
+        a1 = arc_state(p1, end_twist, 0.0, 2)
+        self._install(t, duration, p0, p1, v0, v1, a0, a1, end_twist)
+        if clamped:
+            self.clamp_count += 1
+        return StitchReport(t, end_twist, clamped, duration)
+
+    def _install(
+        self,
+        t: float,
+        duration: float,
+        p0: FloatArray,
+        p1: FloatArray,
+        v0: FloatArray,
+        v1: FloatArray,
+        a0: FloatArray,
+        a1: FloatArray,
+        twist_b: FloatArray,
+    ) -> None:
+        if self.limits.order is PathOrder.QUINTIC:
+            seg = quintic_hermite(t, duration, p0, p1, v0, v1, a0, a1)
+        else:
+            seg = cubic_hermite(t, duration, p0, p1, v0, v1)
+        self._segment = seg
+        self._tail = _Tail(seg.t1, p1.copy(), twist_b.copy())
+        self.stitch_count += 1
+        self.last_stitch_t = float(t)

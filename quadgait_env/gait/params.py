@@ -1,0 +1,259 @@
+"""`GaitParams`: the walker's parameters in SI units, their bounds, and the [-1, 1] mapping.
+
+The bounds table `PARAM_BOUNDS` is the only place that knows the physical range of a parameter;
+`to_normalized` / `from_normalized` are the only places that map agent actions to physical
+values and back.
+
+Which parameters change how (seed §2.3): β, cycle time, body height, pitch, sway and the phase
+offsets are *interpolated* linearly by the walker (no phase jump, no body jump); the step height,
+the pickup / set-down velocities, the neutral stance and the spread are *replaced* and take
+effect at the next lift-off, because a foot on the ground cannot move (no slip).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Final
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.constants import LEGS
+from quadgait_env.errors import ConfigError, QuadGaitError, check_choice, check_finite
+
+__all__ = [
+    "GAIT_PATTERNS",
+    "PARAM_BOUNDS",
+    "TUNABLE_FIELDS",
+    "GaitParams",
+    "from_normalized",
+    "to_normalized",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+#: Lift-off phase of each leg (fraction of the cycle), leg order LF, RF, LH, RH.
+GAIT_PATTERNS: Final[Mapping[str, tuple[float, float, float, float]]] = {
+    # The seed's crawl: LF, RH, RF, LH, a quarter cycle apart.
+    "crawl": (0.0, 0.5, 0.75, 0.25),
+    "trot": (0.0, 0.5, 0.5, 0.0),
+    "pace": (0.0, 0.5, 0.0, 0.5),
+    "bound": (0.0, 0.0, 0.5, 0.5),
+}
+
+#: Physical bounds (low, high) of every scalar parameter, SI units.
+PARAM_BOUNDS: Final[Mapping[str, tuple[float, float]]] = {
+    "beta": (0.5, 1.0),
+    "cycle_time_s": (0.3, 2.5),
+    "step_height_m": (0.0, 0.06),
+    "spread_m": (-0.02, 0.03),
+    "turn_spread": (0.0, 0.4),
+    "body_height_m": (0.07, 0.14),
+    "body_pitch_rad": (-0.35, 0.35),
+    "neutral_front_x_m": (0.02, 0.15),
+    "neutral_hind_x_m": (-0.15, -0.02),
+    "neutral_front_y_m": (0.04, 0.11),
+    "neutral_hind_y_m": (0.04, 0.11),
+    "sway_m": (0.0, 0.03),
+    "lift_velocity_mps": (0.0, 0.6),
+    "touchdown_velocity_mps": (0.0, 0.6),
+    "neutral_phase": (0.2, 0.8),
+}
+
+#: The parameters an agent tunes by default, in action order.
+TUNABLE_FIELDS: Final[tuple[str, ...]] = (
+    "beta",
+    "cycle_time_s",
+    "step_height_m",
+    "spread_m",
+    "body_height_m",
+    "body_pitch_rad",
+)
+
+_UNITS: Final[Mapping[str, str]] = {
+    "cycle_time_s": " s",
+    "step_height_m": " m",
+    "spread_m": " m",
+    "body_height_m": " m",
+    "body_pitch_rad": " rad",
+    "sway_m": " m",
+    "lift_velocity_mps": " m/s",
+    "touchdown_velocity_mps": " m/s",
+}
+
+
+@dataclass(frozen=True)
+class GaitParams:
+    """Parameters of the walk engine, SI units; bounds in `PARAM_BOUNDS`.
+
+    Attributes:
+        beta: duty factor β, the fraction of the cycle each foot is down; 0.75 crawl, 0.5 trot,
+            1 standing.
+        cycle_time_s: duration of one walk cycle.
+        step_height_m: air-path apex above the lift-off / target height.
+        spread_m: lateral offset added to every neutral point (outward positive).
+        turn_spread: fractional widening of the stance at the fastest turn (seed: 0.2); scales
+            linearly with |ω| / max ω.
+        body_height_m: shoulder-axis height above the ground.
+        body_pitch_rad: trunk pitch, nose down positive.
+        neutral_front_x_m, neutral_hind_x_m: fore/aft neutral foot positions (body frame).
+        neutral_front_y_m, neutral_hind_y_m: lateral neutral foot positions (left legs; mirrored).
+        sway_m: amplitude of the lateral centre-of-mass shift away from the legs in the air.
+        lift_velocity_mps, touchdown_velocity_mps: constant z speeds at pickup and set-down.
+        neutral_phase: fraction of the stance at which the foot passes neutral (time t2).
+        phase_offsets: lift-off phase of each leg (LF, RF, LH, RH) in [0, 1).
+    """
+
+    beta: float = 0.75
+    cycle_time_s: float = 1.2
+    step_height_m: float = 0.02
+    spread_m: float = 0.0
+    turn_spread: float = 0.2
+    body_height_m: float = 0.115
+    body_pitch_rad: float = 0.0
+    neutral_front_x_m: float = 0.075
+    neutral_hind_x_m: float = -0.075
+    neutral_front_y_m: float = 0.07
+    neutral_hind_y_m: float = 0.07
+    sway_m: float = 0.0
+    lift_velocity_mps: float = 0.15
+    touchdown_velocity_mps: float = 0.15
+    neutral_phase: float = 0.5
+    phase_offsets: tuple[float, float, float, float] = GAIT_PATTERNS["crawl"]
+
+    def __post_init__(self) -> None:
+        for name, (low, high) in PARAM_BOUNDS.items():
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ConfigError(f"{name} must be a number, got {value!r}")
+            check_finite(name, value)
+            if not low <= value <= high:
+                unit = _UNITS.get(name, "")
+                raise ConfigError(f"{name} must be in [{low}, {high}]{unit}, got {value!r}")
+            object.__setattr__(self, name, float(value))
+        offsets = tuple(self.phase_offsets)
+        if len(offsets) != len(LEGS):
+            raise ConfigError(f"phase_offsets must have one entry per leg {LEGS}, got {offsets!r}")
+        check_finite("phase_offsets", offsets)
+        if any(not 0.0 <= o < 1.0 for o in offsets):
+            raise ConfigError(f"phase_offsets must each be in [0, 1), got {offsets!r}")
+        object.__setattr__(self, "phase_offsets", tuple(float(o) for o in offsets))
+
+    @classmethod
+    def for_pattern(cls, pattern: str, **changes: Any) -> GaitParams:
+        """Parameters with the phase offsets of a named gait pattern (`GAIT_PATTERNS`)."""
+        check_choice("gait pattern", pattern, GAIT_PATTERNS)
+        return cls(phase_offsets=GAIT_PATTERNS[pattern], **changes)
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> GaitParams:
+        """Strict constructor from a mapping: unknown keys are rejected by name.
+
+        ``pattern: crawl`` (a `GAIT_PATTERNS` name) may stand in for ``phase_offsets``.
+        """
+        known = {f.name for f in dataclasses.fields(cls)}
+        data = dict(values)
+        pattern = data.pop("pattern", None)
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ConfigError(
+                f"unknown gait parameter(s) {unknown}; allowed: {sorted(known | {'pattern'})}"
+            )
+        if pattern is not None:
+            if "phase_offsets" in data:
+                raise ConfigError("give either 'pattern' or 'phase_offsets', not both")
+            check_choice("gait pattern", pattern, GAIT_PATTERNS)
+            data["phase_offsets"] = GAIT_PATTERNS[pattern]
+        for name in PARAM_BOUNDS:
+            if name in data and isinstance(data[name], str):
+                try:
+                    data[name] = float(data[name])
+                except ValueError:
+                    raise ConfigError(f"{name} must be a number, got {data[name]!r}") from None
+        if "phase_offsets" in data:
+            data["phase_offsets"] = tuple(data["phase_offsets"])
+        return cls(**data)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain mapping (phase offsets as a list), the inverse of `from_dict`."""
+        out = dataclasses.asdict(self)
+        out["phase_offsets"] = list(self.phase_offsets)
+        return out
+
+    def replace(self, **changes: Any) -> GaitParams:
+        """A copy with ``changes`` applied (validated)."""
+        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
+        if unknown:
+            raise ConfigError(f"unknown gait parameter(s) {unknown}")
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def pattern(self) -> str | None:
+        """Name of the gait pattern whose phase offsets these are, or None."""
+        for name, offsets in GAIT_PATTERNS.items():
+            if all(math.isclose(a, b) for a, b in zip(offsets, self.phase_offsets, strict=True)):
+                return name
+        return None
+
+    def neutral_b(self) -> FloatArray:
+        """(4, 2) m, neutral (x, y) foot positions in the body frame with ``spread_m``, no turn."""
+        rows = []
+        for leg in LEGS:
+            front = leg.endswith("F")
+            x = self.neutral_front_x_m if front else self.neutral_hind_x_m
+            y = (self.neutral_front_y_m if front else self.neutral_hind_y_m) + self.spread_m
+            rows.append((x, y if leg.startswith("L") else -y))
+        return np.array(rows)
+
+
+def _check_fields(fields: Sequence[str]) -> None:
+    for name in fields:
+        check_choice("tunable parameter", name, PARAM_BOUNDS)
+
+
+def to_normalized(params: GaitParams, fields: Sequence[str] = TUNABLE_FIELDS) -> FloatArray:
+    """The ``fields`` of ``params`` mapped linearly from their bounds onto [-1, 1].
+
+    Returns:
+        (len(fields),) float64 array.
+    """
+    _check_fields(fields)
+    out = np.empty(len(fields))
+    for i, name in enumerate(fields):
+        low, high = PARAM_BOUNDS[name]
+        out[i] = (2.0 * getattr(params, name) - low - high) / (high - low)
+    return out
+
+
+def from_normalized(
+    action: npt.ArrayLike,
+    base: GaitParams | None = None,
+    fields: Sequence[str] = TUNABLE_FIELDS,
+) -> GaitParams:
+    """Parameters whose ``fields`` take the values of a normalised vector in [-1, 1].
+
+    Entries outside [-1, 1] are clipped; -1 and +1 give exactly the lower and upper bounds.
+    Fields not listed keep the values of ``base`` (default `GaitParams()`).
+
+    Raises:
+        QuadGaitError: on a wrong shape or a NaN / inf entry.
+    """
+    _check_fields(fields)
+    a = np.asarray(action, dtype=np.float64)
+    if a.shape != (len(fields),):
+        raise QuadGaitError(
+            f"normalised parameter vector must have shape ({len(fields)},) "
+            f"for {tuple(fields)}, got {a.shape}"
+        )
+    if not np.isfinite(a).all():
+        raise QuadGaitError(f"normalised parameter vector must be finite, got {a.tolist()}")
+    a = np.clip(a, -1.0, 1.0)
+    changes = {}
+    for name, x in zip(fields, a, strict=True):
+        low, high = PARAM_BOUNDS[name]
+        # A convex combination, so that ±1 land exactly on the bounds.
+        changes[name] = min(high, max(low, ((1.0 - x) * low + (1.0 + x) * high) / 2.0))
+    return (base or GaitParams()).replace(**changes)

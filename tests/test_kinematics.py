@@ -1,0 +1,106 @@
+"""Closed-form leg kinematics: round trips, clamping, Jacobian."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from quadgait_env.constants import LEGS
+from quadgait_env.errors import QuadGaitError
+from quadgait_env.gait.kinematics import LegKinematics
+
+KIN = LegKinematics("ers210")
+
+
+def _branch_angles(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Random joint angles inside the limits on the IK's branch (knee bent past alignment,
+    elevator below the leg-plane singularity)."""
+    q = np.empty((n, 4, 3))
+    q[..., 0] = rng.uniform(np.radians(-100), np.radians(100), size=(n, 4))
+    q[..., 1] = rng.uniform(KIN.q_lower[:, 1], np.radians(70), size=(n, 4))
+    q[..., 2] = rng.uniform(KIN.knee_branch_lower, np.radians(135), size=(n, 4))
+    return q
+
+
+def test_fk_of_zero_angles_is_the_sum_of_the_link_vectors() -> None:
+    r = KIN.robot
+    np.testing.assert_allclose(KIN.forward(np.zeros((4, 3))), r.shoulder_b + r.upper_b + r.lower_b)
+    # Left-front leg from the spec, in mm.
+    np.testing.assert_allclose(KIN.forward(np.zeros((4, 3)))[0] * 1e3, [53.42, 59.70, -130.0])
+
+
+def test_right_legs_mirror_the_left() -> None:
+    rng = np.random.default_rng(0)
+    q = _branch_angles(rng, 100)
+    q[:, 1] = q[:, 0]
+    q[:, 3] = q[:, 2]
+    p = KIN.forward(q)
+    np.testing.assert_allclose(p[:, 1], p[:, 0] * [1, -1, 1], atol=1e-15)
+    np.testing.assert_allclose(p[:, 3], p[:, 2] * [1, -1, 1], atol=1e-15)
+
+
+def test_spec_sign_conventions() -> None:
+    q = np.zeros((4, 3))
+    q[:, 0] = 0.3  # rotator: front legs swing forward, hind legs (Ry(+r)) backward
+    dx = KIN.forward(q)[:, 0] - KIN.forward(np.zeros((4, 3)))[:, 0]
+    assert dx[LEGS.index("LF")] > 0 and dx[LEGS.index("LH")] < 0
+    q = np.zeros((4, 3))
+    q[:, 1] = 0.3  # elevator positive = leg out on every leg
+    dy = KIN.forward(q)[:, 1] - KIN.forward(np.zeros((4, 3)))[:, 1]
+    assert np.all(dy * np.sign(KIN.robot.mirror[:, 1]) > 0)
+
+
+def test_fk_ik_round_trip_on_ten_thousand_targets_per_leg() -> None:
+    rng = np.random.default_rng(7)
+    q = _branch_angles(rng, 10_000)
+    p = KIN.forward(q)
+    res = KIN.inverse(p)
+    assert not res.clamped.any()
+    assert np.max(np.abs(KIN.forward(res.q) - p)) < 1e-9
+    assert np.max(np.abs(res.q - q)) < 1e-8
+
+
+def test_unreachable_targets_are_clamped_flagged_and_finite() -> None:
+    rng = np.random.default_rng(3)
+    p = rng.normal(scale=0.5, size=(2000, 4, 3))
+    p[:10] = 0.0  # some exactly at the origin
+    p[10:20] = KIN.robot.shoulder_b  # and exactly at the shoulders
+    res = KIN.inverse(p)
+    assert np.isfinite(res.q).all()
+    assert np.all(res.q >= KIN.q_lower - 1e-12) and np.all(res.q <= KIN.q_upper + 1e-12)
+    far = np.linalg.norm(p - KIN.robot.shoulder_b, axis=-1) > KIN.reach_max + 1e-6
+    assert res.clamped[far].all()
+    # Too far straight below the shoulder: the leg reaches as far as it can, straight down.
+    target = KIN.robot.shoulder_b + np.array([0.0, 0.0, -1.0])
+    reached = KIN.forward(KIN.inverse(target).q)
+    np.testing.assert_allclose(
+        np.linalg.norm(reached - KIN.robot.shoulder_b, axis=-1), KIN.reach_max, rtol=1e-9
+    )
+
+
+def test_reachable_flag_agrees_with_round_trip() -> None:
+    rng = np.random.default_rng(5)
+    p = KIN.forward(_branch_angles(rng, 200))
+    assert KIN.reachable(p).all()
+    assert not KIN.reachable(p * 3.0).any()
+
+
+def test_jacobian_matches_finite_differences() -> None:
+    rng = np.random.default_rng(11)
+    q = _branch_angles(rng, 50)
+    J = KIN.jacobian(q)
+    h = 1e-6
+    for j in range(3):
+        dq = np.zeros_like(q)
+        dq[..., j] = h
+        fd = (KIN.forward(q + dq) - KIN.forward(q - dq)) / (2 * h)
+        np.testing.assert_allclose(J[..., j], fd, atol=1e-9)
+
+
+def test_bad_shapes_and_values_raise() -> None:
+    with pytest.raises(QuadGaitError, match=r"\(\.\.\., 4, 3\)"):
+        KIN.inverse(np.zeros((3, 3)))
+    with pytest.raises(QuadGaitError, match="finite"):
+        KIN.forward(np.full((4, 3), np.nan))
+    with pytest.raises(QuadGaitError, match="allowed"):
+        LegKinematics("ers7000")
