@@ -127,7 +127,8 @@ def arc_state(pose: FloatArray, twist_b: FloatArray, tau: float, nu: int = 0) ->
     if nu == 0:
         half = 0.5 * w * tau
         mid = pose[2] + half
-        k = tau * float(np.sinc(half / math.pi))
+        # tau * sin(half) / half, with its series near zero.
+        k = tau * (math.sin(half) / half if abs(half) > 1e-6 else 1.0 - half * half / 6.0)
         c, s = math.cos(mid), math.sin(mid)
         return np.array([pose[0] + k * (c * vx - s * vy), pose[1] + k * (s * vx + c * vy), theta])
     c, s = math.cos(theta), math.sin(theta)

@@ -16,6 +16,7 @@ leading batch shape ``(..., 4, 3)`` in leg order ``LF, RF, LH, RH``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -87,6 +88,23 @@ class LegKinematics:
             2.0 * (self._kc0 + self._kh * np.cos(self.knee_branch_lower - self._k_align))
         )
         self._cos_max = np.cos(self.knee_branch_lower - self._k_align)
+        # Per-leg constants as Python floats for the scalar solver of the per-tick path.
+        self._leg_consts = [
+            (
+                *(float(v) for v in self._D[i, :2]),
+                *(float(v) for v in self._S[i]),
+                *(float(v) for v in U[i]),
+                *(float(v) for v in L[i]),
+                float(self._kc0[i]),
+                float(self._kh[i]),
+                float(self._k_align[i]),
+                float(self._cos_min[i]),
+                float(self._cos_max[i]),
+                *(float(v) for v in self.q_lower[i]),
+                *(float(v) for v in self.q_upper[i]),
+            )
+            for i in range(N_LEGS)
+        ]
 
     # ------------------------------------------------------------------ forward
     def _lower_rotated(self, k: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -172,6 +190,45 @@ class LegKinematics:
         q_cl = np.clip(q, self.q_lower, self.q_upper)
         clamped |= np.any(q_cl != q, axis=-1)
         return IKResult(q_cl, clamped)
+
+    def inverse_leg(
+        self, leg: int, x: float, y: float, z: float
+    ) -> tuple[float, float, float, bool]:
+        """Scalar IK of one leg (index into LF, RF, LH, RH): ``(rotator, elevator, knee, clamped)``.
+
+        The same solution and clamping as `inverse`, in plain floats: for 4 legs it is several
+        times faster than the array version, which is what the walker's per-tick path needs.
+        Inputs must be finite (the walker only produces finite targets).
+        """
+        (mx, my, sx, sy, sz, ux, uy, uz, lx, ly, lz, kc0, kh, kal, cmin, cmax,
+         rlo, elo, klo, rhi, ehi, khi) = self._leg_consts[leg]  # fmt: skip
+        vx, vy, vz = x * mx - sx, y * my - sy, z - sz
+        dist2 = vx * vx + vy * vy + vz * vz
+        cos_rel = (dist2 / 2.0 - kc0) / kh
+        cos_cl = min(max(cos_rel, cmin), cmax)
+        clamped = cos_cl != cos_rel
+        k = kal + math.acos(cos_cl)
+        ck, sk = math.cos(k), math.sin(k)
+        wx = ux + ck * lx - sk * lz
+        wy = uy + ly
+        wz = uz + sk * lx + ck * lz
+        reach = math.sqrt(wx * wx + wy * wy + wz * wz)
+        dist = math.sqrt(dist2)
+        if dist < 1e-12:
+            vx, vy, vz = 0.0, 0.0, -reach
+        else:
+            scale = reach / dist
+            vx, vy, vz = vx * scale, vy * scale, vz * scale
+        eh = math.hypot(wz, wy)
+        ratio = vy / max(eh, 1e-12)
+        ratio_cl = min(max(ratio, -1.0), 1.0)
+        clamped = clamped or ratio_cl != ratio
+        e = math.atan2(-wz, wy) - math.acos(ratio_cl)
+        uzr = math.sin(e) * wy + math.cos(e) * wz
+        r = math.atan2(wx * vz - uzr * vx, wx * vx + uzr * vz)
+        rc, ec, kc = min(max(r, rlo), rhi), min(max(e, elo), ehi), min(max(k, klo), khi)
+        clamped = clamped or rc != r or ec != e or kc != k
+        return rc, ec, kc, clamped
 
     def reachable(self, p: npt.ArrayLike) -> BoolArray:
         """(..., 4) True where the IK reaches ``p`` without clamping."""

@@ -101,7 +101,8 @@ class GaitParams:
         body_pitch_rad: trunk pitch, nose down positive.
         neutral_front_x_m, neutral_hind_x_m: fore/aft neutral foot positions (body frame).
         neutral_front_y_m, neutral_hind_y_m: lateral neutral foot positions (left legs; mirrored).
-        sway_m: amplitude of the lateral centre-of-mass shift away from the legs in the air.
+        sway_m: amplitude of the trunk's shift toward the support polygon, away from the leg in
+            the air (the crawl's centre-of-mass shift; cancels out for the trot).
         lift_velocity_mps, touchdown_velocity_mps: constant z speeds at pickup and set-down.
         neutral_phase: fraction of the stance at which the foot passes neutral (time t2).
         phase_offsets: lift-off phase of each leg (LF, RF, LH, RH) in [0, 1).
@@ -109,18 +110,18 @@ class GaitParams:
 
     beta: float = 0.75
     cycle_time_s: float = 1.2
-    step_height_m: float = 0.02
+    step_height_m: float = 0.012
     spread_m: float = 0.0
     turn_spread: float = 0.2
     body_height_m: float = 0.115
     body_pitch_rad: float = 0.0
-    neutral_front_x_m: float = 0.075
-    neutral_hind_x_m: float = -0.075
-    neutral_front_y_m: float = 0.07
-    neutral_hind_y_m: float = 0.07
-    sway_m: float = 0.0
-    lift_velocity_mps: float = 0.15
-    touchdown_velocity_mps: float = 0.15
+    neutral_front_x_m: float = 0.065
+    neutral_hind_x_m: float = -0.055
+    neutral_front_y_m: float = 0.075
+    neutral_hind_y_m: float = 0.075
+    sway_m: float = 0.012
+    lift_velocity_mps: float = 0.05
+    touchdown_velocity_mps: float = 0.05
     neutral_phase: float = 0.5
     phase_offsets: tuple[float, float, float, float] = GAIT_PATTERNS["crawl"]
 

@@ -1,0 +1,233 @@
+"""The simulated robot: MuJoCo model and data with named accessors and rate-limited servos.
+
+The servos are MuJoCo position actuators whose targets are rate-limited at every physics step
+to the real servos' maximum speeds (times ``servo_speed_scale``, default 1.0), so the simulated
+robot can move no faster than the real one could.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.constants import JOINT_NAMES, LEGS, N_LEG_JOINTS, NECK_JOINTS
+from quadgait_env.errors import QuadGaitError, check_in_range
+from quadgait_env.robots import RobotDescription, get_robot
+from quadgait_env.robots.mjcf import MjcfOptions, build_mjcf
+
+__all__ = ["RobotSim", "SimOptions"]
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+#: Paw switch threshold, N: a touch sensor reading above it counts as contact.
+CONTACT_FORCE_N = 0.05
+
+
+@dataclass(frozen=True)
+class SimOptions:
+    """Simulation settings.
+
+    Attributes:
+        mjcf: settings baked into the model (physics step, servo gains, friction, ball).
+        servo_speed_scale: servo speed limits as a multiple of the robot's recommended maxima.
+    """
+
+    mjcf: MjcfOptions = field(default_factory=MjcfOptions)
+    servo_speed_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_in_range("servo_speed_scale", self.servo_speed_scale, 1e-3, 10.0)
+
+
+class RobotSim:
+    """A MuJoCo robot with the walk engine's names.
+
+    Args:
+        robot: robot name or description.
+        options: simulation settings.
+    """
+
+    def __init__(
+        self, robot: str | RobotDescription = "ers210", options: SimOptions | None = None
+    ) -> None:
+        self.robot = get_robot(robot) if isinstance(robot, str) else robot
+        self.options = options or SimOptions()
+        self.model = mujoco.MjModel.from_xml_string(build_mjcf(self.robot, self.options.mjcf))
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.dt = float(m.opt.timestep)
+        self._torso = m.body("torso").id
+        self._root_qpos = int(m.jnt_qposadr[m.joint("root").id])
+        self._root_dof = int(m.jnt_dofadr[m.joint("root").id])
+        self._leg_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in JOINT_NAMES])
+        self._leg_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in JOINT_NAMES])
+        self._neck_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in NECK_JOINTS])
+        self._leg_ctrl = np.array([m.actuator(n).id for n in JOINT_NAMES])
+        self._neck_ctrl = np.array([m.actuator(n).id for n in NECK_JOINTS])
+        self._paw_geoms = np.array([m.geom(f"{leg}_paw").id for leg in LEGS])
+        self._floor = m.geom("floor").id
+        self._sensor = {
+            name: slice(
+                int(m.sensor_adr[m.sensor(name).id]),
+                int(m.sensor_adr[m.sensor(name).id] + m.sensor_dim[m.sensor(name).id]),
+            )
+            for name in (
+                "accelerometer",
+                "gyro",
+                "velocimeter",
+                *(f"{leg}_paw_touch" for leg in LEGS),
+            )
+        }
+        self._touch_adr = np.array([self._sensor[f"{leg}_paw_touch"].start for leg in LEGS])
+        speed = np.concatenate([self.robot.leg_joint_speed_max, self.robot.neck_speed_max])
+        self._ctrl_ids = np.concatenate([self._leg_ctrl, self._neck_ctrl])
+        self._max_step = speed * self.options.servo_speed_scale * self.dt
+        self._target = np.zeros(len(self._ctrl_ids))
+        self._vel6 = np.zeros(6)
+
+    # ------------------------------------------------------------- reset / step
+    def reset(
+        self,
+        leg_q: npt.ArrayLike,
+        height_m: float,
+        pose: npt.ArrayLike = (0.0, 0.0, 0.0),
+        pitch_rad: float = 0.0,
+    ) -> None:
+        """Places the robot with leg angles ``leg_q`` (12,), trunk at ``height_m``, planar
+        ``pose`` (x, y, yaw) and ``pitch_rad`` (nose down), at rest; servo targets = angles."""
+        q = np.asarray(leg_q, dtype=np.float64).reshape(-1)
+        if q.shape != (N_LEG_JOINTS,):
+            raise QuadGaitError(f"leg_q must have {N_LEG_JOINTS} entries, got shape {q.shape}")
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        x, y, yaw = np.asarray(pose, dtype=np.float64)
+        quat = np.zeros(4)
+        # Yaw about the world z axis, then pitch about the body's y axis.
+        qz = np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+        qy = np.array([math.cos(pitch_rad / 2), 0.0, math.sin(pitch_rad / 2), 0.0])
+        mujoco.mju_mulQuat(quat, qz, qy)
+        d.qpos[self._root_qpos : self._root_qpos + 3] = (x, y, height_m)
+        d.qpos[self._root_qpos + 3 : self._root_qpos + 7] = quat
+        d.qpos[self._leg_qpos] = q
+        d.qpos[self._neck_qpos] = 0.0
+        self._target[:N_LEG_JOINTS] = q
+        self._target[N_LEG_JOINTS:] = 0.0
+        d.ctrl[self._ctrl_ids] = self._target
+        mujoco.mj_forward(m, d)
+
+    def set_targets(self, leg_q: FloatArray, neck_q: FloatArray | None = None) -> None:
+        """New servo targets (12,) (and neck (3,)); reached at no more than the servo speed."""
+        self._target[:N_LEG_JOINTS] = leg_q
+        if neck_q is not None:
+            self._target[N_LEG_JOINTS:] = neck_q
+
+    def step(self, n: int = 1) -> None:
+        """``n`` physics steps, moving each servo target toward its goal at the speed limit."""
+        m, d = self.model, self.data
+        ids = self._ctrl_ids
+        for _ in range(n):
+            ctrl = d.ctrl[ids]
+            d.ctrl[ids] = ctrl + np.clip(self._target - ctrl, -self._max_step, self._max_step)
+            mujoco.mj_step(m, d)
+
+    # --------------------------------------------------------------- accessors
+    @property
+    def time(self) -> float:
+        """Simulation time, s."""
+        return float(self.data.time)
+
+    def torso_position(self) -> FloatArray:
+        """(3,) trunk origin in the world, m."""
+        return self.data.xpos[self._torso].copy()
+
+    def torso_rotation(self) -> FloatArray:
+        """(3, 3) trunk orientation, body to world."""
+        return self.data.xmat[self._torso].reshape(3, 3).copy()
+
+    def torso_yaw(self) -> float:
+        """Heading of the trunk's x axis in the ground plane, rad."""
+        R = self.data.xmat[self._torso]
+        return math.atan2(R[3], R[0])
+
+    def torso_upright(self) -> float:
+        """z component of the trunk's z axis (1 upright, 0 on its side, -1 upside down)."""
+        return float(self.data.xmat[self._torso][8])
+
+    def torso_velocity_b(self) -> FloatArray:
+        """(6,) trunk (vx, vy, vz, wx, wy, wz) in the trunk frame, m/s and rad/s."""
+        mujoco.mj_objectVelocity(
+            self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self._torso, self._vel6, 1
+        )
+        return np.concatenate([self._vel6[3:], self._vel6[:3]])
+
+    def planar_velocity_b(self) -> FloatArray:
+        """(3,) measured (vx, vy, ω) in the heading frame (trunk yaw only), m/s and rad/s."""
+        mujoco.mj_objectVelocity(
+            self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self._torso, self._vel6, 0
+        )
+        yaw = self.torso_yaw()
+        c, s = math.cos(yaw), math.sin(yaw)
+        vx, vy = self._vel6[3], self._vel6[4]
+        return np.array([c * vx + s * vy, -s * vx + c * vy, self._vel6[2]])
+
+    def sensor(self, name: str) -> FloatArray:
+        """Reading of a named sensor (``accelerometer``, ``gyro``, ``velocimeter``, ...)."""
+        if name not in self._sensor:
+            raise QuadGaitError(f"unknown sensor {name!r}; allowed: {sorted(self._sensor)}")
+        return self.data.sensordata[self._sensor[name]].copy()
+
+    def accelerometer(self) -> FloatArray:
+        """(3,) the G-sensor: specific force in the trunk frame, m/s² (about +9.81 z upright)."""
+        return self.sensor("accelerometer")
+
+    def gyro(self) -> FloatArray:
+        """(3,) trunk angular velocity in the trunk frame, rad/s (a simulation extra)."""
+        return self.sensor("gyro")
+
+    def paw_contacts(self) -> BoolArray:
+        """(4,) paw switches, leg order LF, RF, LH, RH."""
+        return np.asarray(self.data.sensordata[self._touch_adr] > CONTACT_FORCE_N)
+
+    def paw_positions(self) -> FloatArray:
+        """(4, 3) paw-sphere centres in the world, m."""
+        return self.data.geom_xpos[self._paw_geoms].copy()
+
+    def paw_contact_velocities(self) -> FloatArray:
+        """(4, 3) velocity of the material point at the bottom of each paw sphere, m/s.
+
+        That point is the contact point on flat ground: its tangential part is sliding; the
+        rolling of the ball paw does not move it.
+        """
+        out = np.empty((len(LEGS), 3))
+        r = self.robot.paw_radius
+        for i, gid in enumerate(self._paw_geoms):
+            mujoco.mj_objectVelocity(
+                self.model, self.data, mujoco.mjtObj.mjOBJ_GEOM, gid, self._vel6, 0
+            )
+            w, v = self._vel6[:3], self._vel6[3:]
+            # v + w x (-r z)
+            out[i, 0] = v[0] - w[1] * r
+            out[i, 1] = v[1] + w[0] * r
+            out[i, 2] = v[2]
+        return out
+
+    def joint_angles(self) -> FloatArray:
+        """(12,) leg joint angles, `JOINT_NAMES` order, rad."""
+        return self.data.qpos[self._leg_qpos].copy()
+
+    def joint_velocities(self) -> FloatArray:
+        """(12,) leg joint velocities, rad/s."""
+        return self.data.qvel[self._leg_dof].copy()
+
+    def servo_targets(self) -> FloatArray:
+        """(12,) the rate-limited leg servo targets now applied, rad."""
+        return self.data.ctrl[self._leg_ctrl].copy()
+
+    def actuator_forces(self) -> FloatArray:
+        """(12,) leg servo torques, N·m."""
+        return self.data.actuator_force[self._leg_ctrl].copy()

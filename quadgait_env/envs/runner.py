@@ -1,0 +1,97 @@
+"""`WalkerSim`: the walk engine driving the simulated robot, one control tick at a time.
+
+Three time bases, each an integer multiple of the one below: the physics step (default 2 ms),
+the control tick (8 ms, the AIBO's motion frame) and whatever the caller steps by.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from quadgait_env.envs.robot import RobotSim, SimOptions
+from quadgait_env.errors import ConfigError, check_in_range
+from quadgait_env.gait.params import GaitParams
+from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerOutput
+from quadgait_env.robots import RobotDescription
+
+__all__ = ["WalkerSim", "WalkerSimOptions"]
+
+
+@dataclass(frozen=True)
+class WalkerSimOptions:
+    """Settings of the walker-in-simulation loop.
+
+    Attributes:
+        control_dt_s: the control tick (the walker's period), a whole number of physics steps.
+        settle_s: seconds of physics after a reset with the stance held, before walking.
+        sim: the simulated robot's settings.
+        walker: the walk engine's settings.
+    """
+
+    control_dt_s: float = 0.008
+    settle_s: float = 0.3
+    sim: SimOptions = field(default_factory=SimOptions)
+    walker: WalkerConfig = field(default_factory=WalkerConfig)
+
+    def __post_init__(self) -> None:
+        check_in_range("control_dt_s", self.control_dt_s, 1e-4, 1.0)
+        check_in_range("settle_s", self.settle_s, 0.0, 60.0)
+        n = self.control_dt_s / self.sim.mjcf.timestep_s
+        if abs(n - round(n)) > 1e-9 or round(n) < 1:
+            raise ConfigError(
+                f"control_dt_s ({self.control_dt_s}) must be a whole multiple of the physics step "
+                f"({self.sim.mjcf.timestep_s})"
+            )
+
+
+class WalkerSim:
+    """A `Walker` writing servo targets into a `RobotSim`.
+
+    Args:
+        params: initial gait parameters.
+        options: loop, simulation and walker settings.
+        robot: robot name or description.
+    """
+
+    def __init__(
+        self,
+        params: GaitParams | None = None,
+        options: WalkerSimOptions | None = None,
+        robot: str | RobotDescription = "ers210",
+    ) -> None:
+        self.options = options or WalkerSimOptions()
+        self.walker = Walker(robot, params, self.options.walker)
+        self.sim = RobotSim(self.walker.robot, self.options.sim)
+        self.n_substeps = round(self.options.control_dt_s / self.sim.dt)
+        self.control_dt = self.n_substeps * self.sim.dt
+        self.last: WalkerOutput = self.reset()
+
+    def reset(self, params: GaitParams | None = None) -> WalkerOutput:
+        """Walker and robot standing on the neutral stance; physics settled for ``settle_s``."""
+        out = self.walker.reset(params)
+        p = self.walker.params
+        self.sim.reset(out.joint_targets, p.body_height_m, out.body_pose, p.body_pitch_rad)
+        self.sim.step(round(self.options.settle_s / self.sim.dt))
+        self.last = out
+        return out
+
+    def tick(self, on_substep: Callable[[RobotSim], None] | None = None) -> WalkerOutput:
+        """One control tick: the walker plans, the servos get its targets, physics runs."""
+        out = self.walker.tick(self.control_dt)
+        self.sim.set_targets(out.joint_targets)
+        if on_substep is None:
+            self.sim.step(self.n_substeps)
+        else:
+            for _ in range(self.n_substeps):
+                self.sim.step(1)
+                on_substep(self.sim)
+        self.last = out
+        return out
+
+    def run(self, seconds: float, on_tick: Callable[[WalkerOutput], None] | None = None) -> None:
+        """Ticks for ``seconds`` of simulated time."""
+        for _ in range(round(seconds / self.control_dt)):
+            out = self.tick()
+            if on_tick is not None:
+                on_tick(out)

@@ -1,0 +1,72 @@
+"""Foot placement from the future body path (seed §2.2), and spread with turning rate (§2.3).
+
+At lift-off the body path is evaluated at ``t1`` (touchdown) and ``t2`` (when the foot should
+pass its neutral point, about mid-stance). A foot on the ground does not move in the odometry
+frame, so a foot that is at neutral relative to the body at ``t2`` must land at
+``B(t2) ⊕ neutral``: that is the target. The prediction is only approximate, since later
+requests re-stitch the path.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.gait.body_path import BodyPath
+
+__all__ = ["Placement", "place_foot", "spread_factor"]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+def spread_factor(turn_spread: float, omega: float, omega_max: float) -> float:
+    """Lateral stance scale ``1 + turn_spread · min(1, |ω| / ω_max)`` (seed: up to +20 %)."""
+    return 1.0 + turn_spread * min(1.0, abs(omega) / omega_max)
+
+
+@dataclass(frozen=True)
+class Placement:
+    """An air target (3,) in the odometry frame (z = 0, the ground), the foot's body-frame (x, y)
+    position at touchdown (2,), and whether the reach limit moved it."""
+
+    target_w: FloatArray
+    at_touchdown_b: FloatArray
+    clamped: bool
+
+
+def place_foot(
+    path: BodyPath,
+    t1: float,
+    t2: float,
+    neutral_b: npt.ArrayLike,
+    max_reach_m: float = math.inf,
+) -> Placement:
+    """Air target so that the foot passes ``neutral_b`` at ``t2``.
+
+    Args:
+        path: the body path, the predictor.
+        t1: predicted touchdown time, s.
+        t2: predicted time of passing neutral (>= t1), s.
+        neutral_b: (2,) the neutral point in the body frame (spread already applied).
+        max_reach_m: the farthest the foot may land from its neutral point, measured in the body
+            frame at ``t1``; a target beyond is pulled back toward neutral.
+    """
+    n = np.asarray(neutral_b, dtype=np.float64)
+    x2, y2, th2 = path.evaluate(t2)
+    c2, s2 = math.cos(th2), math.sin(th2)
+    target = np.array([x2 + c2 * n[0] - s2 * n[1], y2 + s2 * n[0] + c2 * n[1], 0.0])
+    x1, y1, th1 = path.evaluate(t1)
+    c1, s1 = math.cos(th1), math.sin(th1)
+    dx, dy = target[0] - x1, target[1] - y1
+    at_b = np.array([c1 * dx + s1 * dy, -s1 * dx + c1 * dy])
+    offset = at_b - n
+    dist = math.hypot(offset[0], offset[1])
+    clamped = dist > max_reach_m
+    if clamped:
+        at_b = n + offset * (max_reach_m / dist)
+        target[0] = x1 + c1 * at_b[0] - s1 * at_b[1]
+        target[1] = y1 + s1 * at_b[0] + c1 * at_b[1]
+    return Placement(target, at_b, bool(clamped))

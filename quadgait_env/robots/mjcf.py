@@ -1,0 +1,217 @@
+"""MJCF of a robot description: the MuJoCo model is generated from the same geometry as the IK.
+
+Pure string generation (no MuJoCo import), so the model and the closed-form kinematics can never
+disagree: `tests/test_robot.py` checks MuJoCo's paw positions against `LegKinematics.forward`.
+
+Names follow DESIGN.md's public contract: trunk body ``torso`` with the free joint, leg joints
+and actuators ``{leg}_rotator / _elevator / _knee``, paw geoms ``{leg}_paw``, neck joints
+``neck_tilt / neck_pan / neck_roll``, sensors ``accelerometer`` (the seed's G-sensor), ``gyro``,
+``velocimeter`` and paw switches ``{leg}_paw_touch``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.constants import LEGS
+from quadgait_env.robots.ers210 import RobotDescription
+
+__all__ = ["MjcfOptions", "build_mjcf"]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class MjcfOptions:
+    """Simulation settings baked into the MJCF.
+
+    Attributes:
+        timestep_s: physics step.
+        servo_kp: position-servo stiffness, N·m/rad.
+        servo_kv: position-servo damping, N·m·s/rad.
+        servo_torque_max: servo torque limit, N·m.
+        joint_damping: passive joint damping, N·m·s/rad.
+        joint_armature: reflected rotor inertia, kg·m².
+        paw_friction: sliding friction of the paws (rubber on carpet).
+        floor_friction: sliding friction of the floor.
+        ball: add a 4 cm-radius, 40 g ball (the AIBO league's) in front of the robot.
+    """
+
+    timestep_s: float = 0.002
+    servo_kp: float = 8.0
+    servo_kv: float = 0.1
+    servo_torque_max: float = 1.8
+    joint_damping: float = 0.02
+    joint_armature: float = 0.002
+    paw_friction: float = 1.0
+    floor_friction: float = 1.0
+    ball: bool = False
+
+
+def _v(x: npt.ArrayLike) -> str:
+    return " ".join(f"{float(c):.6g}" for c in np.asarray(x).reshape(-1))
+
+
+def _capsule_inertial(mass: float, vec: FloatArray, radius: float) -> str:
+    """An explicit inertial for a slender link along ``vec`` (rod about its midpoint)."""
+    length = float(np.linalg.norm(vec))
+    axial = 0.5 * mass * radius**2
+    transverse = mass * (3 * radius**2 + length**2) / 12.0
+    # Principal axes of a rod are not aligned with the parent frame; use fullinertia.
+    u = vec / max(length, 1e-9)
+    inertia = transverse * np.eye(3) + (axial - transverse) * np.outer(u, u)
+    full = (
+        inertia[0, 0],
+        inertia[1, 1],
+        inertia[2, 2],
+        inertia[0, 1],
+        inertia[0, 2],
+        inertia[1, 2],
+    )
+    return f'<inertial pos="{_v(vec / 2)}" mass="{mass}" fullinertia="{_v(full)}"/>'
+
+
+def _leg(robot: RobotDescription, i: int, leg: str) -> str:
+    m = robot.mirror[i]
+    S, U, L = robot.shoulder_b[i], robot.upper_b[i], robot.lower_b[i]
+    pitch_axis = _v((0.0, -m[0], 0.0))
+    roll_axis = _v((m[1], 0.0, 0.0))
+    lo, hi = robot.joint_lower, robot.joint_upper
+    masses = robot.masses
+    r_paw = robot.paw_radius
+    return f"""
+    <body name="{leg}_shoulder" pos="{_v(S)}">
+      <joint name="{leg}_rotator" axis="{pitch_axis}" range="{lo[0]:.6f} {hi[0]:.6f}"/>
+      <inertial pos="0 0 0" mass="{masses["shoulder"]}" diaginertia="1.2e-5 1.2e-5 1.2e-5"/>
+      <geom class="visual" type="sphere" size="0.016" rgba="0.25 0.25 0.28 1"/>
+      <body name="{leg}_upper_leg">
+        <joint name="{leg}_elevator" axis="{roll_axis}" range="{lo[1]:.6f} {hi[1]:.6f}"/>
+        {_capsule_inertial(masses["upper_leg"], U, 0.013)}
+        <geom class="limb" type="capsule" fromto="0 0 0 {_v(U)}" size="0.013"/>
+        <body name="{leg}_lower_leg" pos="{_v(U)}">
+          <joint name="{leg}_knee" axis="{pitch_axis}" range="{lo[2]:.6f} {hi[2]:.6f}"/>
+          {_capsule_inertial(masses["lower_leg"], L, 0.011)}
+          <geom class="limb" type="capsule" fromto="0 0 0 {_v(L * 0.8)}" size="0.011"/>
+          <geom name="{leg}_paw" class="paw" type="sphere" pos="{_v(L)}" size="{r_paw:.6f}"/>
+          <site name="{leg}_paw_site" pos="{_v(L)}" size="{r_paw * 1.15:.6f}" type="sphere"
+                rgba="0 0 0 0"/>
+        </body>
+      </body>
+    </body>"""
+
+
+def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> str:
+    """The MJCF text of ``robot`` standing on a floor.
+
+    Args:
+        robot: the robot description.
+        options: simulation settings (defaults: 2 ms step, AIBO-like servos).
+
+    Returns:
+        An MJCF document; load it with ``mujoco.MjModel.from_xml_string``.
+    """
+    o = options or MjcfOptions()
+    masses = robot.masses
+    legs = "".join(_leg(robot, i, leg) for i, leg in enumerate(LEGS))
+    nlo, nhi = robot.neck_lower, robot.neck_upper
+    actuators = "\n".join(
+        f'    <position name="{leg}_{j}" joint="{leg}_{j}" class="servo"/>'
+        for leg in LEGS
+        for j in ("rotator", "elevator", "knee")
+    )
+    neck_actuators = "\n".join(
+        f'    <position name="{j}" joint="{j}" class="servo"/>'
+        for j in ("neck_tilt", "neck_pan", "neck_roll")
+    )
+    touch = "\n".join(f'    <touch name="{leg}_paw_touch" site="{leg}_paw_site"/>' for leg in LEGS)
+    ball = (
+        """
+    <body name="ball" pos="0.25 0 0.04">
+      <freejoint name="ball"/>
+      <geom name="ball" type="sphere" size="0.04" mass="0.04" rgba="1 0.45 0.1 1"
+            contype="1" conaffinity="3" friction="0.6 0.005 0.0005" solref="0.01 0.6"/>
+    </body>"""
+        if o.ball
+        else ""
+    )
+    return f"""<mujoco model="{robot.name}">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="{o.timestep_s}" integrator="implicitfast" cone="elliptic" impratio="10"/>
+  <size memory="2M"/>
+  <visual>
+    <global offwidth="640" offheight="480"/>
+    <quality shadowsize="0"/>
+  </visual>
+  <default>
+    <joint damping="{o.joint_damping}" armature="{o.joint_armature}"/>
+    <geom contype="2" conaffinity="1" condim="3" friction="{o.paw_friction} 0.005 0.0001"
+          solref="0.004 1" solimp="0.95 0.99 0.001"/>
+    <default class="servo">
+      <position kp="{o.servo_kp}" kv="{o.servo_kv}" inheritrange="1"
+                forcerange="{-o.servo_torque_max} {o.servo_torque_max}"/>
+    </default>
+    <default class="visual">
+      <geom contype="0" conaffinity="0" mass="0"/>
+    </default>
+    <default class="limb">
+      <geom mass="0" rgba="0.85 0.85 0.88 1"/>
+    </default>
+    <default class="paw">
+      <geom mass="0" rgba="0.15 0.15 0.15 1" priority="1"/>
+    </default>
+  </default>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.35 0.55 0.35" rgb2="0.3 0.5 0.3"
+             width="256" height="256"/>
+    <material name="grid" texture="grid" texrepeat="8 8" texuniform="true" reflectance="0"/>
+  </asset>
+  <worldbody>
+    <light name="sun" pos="0 0 3" dir="0 0 -1" directional="true" castshadow="false"/>
+    <geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="1" conaffinity="2"
+          friction="{o.floor_friction} 0.005 0.0001"/>
+    <body name="torso" pos="0 0 0.12">
+      <freejoint name="root"/>
+      <camera name="track" mode="trackcom" pos="0.25 -0.55 0.3"
+              xyaxes="0.91 0.41 0 -0.15 0.33 0.93"/>
+      <inertial pos="0 0 0.01" mass="{masses["body"] + masses["tail"]}"
+                diaginertia="6.0e-4 1.5e-3 1.7e-3"/>
+      <geom name="torso" type="box" pos="0 0 0.012" size="0.088 0.045 0.034" mass="0"
+            rgba="0.9 0.9 0.92 1"/>
+      <geom name="tail" class="visual" type="capsule" fromto="-0.088 0 0.03 -0.12 0 0.05"
+            size="0.005" rgba="0.3 0.3 0.3 1"/>
+      <site name="imu" pos="0 0 0.01" size="0.005"/>
+      <body name="neck" pos="0.075 0 0.045">
+        <joint name="neck_tilt" axis="0 -1 0" range="{nlo[0]:.6f} {nhi[0]:.6f}"/>
+        <inertial pos="0 0 0.02" mass="{masses["neck"]}" diaginertia="2e-6 2e-6 1e-6"/>
+        <geom class="visual" type="capsule" fromto="0 0 0 0 0 0.04" size="0.01"
+              rgba="0.3 0.3 0.3 1"/>
+        <body name="head_base" pos="0 0 0.04">
+          <joint name="neck_pan" axis="0 0 1" range="{nlo[1]:.6f} {nhi[1]:.6f}"/>
+          <inertial pos="0 0 0" mass="{masses["head_base"]}" diaginertia="1e-6 1e-6 1e-6"/>
+          <body name="head" pos="0 0 0">
+            <joint name="neck_roll" axis="1 0 0" range="{nlo[2]:.6f} {nhi[2]:.6f}"/>
+            <inertial pos="0.03 0 0.01" mass="{masses["head"]}" diaginertia="1.5e-4 1.8e-4 1.5e-4"/>
+            <geom name="head" type="box" pos="0.03 0 0.01" size="0.04 0.03 0.032" mass="0"
+                  rgba="0.9 0.9 0.92 1"/>
+            <geom name="muzzle" type="box" pos="0.075 0 -0.005" size="0.012 0.02 0.015" mass="0"
+                  rgba="0.2 0.2 0.22 1"/>
+          </body>
+        </body>
+      </body>{legs}
+    </body>{ball}
+  </worldbody>
+  <actuator>
+{actuators}
+{neck_actuators}
+  </actuator>
+  <sensor>
+    <accelerometer name="accelerometer" site="imu"/>
+    <gyro name="gyro" site="imu"/>
+    <velocimeter name="velocimeter" site="imu"/>
+{touch}
+  </sensor>
+</mujoco>
+"""
