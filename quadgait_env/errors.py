@@ -10,9 +10,13 @@ import math
 from collections.abc import Iterable
 from typing import Any
 
+import numpy as np
+import numpy.typing as npt
+
 __all__ = [
     "ConfigError",
     "QuadGaitError",
+    "as_vector",
     "check_choice",
     "check_finite",
     "check_in_range",
@@ -57,3 +61,24 @@ def check_choice(name: str, value: object, choices: Iterable[object]) -> None:
     if value not in options:
         listed = ", ".join(repr(c) for c in options)
         raise ConfigError(f"unknown {name} {value!r}; allowed: {listed}")
+
+
+def as_vector(name: str, value: Any, size: int, labels: str = "") -> npt.NDArray[np.float64]:
+    """``value`` as a finite float vector of ``size`` entries, or a `QuadGaitError` saying why.
+
+    Args:
+        name: the argument's name, for the message.
+        value: anything array-like.
+        size: the required number of entries.
+        labels: how the entries are called, e.g. ``"(vx, vy, omega)"``.
+    """
+    what = f"{name} {labels}".rstrip()
+    try:
+        arr = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise QuadGaitError(f"{what} must be {size} numbers, got {value!r}") from None
+    if arr.shape != (size,):
+        raise QuadGaitError(f"{what} must have {size} entries, got {arr.shape[0]}: {value!r}")
+    if not np.isfinite(arr).all():
+        raise QuadGaitError(f"{what} must be finite, got {arr.tolist()}")
+    return arr

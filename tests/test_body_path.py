@@ -113,7 +113,8 @@ def test_velocity_clamp_is_reported() -> None:
     path = BodyPath(BodyPathLimits(max_velocity=(0.1, 0.05, 1.0)))
     report = path.request_velocity(0.0, (1.0, -1.0, 0.5))
     assert report.clamped
-    np.testing.assert_array_equal(report.velocity_b, [0.1, -0.05, 0.5])
+    # Scaled as a whole (the arc is kept) until every component is within its limit.
+    np.testing.assert_allclose(report.velocity_b, [0.05, -0.05, 0.025], atol=1e-15)
     assert path.clamp_count == 1
     report = path.request_velocity(0.1, (0.05, 0.0, 0.0))
     assert not report.clamped and path.clamp_count == 1

@@ -21,7 +21,7 @@ from enum import StrEnum
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.errors import ConfigError, QuadGaitError, check_finite
+from quadgait_env.errors import ConfigError, QuadGaitError, as_vector, check_finite
 from quadgait_env.gait.spline import PolySegment, cubic_hermite, quintic_hermite
 
 __all__ = [
@@ -167,10 +167,7 @@ class BodyPath:
     def reset(self, t: float = 0.0, pose: npt.ArrayLike = (0.0, 0.0, 0.0)) -> None:
         """Standing still at ``pose`` from time ``t``; counters cleared."""
         check_finite("t", t)
-        p = np.asarray(pose, dtype=np.float64).reshape(-1)
-        if p.shape != (3,):
-            raise QuadGaitError(f"pose must be (x, y, θ), got shape {p.shape}")
-        check_finite("pose", p)
+        p = as_vector("pose", pose, 3, "(x, y, theta)")
         self._segment: PolySegment | None = None
         self._tail = _Tail(float(t), p.copy(), np.zeros(3))
         self.stitch_count = 0
@@ -204,18 +201,21 @@ class BodyPath:
         return BodyState(t, self.evaluate(t, 0), self.evaluate(t, 1), self.evaluate(t, 2))
 
     def clamp_velocity(self, velocity_b: npt.ArrayLike) -> tuple[FloatArray, bool]:
-        """Clamps a body twist to ``limits.max_velocity``; returns it and whether it changed."""
-        v = np.asarray(velocity_b, dtype=np.float64).reshape(-1)
-        if v.shape != (3,):
-            raise QuadGaitError(f"velocity must be (vx, vy, omega), got shape {v.shape}")
-        check_finite("velocity", v)
-        clipped = np.clip(v, -self._max_v, self._max_v)
-        return clipped, bool(np.any(clipped != v))
+        """Scales a body twist into ``limits.max_velocity``; returns it and whether it changed.
+
+        The whole twist is scaled by one factor, so a clamped request keeps its arc (the
+        ratio of ω to the linear velocity) and its direction.
+        """
+        v = as_vector("velocity", velocity_b, 3, "(vx, vy, omega)")
+        excess = float(np.max(np.abs(v) / self._max_v))
+        if excess <= 1.0:
+            return v, False
+        return v / excess, True
 
     def request_velocity(self, t: float, velocity_b: npt.ArrayLike) -> StitchReport:
         """Stitches a body-twist request ``(vx, vy, ω)`` (body frame, m/s, rad/s) at time ``t``.
 
-        The twist is clamped to ``limits.max_velocity`` (reported, never turned into a jump).
+        The twist is scaled into ``limits.max_velocity`` (reported, never turned into a jump).
         Raises `QuadGaitError` on NaN / inf or a time before the last stitch, leaving the path
         unchanged.
         """
@@ -259,10 +259,7 @@ class BodyPath:
         check_finite("duration_s", duration_s)
         if duration_s <= 0.0:
             raise QuadGaitError(f"duration_s must be > 0 s, got {duration_s!r}")
-        target = np.asarray(pose, dtype=np.float64).reshape(-1)
-        if target.shape != (3,):
-            raise QuadGaitError(f"pose must be (x, y, θ), got shape {target.shape}")
-        check_finite("pose", target)
+        target = as_vector("pose", pose, 3, "(x, y, theta)")
         end_twist, clamped = self.clamp_velocity(end_velocity_b)
         now = self.state(t)
         p0, v0, a0 = now.pose, now.velocity, now.acceleration

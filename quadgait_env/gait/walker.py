@@ -109,6 +109,10 @@ class WalkerOutput(NamedTuple):
         feet_w: (4, 3) paw contact points in the odometry frame (z = 0 on the ground), m.
         down: (4,) True for legs on the ground.
         leg_phase: (4,) each leg's phase in its cycle, [0, 1) (air first, then stance).
+        trunk_offset_b: (2,) the trunk's shift from the body path toward the support polygon
+            (body frame, m): the trunk is at ``body_pose ⊕ trunk_offset_b``.
+        body_height: shoulder-axis height above the ground now, m.
+        body_pitch: trunk pitch now, rad (nose down positive).
         counters: running totals.
     """
 
@@ -120,6 +124,9 @@ class WalkerOutput(NamedTuple):
     feet_w: FloatArray
     down: BoolArray
     leg_phase: FloatArray
+    trunk_offset_b: FloatArray
+    body_height: float
+    body_pitch: float
     counters: WalkerCounters
 
 
@@ -257,7 +264,7 @@ class Walker:
         scale = self.gait_speed_scale(twist)
         report = self._path.request_velocity(self._t, twist * scale)
         self._requested = twist
-        if scale < 1.0 and not clamped:
+        if (clamped or scale < 1.0) and not report.clamped:
             self._path.clamp_count += 1
             report = dataclasses.replace(report, clamped=True)
         return report
@@ -418,7 +425,8 @@ class Walker:
         x, y, th = pose.tolist()
         c, s = math.cos(th), math.sin(th)
         shift_x, shift_y = self._support_shift(t)
-        lift = self.robot.paw_radius - self._height(t)
+        height = self._height(t)
+        lift = self.robot.paw_radius - height
         pitch = self._pitch(t)
         cp, sp = math.cos(pitch), math.sin(pitch)
         feet_w = self._legs.feet_w
@@ -462,6 +470,9 @@ class Walker:
             feet_w.copy(),
             self._legs.down.copy(),
             np.array([v - math.floor(v) for v in psi]),
+            np.array([shift_x, shift_y]),
+            height,
+            pitch,
             self.counters,
         )
 

@@ -84,19 +84,19 @@ def _leg(robot: RobotDescription, i: int, leg: str) -> str:
     r_paw = robot.paw_radius
     return f"""
     <body name="{leg}_shoulder" pos="{_v(S)}">
-      <joint name="{leg}_rotator" axis="{pitch_axis}" range="{lo[0]:.6f} {hi[0]:.6f}"/>
+      <joint name="{leg}_rotator" axis="{pitch_axis}" range="{lo[0]:.10g} {hi[0]:.10g}"/>
       <inertial pos="0 0 0" mass="{masses["shoulder"]}" diaginertia="1.2e-5 1.2e-5 1.2e-5"/>
       <geom class="visual" type="sphere" size="0.016" rgba="0.25 0.25 0.28 1"/>
       <body name="{leg}_upper_leg">
-        <joint name="{leg}_elevator" axis="{roll_axis}" range="{lo[1]:.6f} {hi[1]:.6f}"/>
+        <joint name="{leg}_elevator" axis="{roll_axis}" range="{lo[1]:.10g} {hi[1]:.10g}"/>
         {_capsule_inertial(masses["upper_leg"], U, 0.013)}
         <geom class="limb" type="capsule" fromto="0 0 0 {_v(U)}" size="0.013"/>
         <body name="{leg}_lower_leg" pos="{_v(U)}">
-          <joint name="{leg}_knee" axis="{pitch_axis}" range="{lo[2]:.6f} {hi[2]:.6f}"/>
+          <joint name="{leg}_knee" axis="{pitch_axis}" range="{lo[2]:.10g} {hi[2]:.10g}"/>
           {_capsule_inertial(masses["lower_leg"], L, 0.011)}
           <geom class="limb" type="capsule" fromto="0 0 0 {_v(L * 0.8)}" size="0.011"/>
-          <geom name="{leg}_paw" class="paw" type="sphere" pos="{_v(L)}" size="{r_paw:.6f}"/>
-          <site name="{leg}_paw_site" pos="{_v(L)}" size="{r_paw * 1.15:.6f}" type="sphere"
+          <geom name="{leg}_paw" class="paw" type="sphere" pos="{_v(L)}" size="{r_paw:.10g}"/>
+          <site name="{leg}_paw_site" pos="{_v(L)}" size="{r_paw * 1.15:.10g}" type="sphere"
                 rgba="0 0 0 0"/>
         </body>
       </body>
@@ -184,15 +184,15 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
             size="0.005" rgba="0.3 0.3 0.3 1"/>
       <site name="imu" pos="0 0 0.01" size="0.005"/>
       <body name="neck" pos="0.075 0 0.045">
-        <joint name="neck_tilt" axis="0 -1 0" range="{nlo[0]:.6f} {nhi[0]:.6f}"/>
+        <joint name="neck_tilt" axis="0 -1 0" range="{nlo[0]:.10g} {nhi[0]:.10g}"/>
         <inertial pos="0 0 0.02" mass="{masses["neck"]}" diaginertia="2e-6 2e-6 1e-6"/>
         <geom class="visual" type="capsule" fromto="0 0 0 0 0 0.04" size="0.01"
               rgba="0.3 0.3 0.3 1"/>
         <body name="head_base" pos="0 0 0.04">
-          <joint name="neck_pan" axis="0 0 1" range="{nlo[1]:.6f} {nhi[1]:.6f}"/>
+          <joint name="neck_pan" axis="0 0 1" range="{nlo[1]:.10g} {nhi[1]:.10g}"/>
           <inertial pos="0 0 0" mass="{masses["head_base"]}" diaginertia="1e-6 1e-6 1e-6"/>
           <body name="head" pos="0 0 0">
-            <joint name="neck_roll" axis="1 0 0" range="{nlo[2]:.6f} {nhi[2]:.6f}"/>
+            <joint name="neck_roll" axis="1 0 0" range="{nlo[2]:.10g} {nhi[2]:.10g}"/>
             <inertial pos="0.03 0 0.01" mass="{masses["head"]}" diaginertia="1.5e-4 1.8e-4 1.5e-4"/>
             <geom name="head" type="box" pos="0.03 0 0.01" size="0.04 0.03 0.032" mass="0"
                   rgba="0.9 0.9 0.92 1"/>

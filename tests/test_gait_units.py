@@ -1,0 +1,146 @@
+"""Clock, air path and placement: the seed's mechanisms one by one."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from quadgait_env.constants import LEGS
+from quadgait_env.gait.air_path import plan_air_path
+from quadgait_env.gait.body_path import BodyPath
+from quadgait_env.gait.clock import GaitClock, Ramp
+from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
+from quadgait_env.gait.placement import place_foot, spread_factor
+from quadgait_env.gait.walker import Walker
+
+DT = 0.008
+
+
+def test_ramp_is_continuous_when_retargeted_midway() -> None:
+    ramp = Ramp(1.0)
+    ramp.retarget(0.0, 2.0, 1.0)
+    assert ramp(0.5) == pytest.approx(1.5)
+    before = ramp(0.7)
+    ramp.retarget(0.7, 0.0, 0.35)
+    assert ramp(0.7) == pytest.approx(before)
+    assert ramp(1.05) == 0.0 and ramp(5.0) == 0.0
+
+
+def test_clock_prediction_matches_integration_under_a_cycle_time_ramp() -> None:
+    clock = GaitClock(0.75, 1.2, GAIT_PATTERNS["crawl"])
+    clock.advance(0.3)
+    clock.set_timing(0.75, 1.5, GAIT_PATTERNS["crawl"], duration_s=0.8, offsets_duration_s=1.0)
+    for cycles in (0.1, 0.6, 2.0):
+        dt = clock.time_to_cycles(cycles)
+        assert clock.cycles_between(clock.t, clock.t + dt) == pytest.approx(cycles, rel=1e-12)
+
+
+def _run(walker: Walker, seconds: float) -> list:
+    return [walker.tick(DT) for _ in range(round(seconds / DT))]
+
+
+def test_each_leg_is_down_for_beta_of_the_cycle() -> None:
+    for beta, pattern in ((0.75, "crawl"), (0.5, "trot"), (0.85, "crawl")):
+        walker = Walker(params=GaitParams.for_pattern(pattern, beta=beta, cycle_time_s=1.0))
+        walker.request(velocity=(0.02, 0.0, 0.0))
+        outs = _run(walker, 2.0)
+        outs = _run(walker, 10.0)
+        down = np.array([o.down for o in outs]).mean(axis=0)
+        np.testing.assert_allclose(down, beta, atol=DT / 1.0 + 1e-9)
+
+
+def test_crawl_lifts_legs_in_the_seeds_order() -> None:
+    walker = Walker()
+    walker.request(velocity=(0.03, 0.0, 0.0))
+    prev = walker.tick(DT).down
+    order = []
+    for out in _run(walker, 6.0):
+        order += [LEGS[i] for i in np.flatnonzero(prev & ~out.down)]
+        prev = out.down
+    start = order.index("LF")
+    assert order[start : start + 8] == ["LF", "RH", "RF", "LH"] * 2
+
+
+def test_beta_and_cycle_time_changes_make_no_phase_jump() -> None:
+    walker = Walker()
+    walker.request(velocity=(0.03, 0.0, 0.0))
+    outs = _run(walker, 1.0)
+    walker.set_params(walker.params.replace(beta=0.9, cycle_time_s=1.5))
+    outs += _run(walker, 1.0)
+    walker.set_params(
+        walker.params.replace(beta=0.5, cycle_time_s=0.6, phase_offsets=GAIT_PATTERNS["trot"])
+    )
+    outs += _run(walker, 3.0)
+    phases = np.unwrap(2 * np.pi * np.array([o.leg_phase for o in outs]), axis=0) / (2 * np.pi)
+    steps = np.diff(phases, axis=0)
+    # Never backwards, never more than a tick at the fastest cycle time plus the offsets' ramp
+    # (half a cycle over one cycle of the slower gait, 1.5 s): no jump.
+    assert steps.max() <= DT / 0.6 + DT * 0.5 / 1.5 + 1e-9
+    assert steps.min() >= 0.0
+
+
+def test_standing_beta_one_never_lifts_a_leg() -> None:
+    walker = Walker(params=GaitParams(beta=1.0))
+    report = walker.request(velocity=(0.1, 0.0, 0.0))
+    assert report.clamped and np.allclose(report.velocity_b, 0.0)
+    outs = _run(walker, 3.0)
+    assert all(o.down.all() for o in outs)
+    assert walker.counters.lift_offs == 0
+
+
+def test_air_path_endpoints_apex_and_velocities() -> None:
+    start, target = np.array([0.1, 0.05, 0.0]), np.array([0.18, 0.07, 0.0])
+    path = plan_air_path(start, target, 0.3, 0.02, 0.08, 0.06)
+    np.testing.assert_allclose(path(0.0), start, atol=1e-15)
+    np.testing.assert_allclose(path(1.0), target, atol=1e-15)
+    np.testing.assert_allclose(path(0.5), [0.14, 0.06, 0.02], atol=1e-15)
+    # Apex velocity: the average needed over the whole path; (x, y) C¹ across the apex.
+    np.testing.assert_allclose(path.first(0.15, 1), (target - start) / 0.3, atol=1e-12)
+    np.testing.assert_allclose(path.first(0.15, 1), path.second(0.15, 1), atol=1e-12)
+    # (x, y) at rest at both ends (the foot on the ground does not move); z at the constant
+    # pickup and set-down velocities.
+    np.testing.assert_allclose(path.first(0.0, 1), [0.0, 0.0, 0.08], atol=1e-12)
+    np.testing.assert_allclose(path.second(0.3, 1), [0.0, 0.0, -0.06], atol=1e-12)
+    zs = [path(u)[2] for u in np.linspace(0, 1, 101)]
+    assert max(zs) == pytest.approx(0.02, abs=2e-3) and min(zs) >= -1e-12
+
+
+def test_placement_puts_the_foot_at_neutral_at_t2() -> None:
+    path = BodyPath()
+    path.request_velocity(0.0, (0.05, 0.01, 0.3))
+    neutral = np.array([0.065, 0.075])
+    t1, t2 = 2.3, 2.75
+    placement = place_foot(path, t1, t2, neutral)
+    x, y, th = path.evaluate(t2)
+    c, s = math.cos(th), math.sin(th)
+    dx, dy = placement.target_w[0] - x, placement.target_w[1] - y
+    np.testing.assert_allclose([c * dx + s * dy, -s * dx + c * dy], neutral, atol=1e-12)
+    assert not placement.clamped
+    far = place_foot(path, t1, t1 + 5.0, neutral, max_reach_m=0.03)
+    assert far.clamped
+    assert np.linalg.norm(far.at_touchdown_b - neutral) == pytest.approx(0.03)
+
+
+def test_spread_grows_with_turning_rate_to_the_seeds_twenty_percent() -> None:
+    assert spread_factor(0.2, 0.0, 2.0) == 1.0
+    assert spread_factor(0.2, -1.0, 2.0) == pytest.approx(1.1)
+    assert spread_factor(0.2, 5.0, 2.0) == pytest.approx(1.2)
+
+
+def test_walker_feet_pass_neutral_mid_stance_on_a_steady_walk() -> None:
+    params = GaitParams()
+    walker = Walker(params=params)
+    walker.request(velocity=(0.03, 0.0, 0.0))
+    outs = _run(walker, 6.0)
+    neutral = params.neutral_b()
+    errs = []
+    mid = 1.0 - params.beta + params.beta * params.neutral_phase
+    for o in outs[300:]:
+        for i in range(4):
+            if o.down[i] and abs(o.leg_phase[i] - mid) < 0.5 * DT / params.cycle_time_s:
+                errs.append(np.linalg.norm(o.feet_b[i, :2] + o.trunk_offset_b - neutral[i]))
+    assert len(errs) > 10
+    # Within the distance of one tick of walking (the pitch is zero here).
+    assert max(errs) < 0.03 * DT + 1e-6

@@ -1,0 +1,91 @@
+"""The simulated robot: shared geometry, contract names, servos, standing, walking."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from quadgait_env.constants import JOINT_NAMES, LEGS, NECK_JOINTS
+from quadgait_env.envs.metrics import FootSlipMeter
+from quadgait_env.envs.robot import RobotSim, SimOptions
+from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
+from quadgait_env.errors import ConfigError
+from quadgait_env.gait.kinematics import LegKinematics
+from quadgait_env.robots.mjcf import MjcfOptions
+
+
+@pytest.fixture(scope="module")
+def sim() -> RobotSim:
+    return RobotSim("ers210")
+
+
+def test_mujoco_paws_equal_the_kinematics_fk(sim: RobotSim) -> None:
+    kin = LegKinematics("ers210")
+    m, d = sim.model, sim.data
+    rng = np.random.default_rng(0)
+    qadr = [m.jnt_qposadr[m.joint(n).id] for n in JOINT_NAMES]
+    worst = 0.0
+    for _ in range(200):
+        q = rng.uniform(kin.robot.leg_joint_lower, kin.robot.leg_joint_upper)
+        mujoco.mj_resetData(m, d)
+        d.qpos[qadr] = q
+        mujoco.mj_kinematics(m, d)
+        # The free joint at its reset pose: trunk upright at its body position.
+        paws_b = sim.paw_positions() - sim.torso_position()
+        worst = max(worst, float(np.max(np.abs(paws_b - kin.forward(q.reshape(4, 3))))))
+    assert worst < 1e-4
+
+
+def test_contract_names_limits_and_mass(sim: RobotSim) -> None:
+    m = sim.model
+    assert (
+        m.body("torso").jntnum == 1
+        and m.jnt_type[m.body("torso").jntadr] == mujoco.mjtJoint.mjJNT_FREE
+    )
+    for name in (*JOINT_NAMES, *NECK_JOINTS):
+        assert m.joint(name).id >= 0 and m.actuator(name).id >= 0
+    for leg in LEGS:
+        assert m.geom(f"{leg}_paw").size[0] == pytest.approx(0.01396)
+        assert m.sensor(f"{leg}_paw_touch").id >= 0
+    for name in ("accelerometer", "gyro", "velocimeter"):
+        assert m.sensor(name).id >= 0
+    np.testing.assert_allclose(m.jnt_range[m.joint("LF_knee").id], np.radians([-27, 147]))
+    assert m.body_subtreemass[m.body("torso").id] == pytest.approx(1.618, abs=0.02)
+
+
+def test_servo_targets_move_no_faster_than_the_servos(sim: RobotSim) -> None:
+    sim.reset(np.zeros(12), 0.3)
+    sim.set_targets(np.full(12, 1.0))
+    sim.step(10)
+    moved = sim.servo_targets()
+    np.testing.assert_allclose(moved, sim.robot.leg_joint_speed_max * 10 * sim.dt, rtol=1e-9)
+
+
+def test_standing_holds_still_for_ten_seconds() -> None:
+    ws = WalkerSim(options=WalkerSimOptions(settle_s=2.0))
+    start = ws.sim.torso_position()
+    ws.sim.step(round(10.0 / ws.sim.dt))
+    assert np.linalg.norm(ws.sim.torso_position() - start) < 1e-3
+    assert ws.sim.paw_contacts().all()
+    acc = ws.sim.accelerometer()
+    assert acc[2] == pytest.approx(9.81, abs=0.05)
+
+
+def test_a_short_walk_moves_forward_without_slipping() -> None:
+    ws = WalkerSim()
+    ws.walker.request(velocity=(0.05, 0.0, 0.0))
+    start = ws.sim.torso_position()
+    meter = FootSlipMeter()
+    for _ in range(round(5.0 / ws.control_dt)):
+        ws.tick(meter)
+    moved = ws.sim.torso_position() - start
+    planned = ws.last.body_pose[0]
+    assert moved[0] > 0.6 * planned > 0.1
+    assert ws.sim.torso_upright() > 0.95
+    assert meter.mean_slip_mm() < 3.0
+
+
+def test_control_tick_must_be_a_whole_number_of_physics_steps() -> None:
+    with pytest.raises(ConfigError, match="whole multiple"):
+        WalkerSimOptions(control_dt_s=0.007, sim=SimOptions(mjcf=MjcfOptions(timestep_s=0.002)))

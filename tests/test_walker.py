@@ -1,0 +1,174 @@
+"""The Walker facade: invariants under any request at any tick, bad input, clamping."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from quadgait_env.errors import ConfigError, QuadGaitError
+from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
+from quadgait_env.gait.walker import Walker, WalkerConfig
+
+DT = 0.008
+
+
+def _feet_world_from_body(out) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """Invert the walker's body-frame transform: pitch, height, trunk offset, body pose."""
+    cp, sp = math.cos(out.body_pitch), math.sin(out.body_pitch)
+    fb = out.feet_b
+    lx = cp * fb[:, 0] + sp * fb[:, 2]
+    lz = -sp * fb[:, 0] + cp * fb[:, 2]
+    lx = lx + out.trunk_offset_b[0]
+    ly = fb[:, 1] + out.trunk_offset_b[1]
+    x, y, th = out.body_pose
+    c, s = math.cos(th), math.sin(th)
+    return np.stack([x + c * lx - s * ly, y + s * lx + c * ly, lz + out.body_height], axis=1)
+
+
+def test_down_feet_stay_fixed_in_the_world_under_random_requests() -> None:
+    rng = np.random.default_rng(0)
+    walker = Walker()
+    planted: dict[int, np.ndarray] = {}
+    worst = 0.0
+    for k in range(2500):
+        if rng.random() < 0.3:
+            walker.request(velocity=rng.uniform(-1, 1, 3) * [0.05, 0.03, 0.5])
+        if k % 400 == 0:
+            walker.set_params(
+                walker.params.replace(
+                    beta=float(rng.uniform(0.75, 0.9)),
+                    body_height_m=float(rng.uniform(0.11, 0.12)),
+                    body_pitch_rad=float(rng.uniform(-0.1, 0.1)),
+                )
+            )
+        out = walker.tick(DT)
+        world = _feet_world_from_body(out)
+        np.testing.assert_allclose(world[:, :2], out.feet_w[:, :2], atol=1e-9)
+        for i in range(4):
+            if out.down[i]:
+                if i not in planted:
+                    planted[i] = world[i, :2].copy()
+                worst = max(worst, float(np.max(np.abs(world[i, :2] - planted[i]))))
+            else:
+                planted.pop(i, None)
+    assert worst < 1e-9
+
+
+def test_invariants_under_a_request_at_every_tick() -> None:
+    rng = np.random.default_rng(1)
+    walker = Walker()
+    kin = walker.kinematics
+    limit = walker.robot.leg_joint_speed_max * DT * (1 + 1e-12)
+    prev = walker.tick(DT).joint_targets
+    patterns = list(GAIT_PATTERNS)
+    for k in range(3000):
+        walker.request(velocity=rng.uniform(-1, 1, 3) * [0.4, 0.3, 3.0])
+        if k % 250 == 0:
+            walker.set_params(
+                GaitParams.for_pattern(
+                    patterns[k // 250 % len(patterns)],
+                    beta=float(rng.uniform(0.5, 1.0)),
+                    cycle_time_s=float(rng.uniform(0.4, 1.5)),
+                )
+            )
+        out = walker.tick(DT)
+        q = out.joint_targets
+        assert np.isfinite(q).all()
+        assert np.all(q >= kin.q_lower.reshape(-1) - 1e-12)
+        assert np.all(q <= kin.q_upper.reshape(-1) + 1e-12)
+        assert np.all(np.abs(q - prev) <= limit)
+        prev = q
+    # Every request is stitched, and set_params re-plans toward the last one.
+    assert walker.counters.stitches >= 3000
+
+
+def test_planned_velocity_is_continuous_at_every_stitch() -> None:
+    rng = np.random.default_rng(2)
+    walker = Walker()
+    worst = 0.0
+    for _ in range(1000):
+        before = walker.body_path.evaluate(walker.t, 1)
+        walker.request(velocity=rng.uniform(-1, 1, 3) * [0.1, 0.05, 1.0])
+        worst = max(worst, float(np.max(np.abs(walker.body_path.evaluate(walker.t, 1) - before))))
+        walker.tick(DT)
+    assert worst < 1e-12
+
+
+def test_a_request_faster_than_the_gait_walks_is_clamped_and_reported() -> None:
+    walker = Walker()
+    cap = walker.max_velocity()
+    assert 0.02 < cap[0] < 0.1
+    report = walker.request(velocity=(1.0, 0.0, 0.0))
+    assert report.clamped and report.velocity_b[0] == pytest.approx(cap[0])
+    assert walker.counters.clamped_requests == 1
+    # The arc is kept: an arc request is scaled, not bent.
+    report = walker.request(velocity=(1.0, 0.0, 2.0))
+    assert report.velocity_b[2] / report.velocity_b[0] == pytest.approx(2.0)
+    # A faster gait walks the same request faster: set_params re-plans toward it.
+    walker.set_params(GaitParams.for_pattern("trot", beta=0.5, cycle_time_s=0.5, sway_m=0.0))
+    assert walker.body_path.target_twist_b[0] > report.velocity_b[0]
+
+
+def test_turning_spreads_the_stance_at_the_next_placements() -> None:
+    params = GaitParams(turn_spread=0.2)
+    walker = Walker(params=params)
+    walker.request(velocity=(0.0, 0.0, 2.0))
+    omega = walker.body_path.target_twist_b[2]
+    factor = 1.0 + 0.2 * min(1.0, abs(omega) / walker.config.path.max_velocity[2])
+    assert factor > 1.01
+    neutral = params.neutral_b()
+    radii: dict[int, list[float]] = {i: [] for i in range(4)}
+    for _ in range(round(4 * params.cycle_time_s / DT)):
+        walker.tick(DT)
+        for i, path in enumerate(walker.legs.air):
+            if path is not None and walker.legs.swing[i] == 0.0:
+                # Turning in place: the body stays at the origin, so the target's distance from
+                # it is the radius of the spread neutral point.
+                radii[i].append(float(np.hypot(*path.target_w[:2])))
+    for i in range(4):
+        expected = np.hypot(neutral[i, 0], neutral[i, 1] * factor)
+        assert radii[i], "every leg steps"
+        np.testing.assert_allclose(radii[i][1:], expected, rtol=1e-3)
+
+
+def test_bad_input_raises_and_leaves_the_walker_unchanged() -> None:
+    walker = Walker()
+    walker.request(velocity=(0.03, 0.0, 0.0))
+    for _ in range(50):
+        walker.tick(DT)
+    t, stitches, params = walker.t, walker.counters.stitches, walker.params
+    target = walker.body_path.target_twist_b
+    for bad in ((np.nan, 0, 0), (0, np.inf, 0), (0.1, 0.0), "fast"):
+        with pytest.raises(QuadGaitError):
+            walker.request(velocity=bad)  # type: ignore[arg-type]
+    with pytest.raises(QuadGaitError, match="exactly one"):
+        walker.request()
+    with pytest.raises(QuadGaitError, match="duration_s"):
+        walker.request(pose=(0.1, 0.0, 0.0))
+    with pytest.raises(ConfigError, match="GaitParams"):
+        walker.set_params({"beta": 0.8})  # type: ignore[arg-type]
+    with pytest.raises(QuadGaitError, match="beta"):
+        walker.set_params(walker.params.replace(beta=float("nan")))
+    for dt in (0.0, -0.008, float("nan"), float("inf")):
+        with pytest.raises(QuadGaitError, match="dt"):
+            walker.tick(dt)
+    assert walker.t == t and walker.counters.stitches == stitches and walker.params == params
+    np.testing.assert_array_equal(walker.body_path.target_twist_b, target)
+
+
+def test_pose_requests_walk_to_the_pose() -> None:
+    walker = Walker()
+    report = walker.request(pose=(0.05, 0.02, 0.3), duration_s=4.0)
+    for _ in range(round((report.duration_s + 0.5) / DT)):
+        out = walker.tick(DT)
+    np.testing.assert_allclose(out.body_pose, [0.05, 0.02, 0.3], atol=1e-12)
+    np.testing.assert_allclose(out.body_velocity, 0.0, atol=1e-12)
+
+
+def test_bad_config_raises() -> None:
+    with pytest.raises(ConfigError, match="servo_speed_scale"):
+        WalkerConfig(servo_speed_scale=0.0)
+    with pytest.raises(ConfigError, match="allowed"):
+        Walker("aibo-ers7000")
