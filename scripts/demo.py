@@ -1,7 +1,10 @@
-"""Demo of the walk engine's planning: a body path stitched through a program of requests.
+"""The walk engine driving the simulated ERS-210-like robot, headless.
 
-Prints the stitches as a table and saves a plot of the path with its stitch points and of the
-planned velocity (continuous at every stitch).
+Walks forward, sideways, turns in place, walks an arc, stops, then runs a program of random
+transitions (velocity requests at random ticks, one second of requests at every tick, β and
+cycle-time changes, a crawl -> trot -> crawl switch). Writes to ``--out``: an mp4, the footfall
+diagram from the measured paw switches, the body path with its stitch points, planned vs
+measured velocity, and ``summary.json``.
 
     python scripts/demo.py --out runs/demo
 """
@@ -9,26 +12,23 @@ planned velocity (continuous at every stitch).
 from __future__ import annotations
 
 import argparse
+import json
 import os
-import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
-from quadgait_env.gait import BodyPath, BodyPathLimits, PathOrder
-
-TICK_S = 0.008
+from quadgait_env.viz.video import ensure_gl_backend
 
 
 @dataclass(frozen=True)
 class Args:
     out: Path
-    order: PathOrder
+    seed: int
+    program_s: float
+    video: bool
 
 
 def _parse() -> Args:
@@ -36,79 +36,105 @@ def _parse() -> Args:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--out", type=Path, default=Path("runs/demo"), help="output directory")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the random transition program")
     parser.add_argument(
-        "--order", choices=[o.value for o in PathOrder], default="cubic", help="body path order"
+        "--program-s", type=float, default=60.0, help="length of the random program, s"
     )
+    parser.add_argument("--no-video", action="store_true", help="skip the mp4")
     ns = parser.parse_args()
-    return Args(out=ns.out, order=PathOrder(ns.order))
-
-
-#: (time s, vx m/s, vy m/s, ω rad/s): forward, arc, sideways, turn in place, a burst of requests
-#: at every tick, stop.
-PROGRAM = [
-    (0.00, 0.10, 0.00, 0.0),
-    (1.50, 0.08, 0.00, 0.6),
-    (3.10, 0.00, 0.06, 0.0),
-    (4.30, 0.00, 0.00, 1.2),
-    (5.70, 0.12, -0.03, -0.4),
-    *[(6.50 + i * TICK_S, 0.12 - 0.002 * i, 0.0, 0.02 * i) for i in range(25)],
-    (8.00, 0.0, 0.0, 0.0),
-]
-
-
-def _save_atomic(fig: plt.Figure, path: Path) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=path.suffix)
-    os.close(fd)
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, path)
+    if not ns.program_s > 0:
+        parser.error(f"--program-s must be > 0, got {ns.program_s}")
+    return Args(out=ns.out, seed=ns.seed, program_s=ns.program_s, video=not ns.no_video)
 
 
 def main() -> None:
     args = _parse()
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = BodyPath(BodyPathLimits(order=args.order))
-    times = np.arange(0.0, 9.5, TICK_S)
-    pending = list(PROGRAM)
-    poses, vels, stitches = [], [], []
-    max_jump = 0.0
-    print(
-        f"{'t [s]':>7} {'vx':>7} {'vy':>7} {'omega':>7} {'ramp [s]':>9} {'clamped':>8}"
-        f" {'|dv| at stitch':>15}"
-    )
-    for t in times:
-        while pending and pending[0][0] <= t + 1e-12:
-            _, vx, vy, w = pending.pop(0)
-            before = path.evaluate(t, 1)
-            report = path.request_velocity(t, (vx, vy, w))
-            jump = float(np.max(np.abs(path.evaluate(t, 1) - before)))
-            max_jump = max(max_jump, jump)
-            stitches.append(path.evaluate(t))
-            print(
-                f"{t:7.3f} {vx:7.3f} {vy:7.3f} {w:7.3f} {report.duration_s:9.3f}"
-                f" {report.clamped!s:>8} {jump:15.2e}"
-            )
-        poses.append(path.evaluate(t))
-        vels.append(path.state(t).velocity_b)
-    poses_a, vels_a, st = np.array(poses), np.array(vels), np.array(stitches)
-    print(f"{path.stitch_count} stitches, largest velocity jump at a stitch {max_jump:.2e}")
+    if args.video:
+        print(f"rendering with MUJOCO_GL={ensure_gl_backend()}")
+    # MuJoCo is imported only now, once the GL backend is chosen.
+    from quadgait_env.envs.metrics import FootSlipMeter
+    from quadgait_env.envs.runner import WalkerSim
+    from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+    from quadgait_env.viz.plots import plot_body_path, plot_footfalls, plot_velocity_tracking
+    from quadgait_env.viz.recording import Recorder
+    from quadgait_env.viz.video import VideoWriter
 
-    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(11, 4.5))
-    ax0.plot(poses_a[:, 0], poses_a[:, 1], lw=1.5, label="body path B(t)")
-    ax0.plot(st[:, 0], st[:, 1], "o", ms=4, color="tab:red", label="stitch points")
-    ax0.set_aspect("equal")
-    ax0.set_xlabel("x [m]")
-    ax0.set_ylabel("y [m]")
-    ax0.set_title(f"stitched body path ({args.order.value})")
-    ax0.legend()
-    for i, name in enumerate(("vx [m/s]", "vy [m/s]", "ω [rad/s]")):
-        ax1.plot(times, vels_a[:, i], label=name)
-    ax1.set_xlabel("t [s]")
-    ax1.set_title("planned body-frame velocity")
-    ax1.legend()
-    fig.tight_layout()
-    out = args.out / "body_path.png"
-    _save_atomic(fig, out)
-    print(f"plot written to {out}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    ws = WalkerSim()
+    base = ws.walker.params
+    t0 = ws.walker.t
+    tour = scripted_tour(base, t0)
+    program = random_transition_program(
+        np.random.default_rng(args.seed), base, args.program_s, t0 + 20.0
+    )
+    player = ProgramPlayer(tour + program)
+    recorder = Recorder()
+    meter = FootSlipMeter()
+    end = t0 + 20.0 + args.program_s + 2.0
+    frame_every = 5  # ticks: 25 frames per second of simulated time
+    video = (
+        VideoWriter(ws.sim.model, args.out / "walk.mp4", fps=1.0 / (frame_every * ws.control_dt))
+        if args.video
+        else None
+    )
+    wall = time.perf_counter()
+    print(f"{'t [s]':>7}  {'event':<14} {'request':>26} {'accepted':>26} {'clamped':>8}")
+    tick = 0
+    try:
+        while ws.walker.t < end - 1e-9:
+            for ev in player(ws.walker):
+                recorder.log.labels.append((ev.t, ev.label))
+                if ev.label not in ("random", "every tick", "timing"):
+                    accepted = ws.walker.body_path.target_twist_b
+                    req = np.array(ev.velocity)
+                    clamped = (
+                        bool(np.any(np.abs(accepted - req) > 1e-9)) if ev.params is None else False
+                    )
+                    what = "params" if ev.params is not None else np.array2string(req, precision=3)
+                    shown = np.array2string(accepted, precision=3)
+                    print(f"{ev.t:7.2f}  {ev.label:<14} {what:>26} {shown:>26} {clamped!s:>8}")
+            out = ws.tick(meter)
+            recorder(ws, out)
+            if video is not None and tick % frame_every == 0:
+                video.add(ws.sim.data)
+            tick += 1
+    finally:
+        if video is not None:
+            video.close()
+    wall = time.perf_counter() - wall
+    log = recorder.log
+    arrays = log.arrays()
+    upright = arrays["upright"]
+    prog_t0 = t0 + 20.0
+    third = args.program_s / 3
+    plot_footfalls(
+        log,
+        [
+            (t0 + 1.5, t0 + 4.5, "crawl, straight (β = 0.75, cycle 1.2 s)"),
+            (prog_t0 + third + 4.0, prog_t0 + third + 6.0, "trot after the crawl -> trot switch"),
+        ],
+        args.out / "footfalls.png",
+    )
+    plot_body_path(log, args.out / "body_path.png")
+    plot_velocity_tracking(log, args.out / "velocity.png")
+    summary = {
+        "simulated_s": float(arrays["t"][-1] - t0),
+        "wall_s": wall,
+        "events": len(player.played),
+        "program_transitions": len(program),
+        "stitches": ws.last.counters.stitches,
+        "fell": bool(upright.min() < 0.5),
+        "min_upright": float(upright.min()),
+        "foot_slip_mm_per_stance": meter.mean_slip_mm(),
+        "stances": len(meter.stances),
+        "counters": ws.last.counters._asdict(),
+    }
+    tmp = args.out / ".summary.json.part"
+    tmp.write_text(json.dumps(summary, indent=2))
+    os.replace(tmp, args.out / "summary.json")
+    print(json.dumps(summary, indent=2))
+    names = "walk.mp4, footfalls.png, body_path.png, velocity.png, summary.json"
+    print(f"outputs in {args.out}/: {names}")
 
 
 if __name__ == "__main__":

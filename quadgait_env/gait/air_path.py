@@ -12,13 +12,14 @@ The path is planned in the odometry frame, where a foot on the ground does not m
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.errors import QuadGaitError
-from quadgait_env.gait.spline import PolySegment, cubic_hermite
+from quadgait_env.gait.spline import PolySegment, cubic_hermite_fast
 
 __all__ = ["AirPath", "plan_air_path"]
 
@@ -44,9 +45,13 @@ class AirPath:
 
     def __call__(self, u: float, nu: int = 0) -> FloatArray:
         """Position (``nu=0``) or velocity per second of planned time (1) at fraction ``u``."""
-        tau = min(max(u, 0.0), 1.0) * self.duration_s
+        return np.array(self.values(u, nu))
+
+    def values(self, u: float, nu: int = 0) -> list[float]:
+        """Like calling the path, as a list of floats (the walker's per-tick query)."""
+        tau = (0.0 if u < 0.0 else 1.0 if u > 1.0 else u) * self.duration_s
         seg = self.first if tau <= self.first.t1 else self.second
-        return seg(tau, nu)
+        return seg.values(tau, nu)
 
 
 def plan_air_path(
@@ -71,22 +76,18 @@ def plan_air_path(
         start_velocity_w: (2,) (x, y) velocity at lift-off (0 for a foot on the ground).
         end_velocity_w: (2,) (x, y) velocity at set-down (0: no slip at touchdown).
     """
-    p0 = np.asarray(start_w, dtype=np.float64).reshape(3)
-    p1 = np.asarray(target_w, dtype=np.float64).reshape(3)
-    if not (np.isfinite(p0).all() and np.isfinite(p1).all()):
+    p0 = [float(v) for v in np.asarray(start_w, dtype=np.float64).reshape(3)]
+    p1 = [float(v) for v in np.asarray(target_w, dtype=np.float64).reshape(3)]
+    if not all(map(math.isfinite, (*p0, *p1))):
         raise QuadGaitError("air path ends must be finite")
-    if not np.isfinite(duration_s) or duration_s <= 0.0:
+    if not math.isfinite(duration_s) or duration_s <= 0.0:
         raise QuadGaitError(f"air path duration must be > 0 s, got {duration_s!r}")
-    apex = (p0 + p1) / 2.0
+    apex = [(a + b) / 2.0 for a, b in zip(p0, p1, strict=True)]
     apex[2] += step_height_m
-    v_apex = (p1 - p0) / duration_s
-    v0 = np.zeros(3)
-    v0[:2] = start_velocity_w
-    v0[2] = lift_velocity_mps
-    v1 = np.zeros(3)
-    v1[:2] = end_velocity_w
-    v1[2] = -touchdown_velocity_mps
+    v_apex = [(b - a) / duration_s for a, b in zip(p0, p1, strict=True)]
+    sx, sy = (float(v) for v in np.asarray(start_velocity_w, dtype=np.float64).reshape(2))
+    ex, ey = (float(v) for v in np.asarray(end_velocity_w, dtype=np.float64).reshape(2))
     half = duration_s / 2.0
-    first = cubic_hermite(0.0, half, p0, apex, v0, v_apex)
-    second = cubic_hermite(half, half, apex, p1, v_apex, v1)
-    return AirPath(first, second, float(duration_s), p0, apex, p1)
+    first = cubic_hermite_fast(0.0, half, p0, apex, [sx, sy, lift_velocity_mps], v_apex)
+    second = cubic_hermite_fast(half, half, apex, p1, v_apex, [ex, ey, -touchdown_velocity_mps])
+    return AirPath(first, second, float(duration_s), np.array(p0), np.array(apex), np.array(p1))

@@ -196,6 +196,33 @@ class BodyPath:
             return seg(t, nu)
         return arc_state(self._tail.pose, self._tail.twist_b, t - self._tail.t0, nu)
 
+    def pose_velocity(self, t: float) -> tuple[float, float, float, float, float, float]:
+        """``(x, y, θ, ẋ, ẏ, θ̇)`` at time ``t`` as floats: the walker's per-tick query."""
+        seg = self._segment
+        if seg is not None and seg.t0 <= t <= seg.t1:
+            x, y, th = seg.values(t, 0)
+            vx, vy, w = seg.values(t, 1)
+            return x, y, th, vx, vy, w
+        tail = self._tail
+        if t < tail.t0 - 1e-12:
+            self.evaluate(t)  # raises the error for a time before the last stitch
+        tau = t - tail.t0
+        bx, by, bw = tail.twist_b.tolist()
+        px, py, pth = tail.pose.tolist()
+        half = 0.5 * bw * tau
+        k = tau * (math.sin(half) / half if abs(half) > 1e-6 else 1.0 - half * half / 6.0)
+        cm, sm = math.cos(pth + half), math.sin(pth + half)
+        th = pth + bw * tau
+        c, s = math.cos(th), math.sin(th)
+        return (
+            px + k * (cm * bx - sm * by),
+            py + k * (sm * bx + cm * by),
+            th,
+            c * bx - s * by,
+            s * bx + c * by,
+            bw,
+        )
+
     def state(self, t: float) -> BodyState:
         """Pose, velocity and acceleration at time ``t``."""
         return BodyState(t, self.evaluate(t, 0), self.evaluate(t, 1), self.evaluate(t, 2))

@@ -191,44 +191,54 @@ class LegKinematics:
         clamped |= np.any(q_cl != q, axis=-1)
         return IKResult(q_cl, clamped)
 
-    def inverse_leg(
-        self, leg: int, x: float, y: float, z: float
-    ) -> tuple[float, float, float, bool]:
-        """Scalar IK of one leg (index into LF, RF, LH, RH): ``(rotator, elevator, knee, clamped)``.
+    def inverse_legs(self, feet: list[tuple[float, float, float]]) -> tuple[list[float], int]:
+        """Scalar IK of all four legs: body-frame paw targets (leg order LF, RF, LH, RH) to the
+        12 joint angles (`JOINT_NAMES` order) and the number of legs that were clamped.
 
         The same solution and clamping as `inverse`, in plain floats: for 4 legs it is several
         times faster than the array version, which is what the walker's per-tick path needs.
         Inputs must be finite (the walker only produces finite targets).
         """
-        (mx, my, sx, sy, sz, ux, uy, uz, lx, ly, lz, kc0, kh, kal, cmin, cmax,
-         rlo, elo, klo, rhi, ehi, khi) = self._leg_consts[leg]  # fmt: skip
-        vx, vy, vz = x * mx - sx, y * my - sy, z - sz
-        dist2 = vx * vx + vy * vy + vz * vz
-        cos_rel = (dist2 / 2.0 - kc0) / kh
-        cos_cl = min(max(cos_rel, cmin), cmax)
-        clamped = cos_cl != cos_rel
-        k = kal + math.acos(cos_cl)
-        ck, sk = math.cos(k), math.sin(k)
-        wx = ux + ck * lx - sk * lz
-        wy = uy + ly
-        wz = uz + sk * lx + ck * lz
-        reach = math.sqrt(wx * wx + wy * wy + wz * wz)
-        dist = math.sqrt(dist2)
-        if dist < 1e-12:
-            vx, vy, vz = 0.0, 0.0, -reach
-        else:
-            scale = reach / dist
-            vx, vy, vz = vx * scale, vy * scale, vz * scale
-        eh = math.hypot(wz, wy)
-        ratio = vy / max(eh, 1e-12)
-        ratio_cl = min(max(ratio, -1.0), 1.0)
-        clamped = clamped or ratio_cl != ratio
-        e = math.atan2(-wz, wy) - math.acos(ratio_cl)
-        uzr = math.sin(e) * wy + math.cos(e) * wz
-        r = math.atan2(wx * vz - uzr * vx, wx * vx + uzr * vz)
-        rc, ec, kc = min(max(r, rlo), rhi), min(max(e, elo), ehi), min(max(k, klo), khi)
-        clamped = clamped or rc != r or ec != e or kc != k
-        return rc, ec, kc, clamped
+        acos, atan2, cos, sin, sqrt = math.acos, math.atan2, math.cos, math.sin, math.sqrt
+        q: list[float] = []
+        n_clamped = 0
+        for (x, y, z), consts in zip(feet, self._leg_consts, strict=True):
+            (mx, my, sx, sy, sz, ux, uy, uz, lx, ly, lz, kc0, kh, kal, cmin, cmax,
+             rlo, elo, klo, rhi, ehi, khi) = consts  # fmt: skip
+            vx, vy, vz = x * mx - sx, y * my - sy, z - sz
+            dist2 = vx * vx + vy * vy + vz * vz
+            c = (dist2 * 0.5 - kc0) / kh
+            clamped = c < cmin or c > cmax
+            if clamped:
+                c = cmin if c < cmin else cmax
+            k = kal + acos(c)
+            ck, sk = cos(k), sin(k)
+            wx = ux + ck * lx - sk * lz
+            wy = uy + ly
+            wz = uz + sk * lx + ck * lz
+            dist = sqrt(dist2)
+            if dist < 1e-12:
+                vx, vy, vz = 0.0, 0.0, -sqrt(wx * wx + wy * wy + wz * wz)
+            else:
+                scale = sqrt(wx * wx + wy * wy + wz * wz) / dist
+                vx, vy, vz = vx * scale, vy * scale, vz * scale
+            eh = sqrt(wz * wz + wy * wy)
+            ratio = vy / (eh if eh > 1e-12 else 1e-12)
+            if ratio > 1.0 or ratio < -1.0:
+                clamped = True
+                ratio = 1.0 if ratio > 1.0 else -1.0
+            e = atan2(-wz, wy) - acos(ratio)
+            uzr = sin(e) * wy + cos(e) * wz
+            r = atan2(wx * vz - uzr * vx, wx * vx + uzr * vz)
+            if r < rlo or r > rhi:
+                clamped, r = True, (rlo if r < rlo else rhi)
+            if e < elo or e > ehi:
+                clamped, e = True, (elo if e < elo else ehi)
+            if k < klo or k > khi:
+                clamped, k = True, (klo if k < klo else khi)
+            q += (r, e, k)
+            n_clamped += clamped
+        return q, n_clamped
 
     def reachable(self, p: npt.ArrayLike) -> BoolArray:
         """(..., 4) True where the IK reaches ``p`` without clamping."""

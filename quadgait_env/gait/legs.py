@@ -2,7 +2,8 @@
 
 A leg is DOWN or AIR. DOWN: its foot stays fixed in the odometry frame, so its body-frame
 position follows from the body path alone (the no-slip kinematic constraint). AIR: the foot
-follows the air path planned at lift-off to its target; it lands when the swing is over.
+follows the air path planned at lift-off to its target, on the time planned then; it lands when
+that time is up.
 """
 
 from __future__ import annotations
@@ -46,22 +47,43 @@ class Legs:
 
     def reset(self, feet_w: npt.ArrayLike, cycles: list[int]) -> None:
         """All legs DOWN at ``feet_w`` (4, 3), their cycle counters at ``cycles``."""
-        self.feet_w = np.array(feet_w, dtype=np.float64).reshape(N_LEGS, 3)
+        # Plain lists: the walker reads and writes them every tick, for four legs.
+        self.feet: list[list[float]] = (
+            np.asarray(feet_w, dtype=np.float64).reshape(N_LEGS, 3).tolist()
+        )
         self.state = [LegState.DOWN] * N_LEGS
         self.cycle = list(cycles)
         self.air: list[AirPath | None] = [None] * N_LEGS
         self.swing = [0.0] * N_LEGS
-        self.down = np.ones(N_LEGS, dtype=bool)
+        self.lift_t = [0.0] * N_LEGS
+        self.is_down = [True] * N_LEGS
         self.lift_offs = 0
         self.touch_downs = 0
 
-    def lift_off(self, i: int, path: AirPath) -> None:
-        """Leg ``i`` leaves the ground along ``path``."""
+    @property
+    def feet_w(self) -> FloatArray:
+        """(4, 3) foot positions in the odometry frame, m (a copy)."""
+        return np.array(self.feet)
+
+    @property
+    def down(self) -> npt.NDArray[np.bool_]:
+        """(4,) True for legs on the ground (a copy)."""
+        return np.array(self.is_down)
+
+    def lift_off(self, i: int, path: AirPath, t: float) -> None:
+        """Leg ``i`` leaves the ground along ``path`` at time ``t``."""
         self.state[i] = LegState.AIR
-        self.down[i] = False
+        self.is_down[i] = False
         self.air[i] = path
         self.swing[i] = 0.0
+        self.lift_t[i] = t
         self.lift_offs += 1
+
+    def swing_fraction(self, i: int, t: float) -> float:
+        """How far airborne leg ``i`` is along its air path at time ``t`` (>= 1: landed)."""
+        path = self.air[i]
+        assert path is not None, "swing_fraction() on a leg that is down"
+        return (t - self.lift_t[i]) / path.duration_s
 
     def fly(self, i: int, u: float) -> None:
         """Moves airborne leg ``i`` to swing fraction ``u`` (never backward along its path)."""
@@ -69,15 +91,15 @@ class Legs:
         assert path is not None, "fly() on a leg that is down"
         u = max(self.swing[i], u)
         self.swing[i] = u
-        self.feet_w[i] = path(u)
+        self.feet[i] = path.values(u)
 
     def touch_down(self, i: int) -> None:
         """Leg ``i`` lands at its air target and stays there."""
         path = self.air[i]
         assert path is not None, "touch_down() on a leg that is down"
-        self.feet_w[i] = path.target_w
+        self.feet[i] = path.target_w.tolist()
         self.state[i] = LegState.DOWN
-        self.down[i] = True
+        self.is_down[i] = True
         self.air[i] = None
         self.swing[i] = 0.0
         self.touch_downs += 1

@@ -54,19 +54,19 @@ def place_foot(
         max_reach_m: the farthest the foot may land from its neutral point, measured in the body
             frame at ``t1``; a target beyond is pulled back toward neutral.
     """
-    n = np.asarray(neutral_b, dtype=np.float64)
-    x2, y2, th2 = path.evaluate(t2)
+    nx, ny = (float(v) for v in np.asarray(neutral_b, dtype=np.float64).reshape(2))
+    x2, y2, th2 = path.pose_velocity(t2)[:3]
     c2, s2 = math.cos(th2), math.sin(th2)
-    target = np.array([x2 + c2 * n[0] - s2 * n[1], y2 + s2 * n[0] + c2 * n[1], 0.0])
-    x1, y1, th1 = path.evaluate(t1)
+    tx, ty = x2 + c2 * nx - s2 * ny, y2 + s2 * nx + c2 * ny
+    x1, y1, th1 = path.pose_velocity(t1)[:3]
     c1, s1 = math.cos(th1), math.sin(th1)
-    dx, dy = target[0] - x1, target[1] - y1
-    at_b = np.array([c1 * dx + s1 * dy, -s1 * dx + c1 * dy])
-    offset = at_b - n
-    dist = math.hypot(offset[0], offset[1])
+    dx, dy = tx - x1, ty - y1
+    bx, by = c1 * dx + s1 * dy, -s1 * dx + c1 * dy
+    ox, oy = bx - nx, by - ny
+    dist = math.hypot(ox, oy)
     clamped = dist > max_reach_m
     if clamped:
-        at_b = n + offset * (max_reach_m / dist)
-        target[0] = x1 + c1 * at_b[0] - s1 * at_b[1]
-        target[1] = y1 + s1 * at_b[0] + c1 * at_b[1]
-    return Placement(target, at_b, bool(clamped))
+        k = max_reach_m / dist
+        bx, by = nx + ox * k, ny + oy * k
+        tx, ty = x1 + c1 * bx - s1 * by, y1 + s1 * bx + c1 * by
+    return Placement(np.array([tx, ty, 0.0]), np.array([bx, by]), clamped)

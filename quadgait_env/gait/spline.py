@@ -9,6 +9,7 @@ segment extrapolates its polynomial.
 
 from __future__ import annotations
 
+import math
 from typing import Final
 
 import numpy as np
@@ -21,6 +22,7 @@ __all__ = [
     "HERMITE_QUINTIC",
     "PolySegment",
     "cubic_hermite",
+    "cubic_hermite_fast",
     "quintic_hermite",
 ]
 
@@ -51,15 +53,19 @@ HERMITE_QUINTIC: Final = np.array(
 HERMITE_QUINTIC.setflags(write=False)
 
 
-def _derivative_coeffs(coeffs: FloatArray) -> FloatArray:
-    """Coefficients (highest power first) of the s-derivative of a polynomial."""
-    degree = coeffs.shape[0] - 1
-    powers = np.arange(degree, 0, -1, dtype=np.float64)[:, None]
-    return np.asarray(coeffs[:-1] * powers)
+def _derivative_rows(rows: list[list[float]]) -> list[list[float]]:
+    """Coefficient rows (highest power first) of the s-derivative of a polynomial."""
+    degree = len(rows) - 1
+    return [[(degree - i) * v for v in row] for i, row in enumerate(rows[:-1])] or [
+        [0.0] * len(rows[0])
+    ]
 
 
 class PolySegment:
     """A vector-valued polynomial of time on ``[t0, t0 + duration]``.
+
+    Coefficients are kept as plain lists: a segment has a handful of components and is evaluated
+    every tick, where small NumPy arrays cost more than they save.
 
     Args:
         t0: start time, s.
@@ -67,24 +73,33 @@ class PolySegment:
         coeffs: ``(degree + 1, dim)`` coefficients in normalised time, highest power first.
     """
 
-    __slots__ = ("_coeffs", "_scale", "duration", "t0")
+    __slots__ = ("_rows", "_scale", "duration", "t0")
 
-    def __init__(self, t0: float, duration: float, coeffs: FloatArray) -> None:
-        if not np.isfinite(duration) or duration <= 0.0:
+    def __init__(self, t0: float, duration: float, coeffs: npt.ArrayLike) -> None:
+        if not math.isfinite(duration) or duration <= 0.0:
             raise QuadGaitError(f"segment duration must be a finite value > 0 s, got {duration!r}")
-        if not np.isfinite(t0):
+        if not math.isfinite(t0):
             raise QuadGaitError(f"segment start time must be finite, got {t0!r}")
-        c0 = np.array(coeffs, dtype=np.float64)
+        c0 = np.asarray(coeffs, dtype=np.float64)
         if c0.ndim != 2:
             raise QuadGaitError(f"coeffs must have shape (degree + 1, dim), got {c0.shape}")
         if not np.isfinite(c0).all():
             raise QuadGaitError("segment coefficients must be finite (got NaN or inf)")
-        c1 = _derivative_coeffs(c0)
-        c2 = _derivative_coeffs(c1)
-        self.t0 = float(t0)
-        self.duration = float(duration)
-        self._coeffs = (c0, c1, c2)
-        self._scale = (1.0, 1.0 / self.duration, 1.0 / self.duration**2)
+        self._init(float(t0), float(duration), c0.tolist())
+
+    @classmethod
+    def _trusted(cls, t0: float, duration: float, rows: list[list[float]]) -> PolySegment:
+        """A segment from coefficient rows already known to be finite (no validation)."""
+        seg = cls.__new__(cls)
+        seg._init(t0, duration, rows)
+        return seg
+
+    def _init(self, t0: float, duration: float, rows: list[list[float]]) -> None:
+        r1 = _derivative_rows(rows)
+        self.t0 = t0
+        self.duration = duration
+        self._rows = (rows, r1, _derivative_rows(r1))
+        self._scale = (1.0, 1.0 / duration, 1.0 / (duration * duration))
 
     @property
     def t1(self) -> float:
@@ -94,21 +109,30 @@ class PolySegment:
     @property
     def dim(self) -> int:
         """Number of components."""
-        return int(self._coeffs[0].shape[1])
+        return len(self._rows[0][0])
+
+    @property
+    def coeffs(self) -> FloatArray:
+        """``(degree + 1, dim)`` coefficients in normalised time, highest power first."""
+        return np.array(self._rows[0])
 
     def __call__(self, t: float, nu: int = 0) -> FloatArray:
         """Value (``nu=0``), first or second time derivative at time ``t``; shape ``(dim,)``."""
         if nu not in (0, 1, 2):
             raise QuadGaitError(f"derivative order nu must be 0, 1 or 2, got {nu!r}")
+        return np.array(self.values(t, nu))
+
+    def values(self, t: float, nu: int = 0) -> list[float]:
+        """Like calling the segment, as a list of floats: cheaper for a few components."""
         s = (t - self.t0) / self.duration
-        coeffs = self._coeffs[nu]
-        out: FloatArray = coeffs[0].copy()
-        for row in coeffs[1:]:
-            out *= s
-            out += row
+        rows = self._rows[nu]
+        out = rows[0]
+        for row in rows[1:]:
+            out = [o * s + r for o, r in zip(out, row, strict=True)]
         if nu:
-            out *= self._scale[nu]
-        return out
+            k = self._scale[nu]
+            return [o * k for o in out]
+        return list(out)
 
 
 def _as_points(*arrays: npt.ArrayLike) -> FloatArray:
@@ -136,6 +160,26 @@ def cubic_hermite(
     """
     g = _as_points(p0, p1, np.multiply(v0, duration), np.multiply(v1, duration))
     return PolySegment(t0, duration, HERMITE_CUBIC @ g)
+
+
+def cubic_hermite_fast(
+    t0: float,
+    duration: float,
+    p0: list[float],
+    p1: list[float],
+    v0: list[float],
+    v1: list[float],
+) -> PolySegment:
+    """`cubic_hermite` for finite plain-float lists, without NumPy or validation: the seed's
+    matrix written out, for segments planned inside the per-tick path (air paths)."""
+    T = duration
+    rows = [[], [], [], list(p0)]  # type: list[list[float]]
+    for a, b, c, d in zip(p0, p1, v0, v1, strict=True):
+        dc, dd = c * T, d * T
+        rows[0].append(2.0 * a - 2.0 * b + dc + dd)
+        rows[1].append(-3.0 * a + 3.0 * b - 2.0 * dc - dd)
+        rows[2].append(dc)
+    return PolySegment._trusted(t0, T, rows)
 
 
 def quintic_hermite(

@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -74,6 +75,34 @@ class WalkerConfig:
         check_in_range("max_reach_m", self.max_reach_m, 1e-3, 1.0)
         check_in_range("min_swing_fraction", self.min_swing_fraction, 0.0, 0.5)
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> WalkerConfig:
+        """Strict constructor from a mapping: unknown keys are rejected by name; ``path`` may be
+        a mapping of `BodyPathLimits` fields."""
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ConfigError(f"unknown walker setting(s) {unknown}; allowed: {sorted(known)}")
+        data = dict(values)
+        if isinstance(data.get("path"), Mapping):
+            path_known = {f.name for f in dataclasses.fields(BodyPathLimits)}
+            bad = sorted(set(data["path"]) - path_known)
+            if bad:
+                raise ConfigError(
+                    f"unknown body path setting(s) {bad}; allowed: {sorted(path_known)}"
+                )
+            fields: dict[str, Any] = {
+                k: tuple(v) if isinstance(v, list) else v for k, v in data["path"].items()
+            }
+            data["path"] = BodyPathLimits(**fields)
+        for name, value in data.items():
+            if name != "path" and isinstance(value, str):
+                try:
+                    data[name] = float(value)
+                except ValueError:
+                    raise ConfigError(f"{name} must be a number, got {value!r}") from None
+        return cls(**data)
 
 
 class WalkerCounters(NamedTuple):
@@ -365,28 +394,30 @@ class Walker:
     # ------------------------------------------------------------------ tick
     def tick(self, dt: float) -> WalkerOutput:
         """Advances the walker by ``dt`` seconds and returns the joint targets and plan."""
-        if not (isinstance(dt, float | int) and math.isfinite(dt) and dt > 0.0):
+        if not (isinstance(dt, (float, int)) and math.isfinite(dt) and dt > 0.0):
             raise QuadGaitError(f"dt must be a finite number of seconds > 0, got {dt!r}")
         t = self._t + dt
         self._t = t
         clock = self._clock
         clock.advance(t)
-        beta = clock.beta(t)
-        swing = 1.0 - beta
+        swing = 1.0 - clock.beta(t)
         psi = clock.leg_phases()
         legs = self._legs
         for i in range(N_LEGS):
-            if legs.down[i]:
+            if legs.is_down[i]:
                 cycle = math.floor(psi[i])
                 if cycle > legs.cycle[i]:
                     legs.cycle[i] = cycle
                     if swing >= self.config.min_swing_fraction:
                         self._lift_off(i, psi[i] - cycle)
                 continue
-            frac = psi[i] - legs.cycle[i]
-            u = frac / swing if swing > 1e-9 else 1.0
+            # The air path runs on the time planned at lift-off: a β or cycle-time change in
+            # mid-air never rushes a foot; it reshapes the stance and the next swings.
+            u = legs.swing_fraction(i, t)
             if u >= 1.0:
                 legs.touch_down(i)
+                # A cycle boundary crossed in the air is not a second lift-off.
+                legs.cycle[i] = max(legs.cycle[i], math.floor(psi[i]))
             else:
                 legs.fly(i, u)
         return self._output(psi, dt)
@@ -401,96 +432,96 @@ class Walker:
         dt1 = max(clock.time_to_cycles(1.0 - beta1 - frac), 1e-3)
         dt2 = clock.time_to_cycles(1.0 - beta1 + beta1 * p.neutral_phase - frac)
         t1, t2 = t + dt1, t + max(dt2, dt1)
-        neutral = p.neutral_b()[i]
-        omega = self._path.evaluate(t2, 1)[2]
-        neutral[1] *= spread_factor(p.turn_spread, omega, self._omega_max)
+        nx, ny = self._stance_neutral[i]
+        omega = self._path.pose_velocity(t2)[5]
+        neutral = (nx, ny * spread_factor(p.turn_spread, omega, self._omega_max))
         placement = place_foot(self._path, t1, t2, neutral, self.config.max_reach_m)
         if placement.clamped:
             self._clamped_placements += 1
         path = plan_air_path(
-            self._legs.feet_w[i],
+            self._legs.feet[i],
             placement.target_w,
             dt1,
             p.step_height_m,
             p.lift_velocity_mps,
             p.touchdown_velocity_mps,
         )
-        self._legs.lift_off(i, path)
+        self._legs.lift_off(i, path, t)
 
     def _output(self, psi: list[float], dt: float | None = None) -> WalkerOutput:
         # The per-tick hot path: plain floats for 4 legs beat small-array NumPy several times.
         t = self._t
-        pose = self._path.evaluate(t)
-        velocity = self._path.evaluate(t, 1)
-        x, y, th = pose.tolist()
+        x, y, th, vx, vy, w = self._path.pose_velocity(t)
         c, s = math.cos(th), math.sin(th)
-        shift_x, shift_y = self._support_shift(t)
+        shift_x, shift_y = self._support_shift(t, psi)
         height = self._height(t)
         lift = self.robot.paw_radius - height
         pitch = self._pitch(t)
         cp, sp = math.cos(pitch), math.sin(pitch)
-        feet_w = self._legs.feet_w
-        solve = self.kinematics.inverse_leg
+        legs = self._legs
         feet_b: list[tuple[float, float, float]] = []
-        q: list[float] = []
-        clamped = 0
-        for i, (fx, fy, fz) in enumerate(feet_w.tolist()):
+        flat_b: list[float] = []
+        flat_w: list[float] = []
+        for fx, fy, fz in legs.feet:
+            flat_w += (fx, fy, fz)
             dx, dy = fx - x, fy - y
             lx = c * dx + s * dy - shift_x
-            ly = -s * dx + c * dy - shift_y
             lz = fz + lift
-            bx, bz = cp * lx - sp * lz, sp * lx + cp * lz
-            feet_b.append((bx, ly, bz))
-            r, e, k, cl = solve(i, bx, ly, bz)
-            q += (r, e, k)
-            clamped += cl
+            foot = (cp * lx - sp * lz, -s * dx + c * dy - shift_y, sp * lx + cp * lz)
+            feet_b.append(foot)
+            flat_b += foot
+        q, clamped = self.kinematics.inverse_legs(feet_b)
         self._clamped_ik += clamped
         prev = self._q
         if prev is not None and dt is not None:
             scale = self.config.servo_speed_scale * dt
             limited = 0
             for j, (v, v0, vmax) in enumerate(zip(q, prev, self._speed_max, strict=True)):
+                step = v - v0
                 lim = vmax * scale
-                if v > v0 + lim:
-                    q[j] = v0 + lim
-                    limited += 1
-                elif v < v0 - lim:
-                    q[j] = v0 - lim
+                if step > lim or step < -lim:
+                    q[j] = v0 + (lim if step > 0.0 else -lim)
                     limited += 1
             self._rate_limited += limited
-        if not all(map(math.isfinite, q)):
+        # A sum is finite only if every term is: one check instead of twelve.
+        if not math.isfinite(math.fsum(q)):
             raise QuadGaitError(f"non-finite joint targets at t={t:.4f} s: {q}")
         self._q = q
+        # One allocation for all the per-tick vectors; each output gets views of its own block.
+        floor = math.floor
+        phases = [v - floor(v) for v in psi]
+        buf = np.array([*q, x, y, th, vx, vy, w, *flat_b, shift_x, shift_y, *phases, *flat_w])
         return WalkerOutput(
             t,
-            np.array(q),
-            pose,
-            velocity,
-            np.array(feet_b),
-            feet_w.copy(),
-            self._legs.down.copy(),
-            np.array([v - math.floor(v) for v in psi]),
-            np.array([shift_x, shift_y]),
+            buf[:12],
+            buf[12:15],
+            buf[15:18],
+            buf[18:30].reshape(N_LEGS, 3),
+            buf[36:48].reshape(N_LEGS, 3),
+            np.array(legs.is_down),
+            buf[32:36],
+            buf[30:32],
             height,
             pitch,
             self.counters,
         )
 
-    def _support_shift(self, t: float) -> tuple[float, float]:
+    def _support_shift(self, t: float, psi: list[float]) -> tuple[float, float]:
         """Body-frame (x, y) shift of the trunk toward the support polygon, m.
 
         Each leg pushes the trunk away from its neutral point with a smooth bump centred on the
-        middle of its swing, so the centre of mass moves into the triangle of the feet that stay
-        down; for symmetric gaits (trot) the bumps of the paired legs cancel.
+        middle of its swing (leg phases ``psi``), so the centre of mass moves into the triangle
+        of the feet that stay down; for symmetric gaits (trot) the bumps of the paired legs
+        cancel.
         """
         amp = self._sway(t)
         if amp == 0.0:
             return 0.0, 0.0
         centre = (1.0 - self._clock.beta(t)) / 2.0
-        phase = self._clock.phase
+        cos = math.cos
         sx = sy = 0.0
-        for (nx, ny), ramp in zip(self._neutral_dirs, self._clock.offsets, strict=True):
-            bump = 0.5 + 0.5 * math.cos(_TWO_PI * (phase - ramp(t) - centre))
+        for (nx, ny), phase in zip(self._neutral_dirs, psi, strict=True):
+            bump = 0.5 + 0.5 * cos(_TWO_PI * (phase - centre))
             bump *= bump
             sx -= bump * nx
             sy -= bump * ny

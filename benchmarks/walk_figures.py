@@ -1,0 +1,192 @@
+"""The walker issue's figures, measured in MuJoCo (run outside CI; about 2-4 minutes).
+
+    python benchmarks/walk_figures.py [--quick] [--out runs/benchmarks/walk_figures.json]
+
+1. Straight-line speed of each hand-tuned preset of ``configs/gaits.yaml`` (20 s after a 2 s
+   start, cm/min, fall, foot slip).
+2. The transition program (scripted tour + 60 s of random transitions) over several seeds: falls,
+   transitions, the largest jump of the planned body velocity at a stitch, foot slip.
+3. Turning in place and on an arc: measured ω against the accepted request at steady state.
+4. The walker's ``tick`` cost against the physics of one control period (four 2 ms steps),
+   measured side by side in one run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from quadgait_env.config import GaitPreset, load_gait_presets
+from quadgait_env.envs.metrics import FootSlipMeter
+from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
+from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+
+
+def _sim(preset: GaitPreset) -> WalkerSim:
+    return WalkerSim(preset.params, WalkerSimOptions(walker=preset.walker))
+
+
+def straight_speed(preset: GaitPreset, seconds: float = 20.0) -> dict[str, float | bool]:
+    ws = _sim(preset)
+    report = ws.walker.request(velocity=(1.0, 0.0, 0.0))
+    ws.run(2.0)
+    start = ws.sim.torso_position()
+    meter, upright = FootSlipMeter(), 1.0
+    for _ in range(round(seconds / ws.control_dt)):
+        ws.tick(meter)
+        upright = min(upright, ws.sim.torso_upright())
+    moved = ws.sim.torso_position() - start
+    return {
+        "planned_cm_per_min": 6000 * float(report.velocity_b[0]),
+        "speed_cm_per_min": 6000 * float(moved[0]) / seconds,
+        "lateral_drift_cm_per_min": 6000 * float(moved[1]) / seconds,
+        "fell": upright < 0.5,
+        "foot_slip_mm_per_stance": meter.mean_slip_mm(),
+    }
+
+
+def transition_program(
+    preset: GaitPreset, seed: int, program_s: float = 60.0
+) -> dict[str, float | int | bool]:
+    ws = _sim(preset)
+    walker = ws.walker
+    t0 = walker.t
+    tour = scripted_tour(walker.params, t0)
+    program = random_transition_program(
+        np.random.default_rng(seed), walker.params, program_s, t0 + 20.0
+    )
+    player = ProgramPlayer(tour + program)
+    meter, upright, jump = FootSlipMeter(), 1.0, 0.0
+    while walker.t < t0 + 20.0 + program_s + 1.0:
+        before = walker.body_path.evaluate(walker.t, 1)
+        if player(walker):
+            jump = max(jump, float(np.max(np.abs(walker.body_path.evaluate(walker.t, 1) - before))))
+        ws.tick(meter)
+        upright = min(upright, ws.sim.torso_upright())
+    return {
+        "seed": seed,
+        "transitions": len(program),
+        "stitches": ws.last.counters.stitches,
+        "fell": upright < 0.5,
+        "max_planned_velocity_jump": jump,
+        "foot_slip_mm_per_stance": meter.mean_slip_mm(),
+        "stances": len(meter.stances),
+    }
+
+
+def turning(
+    preset: GaitPreset, twist: tuple[float, float, float], seconds: float = 8.0
+) -> dict[str, float]:
+    ws = _sim(preset)
+    accepted = ws.walker.request(velocity=twist).velocity_b
+    ws.run(3.0)
+    yaws = []
+    for _ in range(round(seconds / ws.control_dt)):
+        ws.tick()
+        yaws.append(ws.sim.torso_yaw())
+    measured = float(np.unwrap(yaws)[-1] - np.unwrap(yaws)[0]) / (seconds - ws.control_dt)
+    return {
+        "requested_omega": float(twist[2]),
+        "accepted_omega": float(accepted[2]),
+        "measured_omega": measured,
+        "relative_error": abs(measured - float(accepted[2])) / abs(float(accepted[2])),
+    }
+
+
+def tick_cost(preset: GaitPreset, ticks: int = 3000) -> dict[str, float]:
+    ws = _sim(preset)
+    walker, sim = ws.walker, ws.sim
+    m, d = sim.model, sim.data
+    walker.request(velocity=(0.05, 0.0, 0.3))
+    t_walker = t_physics = 0.0
+    for k in range(ticks):
+        a = time.perf_counter()
+        out = walker.tick(ws.control_dt)
+        b = time.perf_counter()
+        sim.set_targets(out.joint_targets)
+        d.ctrl[:12] = out.joint_targets  # servo targets held over the period, as in a raw loop
+        c = time.perf_counter()
+        mujoco.mj_step(m, d, ws.n_substeps)
+        e = time.perf_counter()
+        if k >= 100:  # warm-up
+            t_walker += b - a
+            t_physics += e - c
+    n = ticks - 100
+    return {
+        "walker_tick_us": 1e6 * t_walker / n,
+        "physics_period_us": 1e6 * t_physics / n,
+        "ratio": t_walker / t_physics,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--quick", action="store_true", help="fewer seeds and shorter runs")
+    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/walk_figures.json"))
+    args = parser.parse_args()
+    presets = load_gait_presets()
+    seeds = range(2) if args.quick else range(10)
+    results: dict[str, Any] = {}
+    wall = time.perf_counter()
+
+    straight = {name: straight_speed(p) for name, p in presets.items()}
+    results["straight"] = straight
+    for name, r in straight.items():
+        planned, speed = r["planned_cm_per_min"], r["speed_cm_per_min"]
+        slip = r["foot_slip_mm_per_stance"]
+        print(
+            f"straight {name:<11} {speed:7.0f} cm/min (planned {planned:.0f}),"
+            f" fell={r['fell']}, slip {slip:.2f} mm/stance"
+        )
+
+    programs = [transition_program(presets["crawl"], s) for s in seeds]
+    results["program"] = programs
+    for r in programs:
+        jump, slip = r["max_planned_velocity_jump"], r["foot_slip_mm_per_stance"]
+        print(
+            f"program seed {r['seed']}: {r['transitions']} transitions, fell={r['fell']},"
+            f" max |dv| at a stitch {jump:.1e}, slip {slip:.2f} mm"
+        )
+
+    turns = {
+        "in_place_left": turning(presets["crawl"], (0.0, 0.0, 1.0)),
+        "in_place_right": turning(presets["crawl"], (0.0, 0.0, -1.0)),
+        "arc": turning(presets["crawl"], (0.05, 0.0, 0.25)),
+    }
+    results["turning"] = turns
+    for name, r in turns.items():
+        accepted, measured, err = (
+            r["accepted_omega"],
+            r["measured_omega"],
+            100 * r["relative_error"],
+        )
+        print(
+            f"turn {name:<15} accepted {accepted:.3f}, measured {measured:.3f} rad/s ({err:.1f} %)"
+        )
+
+    tc = tick_cost(presets["crawl"])
+    results["tick_cost"] = tc
+    tick_us, physics_us = tc["walker_tick_us"], tc["physics_period_us"]
+    print(
+        f"walker tick {tick_us:.1f} us vs physics of a control period {physics_us:.1f} us:"
+        f" {100 * tc['ratio']:.0f} %"
+    )
+    results["wall_s"] = time.perf_counter() - wall
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = args.out.with_suffix(".part")
+    tmp.write_text(json.dumps(results, indent=2, default=float))
+    os.replace(tmp, args.out)
+    print(f"written {args.out} ({results['wall_s']:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,100 @@
+"""Headless video of a MuJoCo robot, written with imageio (ffmpeg from imageio-ffmpeg)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+from types import TracebackType
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["VideoWriter", "ensure_gl_backend"]
+
+_PROBE = (
+    "import mujoco; "
+    "r = mujoco.Renderer(mujoco.MjModel.from_xml_string('<mujoco/>'), 8, 8); r.close()"
+)
+
+
+def ensure_gl_backend() -> str:
+    """Chooses a headless OpenGL backend before MuJoCo is imported: ``MUJOCO_GL`` if set, else
+    EGL if a context can be made, else OSMesa. Returns the backend's name."""
+    if os.environ.get("MUJOCO_GL"):
+        return os.environ["MUJOCO_GL"]
+    for backend in ("egl", "osmesa"):
+        env = {**os.environ, "MUJOCO_GL": backend}
+        probe = subprocess.run(
+            [sys.executable, "-c", _PROBE], env=env, capture_output=True, timeout=60
+        )
+        if probe.returncode == 0:
+            os.environ["MUJOCO_GL"] = backend
+            return backend
+    raise RuntimeError("no headless OpenGL backend works: install libegl1 or libosmesa6")
+
+
+class VideoWriter:
+    """Renders frames of a MuJoCo model with a camera that follows the trunk; writes an mp4.
+
+    The file is written under a temporary name and moved into place on `close`, so an
+    interrupted run never leaves a half-written video.
+
+    Args:
+        model: the MuJoCo model.
+        path: output ``.mp4``.
+        fps: frames per second.
+        size: ``(width, height)`` in pixels.
+    """
+
+    def __init__(
+        self, model: object, path: Path, fps: float, size: tuple[int, int] = (640, 480)
+    ) -> None:
+        import imageio.v2 as imageio
+        import mujoco
+
+        self._mujoco = mujoco
+        self.path = Path(path)
+        self._tmp = self.path.with_name(f".{self.path.stem}.part{self.path.suffix}")
+        self._renderer = mujoco.Renderer(model, size[1], size[0])
+        self._camera = mujoco.MjvCamera()
+        self._camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+        self._camera.trackbodyid = model.body("torso").id  # type: ignore[attr-defined]
+        self._camera.distance = 0.75
+        self._camera.azimuth = 135.0
+        self._camera.elevation = -20.0
+        self._writer = imageio.get_writer(
+            self._tmp, fps=fps, codec="libx264", quality=7, macro_block_size=8, format="FFMPEG"
+        )
+        self.frames = 0
+
+    def add(self, data: object) -> npt.NDArray[np.uint8]:
+        """Renders and appends one frame of ``data``; returns the frame."""
+        self._renderer.update_scene(data, self._camera)
+        frame: npt.NDArray[np.uint8] = self._renderer.render()
+        self._writer.append_data(frame)
+        self.frames += 1
+        return frame
+
+    def close(self) -> None:
+        """Finishes the file and moves it into place."""
+        self._writer.close()
+        self._renderer.close()
+        os.replace(self._tmp, self.path)
+
+    def __enter__(self) -> VideoWriter:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self._writer.close()
+            self._renderer.close()
+            self._tmp.unlink(missing_ok=True)
