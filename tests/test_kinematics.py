@@ -104,3 +104,15 @@ def test_bad_shapes_and_values_raise() -> None:
         KIN.forward(np.full((4, 3), np.nan))
     with pytest.raises(QuadGaitError, match="allowed"):
         LegKinematics("ers7000")
+
+
+def test_scalar_ik_of_the_tick_path_equals_the_array_ik() -> None:
+    rng = np.random.default_rng(9)
+    reachable = KIN.forward(_branch_angles(rng, 300))
+    wild = rng.normal(scale=0.15, size=(300, 4, 3))
+    for targets in (reachable, wild):
+        res = KIN.inverse(targets)
+        for n in range(len(targets)):
+            q, clamped = KIN.inverse_legs([tuple(p) for p in targets[n].tolist()])
+            np.testing.assert_allclose(q, res.q[n].reshape(-1), rtol=0, atol=1e-12)
+            assert clamped == int(res.clamped[n].sum())

@@ -81,3 +81,15 @@ def test_bad_segments_raise() -> None:
     seg = cubic_hermite(0.0, 1.0, [0.0], [1.0], [0.0], [0.0])
     with pytest.raises(QuadGaitError, match="nu"):
         seg(0.5, 3)
+
+
+def test_list_evaluation_and_fast_cubic_equal_the_array_forms() -> None:
+    from quadgait_env.gait.spline import cubic_hermite_fast
+
+    t0, T, p0, p1, v0, v1, _, _ = _random_ends(3, 1)[0]
+    seg = cubic_hermite(t0, T, p0, p1, v0, v1)
+    fast = cubic_hermite_fast(t0, T, p0.tolist(), p1.tolist(), v0.tolist(), v1.tolist())
+    for t in np.linspace(t0, t0 + T, 7):
+        for nu in (0, 1, 2):
+            np.testing.assert_allclose(fast.values(t, nu), seg(t, nu), rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(seg.values(t, nu), seg(t, nu), rtol=0, atol=0)
