@@ -183,6 +183,7 @@ class Walker:
         self._legs = Legs()
         self._omega_max = self.config.path.max_velocity[2]
         self._speed_max = self.robot.leg_joint_speed_max.tolist()
+        self._step_dt, self._step_max = 0.0, self._speed_max
         self._speed_max_arr = self.robot.joint_speed_max
         self.reset(params or GaitParams())
 
@@ -474,11 +475,12 @@ class Walker:
         self._clamped_ik += clamped
         prev = self._q
         if prev is not None and dt is not None:
-            scale = self.config.servo_speed_scale * dt
+            if dt != self._step_dt:
+                scale = self.config.servo_speed_scale * dt
+                self._step_dt, self._step_max = dt, [vmax * scale for vmax in self._speed_max]
             limited = 0
-            for j, (v, v0, vmax) in enumerate(zip(q, prev, self._speed_max, strict=True)):
+            for j, (v, v0, lim) in enumerate(zip(q, prev, self._step_max, strict=True)):
                 step = v - v0
-                lim = vmax * scale
                 if step > lim or step < -lim:
                     q[j] = v0 + (lim if step > 0.0 else -lim)
                     limited += 1
