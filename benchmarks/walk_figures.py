@@ -20,7 +20,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from quadgait_env.config import GaitPreset, load_gait_presets
@@ -103,7 +102,6 @@ def turning(
 def tick_cost(preset: GaitPreset, ticks: int = 3000) -> dict[str, float]:
     ws = _sim(preset)
     walker, sim = ws.walker, ws.sim
-    m, d = sim.model, sim.data
     walker.request(velocity=(0.05, 0.0, 0.3))
     t_walker = t_physics = 0.0
     for k in range(ticks):
@@ -111,9 +109,8 @@ def tick_cost(preset: GaitPreset, ticks: int = 3000) -> dict[str, float]:
         out = walker.tick(ws.control_dt)
         b = time.perf_counter()
         sim.set_targets(out.joint_targets)
-        d.ctrl[:12] = out.joint_targets  # servo targets held over the period, as in a raw loop
         c = time.perf_counter()
-        mujoco.mj_step(m, d, ws.n_substeps)
+        sim.step(ws.n_substeps)  # mj_step x 4 and the servos' target velocities (one vector op)
         e = time.perf_counter()
         if k >= 100:  # warm-up
             t_walker += b - a

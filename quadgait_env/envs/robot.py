@@ -1,8 +1,11 @@
 """The simulated robot: MuJoCo model and data with named accessors and rate-limited servos.
 
-The servos are MuJoCo position actuators whose targets are rate-limited at every physics step
-to the real servos' maximum speeds (times ``servo_speed_scale``, default 1.0), so the simulated
-robot can move no faster than the real one could.
+The servos are position servos whose targets move toward the commanded angles no faster than
+the real servos' maximum speeds (times ``servo_speed_scale``, default 1.0), so the simulated
+robot can move no faster than the real one could. In the model they are MuJoCo integrated-
+velocity actuators: `RobotSim.step` sets each one's target velocity so that it reaches the
+commanded angle at the end of the steps (clamped by MuJoCo to the speed limit), and the
+integration and the servo run inside ``mj_step``.
 """
 
 from __future__ import annotations
@@ -33,15 +36,19 @@ class SimOptions:
     """Simulation settings.
 
     Attributes:
-        mjcf: settings baked into the model (physics step, servo gains, friction, ball).
-        servo_speed_scale: servo speed limits as a multiple of the robot's recommended maxima.
+        mjcf: settings baked into the model (physics step, servo gains and speed scale,
+            friction, ball).
     """
 
     mjcf: MjcfOptions = field(default_factory=MjcfOptions)
-    servo_speed_scale: float = 1.0
 
     def __post_init__(self) -> None:
-        check_in_range("servo_speed_scale", self.servo_speed_scale, 1e-3, 10.0)
+        check_in_range("servo_speed_scale", self.mjcf.servo_speed_scale, 1e-3, 10.0)
+
+    @property
+    def servo_speed_scale(self) -> float:
+        """Servo speed limits as a multiple of the robot's recommended maxima."""
+        return self.mjcf.servo_speed_scale
 
 
 class RobotSim:
@@ -84,10 +91,14 @@ class RobotSim:
             )
         }
         self._touch_adr = np.array([self._sensor[f"{leg}_paw_touch"].start for leg in LEGS])
-        speed = np.concatenate([self.robot.leg_joint_speed_max, self.robot.neck_speed_max])
         self._ctrl_ids = np.concatenate([self._leg_ctrl, self._neck_ctrl])
-        self._max_step = speed * self.options.servo_speed_scale * self.dt
-        self._target = np.zeros(len(self._ctrl_ids))
+        self._act_ids = np.array([m.actuator_actadr[i] for i in self._ctrl_ids])
+        n = len(self._ctrl_ids)
+        # The generated model numbers actuators and activations 0..n-1: slices, not fancy indexing.
+        assert np.array_equal(self._ctrl_ids, np.arange(n)) and np.array_equal(
+            self._act_ids, np.arange(n)
+        )
+        self._target = np.zeros(n)
         self._vel6 = np.zeros(6)
 
     # ------------------------------------------------------------- reset / step
@@ -117,7 +128,8 @@ class RobotSim:
         d.qpos[self._neck_qpos] = 0.0
         self._target[:N_LEG_JOINTS] = q
         self._target[N_LEG_JOINTS:] = 0.0
-        d.ctrl[self._ctrl_ids] = self._target
+        d.act[: len(self._target)] = self._target
+        d.ctrl[:] = 0.0
         mujoco.mj_forward(m, d)
 
     def set_targets(self, leg_q: FloatArray, neck_q: FloatArray | None = None) -> None:
@@ -127,13 +139,13 @@ class RobotSim:
             self._target[N_LEG_JOINTS:] = neck_q
 
     def step(self, n: int = 1) -> None:
-        """``n`` physics steps, moving each servo target toward its goal at the speed limit."""
-        m, d = self.model, self.data
-        ids = self._ctrl_ids
-        for _ in range(n):
-            ctrl = d.ctrl[ids]
-            d.ctrl[ids] = ctrl + np.clip(self._target - ctrl, -self._max_step, self._max_step)
-            mujoco.mj_step(m, d)
+        """``n`` physics steps; each servo target moves toward its goal so as to reach it at the
+        end of the ``n`` steps, no faster than the servo's speed limit (MuJoCo clamps the
+        target velocity to the actuator's control range)."""
+        d = self.data
+        k = len(self._target)
+        d.ctrl[:k] = (self._target - d.act[:k]) / (n * self.dt)
+        mujoco.mj_step(self.model, d, n)
 
     # --------------------------------------------------------------- accessors
     @property
@@ -226,7 +238,7 @@ class RobotSim:
 
     def servo_targets(self) -> FloatArray:
         """(12,) the rate-limited leg servo targets now applied, rad."""
-        return self.data.ctrl[self._leg_ctrl].copy()
+        return self.data.act[:N_LEG_JOINTS].copy()
 
     def actuator_forces(self) -> FloatArray:
         """(12,) leg servo torques, N·m."""

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.constants import LEGS
+from quadgait_env.constants import LEGS, NECK_JOINTS
 from quadgait_env.robots.ers210 import RobotDescription
 
 __all__ = ["MjcfOptions", "build_mjcf"]
@@ -33,6 +33,8 @@ class MjcfOptions:
         servo_kp: position-servo stiffness, N·m/rad.
         servo_kv: position-servo damping, N·m·s/rad.
         servo_torque_max: servo torque limit, N·m.
+        servo_speed_scale: servo speed limits as a multiple of the robot's recommended maxima
+            (1.0: the simulated robot moves no faster than the real one could).
         joint_damping: passive joint damping, N·m·s/rad.
         joint_armature: reflected rotor inertia, kg·m².
         paw_friction: sliding friction of the paws (rubber on carpet).
@@ -44,6 +46,7 @@ class MjcfOptions:
     servo_kp: float = 8.0
     servo_kv: float = 0.1
     servo_torque_max: float = 1.8
+    servo_speed_scale: float = 1.0
     joint_damping: float = 0.02
     joint_armature: float = 0.002
     paw_friction: float = 1.0
@@ -117,14 +120,16 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
     masses = robot.masses
     legs = "".join(_leg(robot, i, leg) for i, leg in enumerate(LEGS))
     nlo, nhi = robot.neck_lower, robot.neck_upper
+    # Integrated-velocity servos: the control is the target's velocity, limited to the servo
+    # speed, integrated by MuJoCo into the position target (the actuator's activation) that a
+    # PD servo tracks. The rate limit of the targets thus runs inside mj_step.
+    speeds = [*robot.joint_speed_max.tolist() * len(LEGS), *robot.neck_speed_max.tolist()]
+    names = [*(f"{leg}_{j}" for leg in LEGS for j in ("rotator", "elevator", "knee")), *NECK_JOINTS]
+    scale = o.servo_speed_scale
     actuators = "\n".join(
-        f'    <position name="{leg}_{j}" joint="{leg}_{j}" class="servo"/>'
-        for leg in LEGS
-        for j in ("rotator", "elevator", "knee")
-    )
-    neck_actuators = "\n".join(
-        f'    <position name="{j}" joint="{j}" class="servo"/>'
-        for j in ("neck_tilt", "neck_pan", "neck_roll")
+        f'    <intvelocity name="{n}" joint="{n}" class="servo"'
+        f' ctrlrange="{-v * scale:.10g} {v * scale:.10g}"/>'
+        for n, v in zip(names, speeds, strict=True)
     )
     touch = "\n".join(f'    <touch name="{leg}_paw_touch" site="{leg}_paw_site"/>' for leg in LEGS)
     ball = (
@@ -150,8 +155,8 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
     <geom contype="2" conaffinity="1" condim="3" friction="{o.paw_friction} 0.005 0.0001"
           solref="0.004 1" solimp="0.95 0.99 0.001"/>
     <default class="servo">
-      <position kp="{o.servo_kp}" kv="{o.servo_kv}" inheritrange="1"
-                forcerange="{-o.servo_torque_max} {o.servo_torque_max}"/>
+      <intvelocity kp="{o.servo_kp}" kv="{o.servo_kv}" inheritrange="1"
+                   forcerange="{-o.servo_torque_max} {o.servo_torque_max}"/>
     </default>
     <default class="visual">
       <geom contype="0" conaffinity="0" mass="0"/>
@@ -205,7 +210,6 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
   </worldbody>
   <actuator>
 {actuators}
-{neck_actuators}
   </actuator>
   <sensor>
     <accelerometer name="accelerometer" site="imu"/>
