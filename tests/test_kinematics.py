@@ -106,13 +106,22 @@ def test_bad_shapes_and_values_raise() -> None:
         LegKinematics("ers7000")
 
 
-def test_scalar_ik_of_the_tick_path_equals_the_array_ik() -> None:
+def test_compiled_tick_kernel_ik_equals_the_array_ik() -> None:
+    from quadgait_env.gait._kernel import OUT_SIZE, tick_kernel
+
     rng = np.random.default_rng(9)
     reachable = KIN.forward(_branch_angles(rng, 300))
     wild = rng.normal(scale=0.15, size=(300, 4, 3))
+    out, prev = np.empty(OUT_SIZE), np.zeros(12)
     for targets in (reachable, wild):
         res = KIN.inverse(targets)
         for n in range(len(targets)):
-            q, clamped = KIN.inverse_legs([tuple(p) for p in targets[n].tolist()])
-            np.testing.assert_allclose(q, res.q[n].reshape(-1), rtol=0, atol=1e-12)
+            # Identity body pose, no shift, height or pitch: the kernel's feet_b are its input.
+            clamped, limited, finite = tick_kernel(
+                targets[n], (0.0,) * 6, 0.0, 0.0, 0.0, 0.0, (0.0,) * 4,
+                KIN.leg_constants, prev, np.zeros(12), False, out,
+            )  # fmt: skip
+            assert finite and limited == 0
+            np.testing.assert_allclose(out[18:30], targets[n].reshape(-1), rtol=0, atol=1e-15)
+            np.testing.assert_allclose(out[:12], res.q[n].reshape(-1), rtol=0, atol=1e-12)
             assert clamped == int(res.clamped[n].sum())

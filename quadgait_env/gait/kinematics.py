@@ -16,7 +16,6 @@ leading batch shape ``(..., 4, 3)`` in leg order ``LF, RF, LH, RH``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,23 +87,26 @@ class LegKinematics:
             2.0 * (self._kc0 + self._kh * np.cos(self.knee_branch_lower - self._k_align))
         )
         self._cos_max = np.cos(self.knee_branch_lower - self._k_align)
-        # Per-leg constants as Python floats for the scalar solver of the per-tick path.
-        self._leg_consts = [
-            (
-                *(float(v) for v in self._D[i, :2]),
-                *(float(v) for v in self._S[i]),
-                *(float(v) for v in U[i]),
-                *(float(v) for v in L[i]),
-                float(self._kc0[i]),
-                float(self._kh[i]),
-                float(self._k_align[i]),
-                float(self._cos_min[i]),
-                float(self._cos_max[i]),
-                *(float(v) for v in self.q_lower[i]),
-                *(float(v) for v in self.q_upper[i]),
-            )
-            for i in range(N_LEGS)
-        ]
+        #: (4, 22) per-leg constants of the compiled per-tick solver (`gait._kernel`): mirror
+        #: (x, y), shoulder, upper, lower, knee equation terms, clamps, joint limits.
+        self.leg_constants = np.array(
+            [
+                [
+                    *self._D[i, :2],
+                    *self._S[i],
+                    *U[i],
+                    *L[i],
+                    self._kc0[i],
+                    self._kh[i],
+                    self._k_align[i],
+                    self._cos_min[i],
+                    self._cos_max[i],
+                    *self.q_lower[i],
+                    *self.q_upper[i],
+                ]
+                for i in range(N_LEGS)
+            ]
+        )
 
     # ------------------------------------------------------------------ forward
     def _lower_rotated(self, k: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -190,55 +192,6 @@ class LegKinematics:
         q_cl = np.clip(q, self.q_lower, self.q_upper)
         clamped |= np.any(q_cl != q, axis=-1)
         return IKResult(q_cl, clamped)
-
-    def inverse_legs(self, feet: list[tuple[float, float, float]]) -> tuple[list[float], int]:
-        """Scalar IK of all four legs: body-frame paw targets (leg order LF, RF, LH, RH) to the
-        12 joint angles (`JOINT_NAMES` order) and the number of legs that were clamped.
-
-        The same solution and clamping as `inverse`, in plain floats: for 4 legs it is several
-        times faster than the array version, which is what the walker's per-tick path needs.
-        Inputs must be finite (the walker only produces finite targets).
-        """
-        acos, atan2, cos, sin, sqrt = math.acos, math.atan2, math.cos, math.sin, math.sqrt
-        q: list[float] = []
-        n_clamped = 0
-        for (x, y, z), consts in zip(feet, self._leg_consts, strict=True):
-            (mx, my, sx, sy, sz, ux, uy, uz, lx, ly, lz, kc0, kh, kal, cmin, cmax,
-             rlo, elo, klo, rhi, ehi, khi) = consts  # fmt: skip
-            vx, vy, vz = x * mx - sx, y * my - sy, z - sz
-            dist2 = vx * vx + vy * vy + vz * vz
-            c = (dist2 * 0.5 - kc0) / kh
-            clamped = c < cmin or c > cmax
-            if clamped:
-                c = cmin if c < cmin else cmax
-            k = kal + acos(c)
-            ck, sk = cos(k), sin(k)
-            wx = ux + ck * lx - sk * lz
-            wy = uy + ly
-            wz = uz + sk * lx + ck * lz
-            dist = sqrt(dist2)
-            if dist < 1e-12:
-                vx, vy, vz = 0.0, 0.0, -sqrt(wx * wx + wy * wy + wz * wz)
-            else:
-                scale = sqrt(wx * wx + wy * wy + wz * wz) / dist
-                vx, vy, vz = vx * scale, vy * scale, vz * scale
-            eh = sqrt(wz * wz + wy * wy)
-            ratio = vy / (eh if eh > 1e-12 else 1e-12)
-            if ratio > 1.0 or ratio < -1.0:
-                clamped = True
-                ratio = 1.0 if ratio > 1.0 else -1.0
-            e = atan2(-wz, wy) - acos(ratio)
-            uzr = sin(e) * wy + cos(e) * wz
-            r = atan2(wx * vz - uzr * vx, wx * vx + uzr * vz)
-            if r < rlo or r > rhi:
-                clamped, r = True, (rlo if r < rlo else rhi)
-            if e < elo or e > ehi:
-                clamped, e = True, (elo if e < elo else ehi)
-            if k < klo or k > khi:
-                clamped, k = True, (klo if k < klo else khi)
-            q += (r, e, k)
-            n_clamped += clamped
-        return q, n_clamped
 
     def reachable(self, p: npt.ArrayLike) -> BoolArray:
         """(..., 4) True where the IK reaches ``p`` without clamping."""

@@ -47,23 +47,17 @@ class Legs:
 
     def reset(self, feet_w: npt.ArrayLike, cycles: list[int]) -> None:
         """All legs DOWN at ``feet_w`` (4, 3), their cycle counters at ``cycles``."""
-        # Plain lists: the walker reads and writes them every tick, for four legs.
-        self.feet: list[list[float]] = (
-            np.asarray(feet_w, dtype=np.float64).reshape(N_LEGS, 3).tolist()
-        )
+        #: (4, 3) foot positions in the odometry frame, m.
+        self.feet_w = np.array(feet_w, dtype=np.float64).reshape(N_LEGS, 3)
         self.state = [LegState.DOWN] * N_LEGS
         self.cycle = list(cycles)
         self.air: list[AirPath | None] = [None] * N_LEGS
         self.swing = [0.0] * N_LEGS
         self.lift_t = [0.0] * N_LEGS
+        #: True for legs on the ground (a list: read for each leg every tick).
         self.is_down = [True] * N_LEGS
         self.lift_offs = 0
         self.touch_downs = 0
-
-    @property
-    def feet_w(self) -> FloatArray:
-        """(4, 3) foot positions in the odometry frame, m (a copy)."""
-        return np.array(self.feet)
 
     @property
     def down(self) -> npt.NDArray[np.bool_]:
@@ -91,13 +85,13 @@ class Legs:
         assert path is not None, "fly() on a leg that is down"
         u = max(self.swing[i], u)
         self.swing[i] = u
-        self.feet[i] = path.values(u)
+        self.feet_w[i] = path.values(u)
 
     def touch_down(self, i: int) -> None:
         """Leg ``i`` lands at its air target and stays there."""
         path = self.air[i]
         assert path is not None, "touch_down() on a leg that is down"
-        self.feet[i] = path.target_w.tolist()
+        self.feet_w[i] = path.target_w
         self.state[i] = LegState.DOWN
         self.is_down[i] = True
         self.air[i] = None

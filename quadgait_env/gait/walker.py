@@ -23,6 +23,7 @@ import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError, check_in_range
+from quadgait_env.gait._kernel import OUT_SIZE, tick_kernel
 from quadgait_env.gait.air_path import plan_air_path
 from quadgait_env.gait.body_path import BodyPath, BodyPathLimits, StitchReport
 from quadgait_env.gait.clock import GaitClock, Ramp
@@ -182,8 +183,8 @@ class Walker:
         self._path = BodyPath(self.config.path)
         self._legs = Legs()
         self._omega_max = self.config.path.max_velocity[2]
-        self._speed_max = self.robot.leg_joint_speed_max.tolist()
-        self._step_dt, self._step_max = 0.0, self._speed_max
+        self._leg_constants = self.kinematics.leg_constants
+        self._step_dt, self._step_max = 0.0, self.robot.leg_joint_speed_max.copy()
         self._speed_max_arr = self.robot.joint_speed_max
         self.reset(params or GaitParams())
 
@@ -219,7 +220,8 @@ class Walker:
         self._clamped_ik = 0
         self._rate_limited = 0
         self._clamped_placements = 0
-        self._q: list[float] | None = None
+        self._q = np.zeros(12)
+        self._has_q = False
         return self._output(psi)
 
     @property
@@ -440,7 +442,7 @@ class Walker:
         if placement.clamped:
             self._clamped_placements += 1
         path = plan_air_path(
-            self._legs.feet[i],
+            self._legs.feet_w[i],
             placement.target_w,
             dt1,
             p.step_height_m,
@@ -450,49 +452,37 @@ class Walker:
         self._legs.lift_off(i, path, t)
 
     def _output(self, psi: list[float], dt: float | None = None) -> WalkerOutput:
-        # The per-tick hot path: plain floats for 4 legs beat small-array NumPy several times.
+        # The per-tick hot path: the numbers go through one compiled kernel, into one buffer of
+        # which each output field is a view (a fresh buffer per tick: outputs never alias).
         t = self._t
-        x, y, th, vx, vy, w = self._path.pose_velocity(t)
-        c, s = math.cos(th), math.sin(th)
+        pose_velocity = self._path.pose_velocity(t)
         shift_x, shift_y = self._support_shift(t, psi)
         height = self._height(t)
-        lift = self.robot.paw_radius - height
         pitch = self._pitch(t)
-        cp, sp = math.cos(pitch), math.sin(pitch)
-        legs = self._legs
-        feet_b: list[tuple[float, float, float]] = []
-        flat_b: list[float] = []
-        flat_w: list[float] = []
-        for fx, fy, fz in legs.feet:
-            flat_w += (fx, fy, fz)
-            dx, dy = fx - x, fy - y
-            lx = c * dx + s * dy - shift_x
-            lz = fz + lift
-            foot = (cp * lx - sp * lz, -s * dx + c * dy - shift_y, sp * lx + cp * lz)
-            feet_b.append(foot)
-            flat_b += foot
-        q, clamped = self.kinematics.inverse_legs(feet_b)
+        limit = dt is not None and self._has_q
+        if dt is not None and dt != self._step_dt:
+            self._step_dt = dt
+            self._step_max = self.robot.leg_joint_speed_max * (self.config.servo_speed_scale * dt)
+        buf = np.empty(OUT_SIZE)
+        clamped, limited, finite = tick_kernel(
+            self._legs.feet_w,
+            pose_velocity,
+            shift_x,
+            shift_y,
+            self.robot.paw_radius - height,
+            pitch,
+            (psi[0], psi[1], psi[2], psi[3]),
+            self._leg_constants,
+            self._q,
+            self._step_max,
+            limit,
+            buf,
+        )
+        if not finite:
+            raise QuadGaitError(f"non-finite joint targets at t={t:.4f} s: {buf[:12].tolist()}")
+        self._has_q = True
         self._clamped_ik += clamped
-        prev = self._q
-        if prev is not None and dt is not None:
-            if dt != self._step_dt:
-                scale = self.config.servo_speed_scale * dt
-                self._step_dt, self._step_max = dt, [vmax * scale for vmax in self._speed_max]
-            limited = 0
-            for j, (v, v0, lim) in enumerate(zip(q, prev, self._step_max, strict=True)):
-                step = v - v0
-                if step > lim or step < -lim:
-                    q[j] = v0 + (lim if step > 0.0 else -lim)
-                    limited += 1
-            self._rate_limited += limited
-        # A sum is finite only if every term is: one check instead of twelve.
-        if not math.isfinite(math.fsum(q)):
-            raise QuadGaitError(f"non-finite joint targets at t={t:.4f} s: {q}")
-        self._q = q
-        # One allocation for all the per-tick vectors; each output gets views of its own block.
-        floor = math.floor
-        phases = [v - floor(v) for v in psi]
-        buf = np.array([*q, x, y, th, vx, vy, w, *flat_b, shift_x, shift_y, *phases, *flat_w])
+        self._rate_limited += limited
         return WalkerOutput(
             t,
             buf[:12],
@@ -500,7 +490,7 @@ class Walker:
             buf[15:18],
             buf[18:30].reshape(N_LEGS, 3),
             buf[36:48].reshape(N_LEGS, 3),
-            np.array(legs.is_down),
+            np.array(self._legs.is_down),
             buf[32:36],
             buf[30:32],
             height,
