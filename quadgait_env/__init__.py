@@ -1,14 +1,18 @@
 """quadgait: the Bruce-Lenser-Veloso parametric walk engine driving a MuJoCo quadruped.
 
-Importing this package is cheap and pulls in no MuJoCo, Gymnasium or torch: the walk engine
-lives in `quadgait_env.gait` (pure NumPy) and the robot descriptions in `quadgait_env.robots`.
+``import quadgait_env`` registers the Gymnasium ids ``QuadGait-Speed-v0``, ``QuadGait-Track-v0``
+and ``QuadGait-Waypoints-v0`` (at once if Gymnasium is loaded, else when it is), without loading
+MuJoCo, Gymnasium or torch itself: the walk engine (`quadgait_env.gait`) stays pure NumPy.
 """
 
 from __future__ import annotations
 
 from quadgait_env.constants import JOINT_NAMES, LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError
+from quadgait_env.registration import ENV_IDS, install_registration
 
-__all__ = ["JOINT_NAMES", "LEGS", "ConfigError", "QuadGaitError", "__version__"]
+__all__ = ["ENV_IDS", "JOINT_NAMES", "LEGS", "ConfigError", "QuadGaitError", "__version__"]
 
 __version__ = "0.1.0"
+
+install_registration()

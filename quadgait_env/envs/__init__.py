@@ -1,8 +1,28 @@
-"""The MuJoCo side: the simulated robot and the walker driving it."""
+"""The MuJoCo / Gymnasium side: the simulated robot, the walker driving it, the environments.
+
+Importing this package picks a headless OpenGL backend for MuJoCo's renderer when none is set
+and there is no display (`quadgait_env.gl`), before MuJoCo is loaded.
+"""
 
 from __future__ import annotations
 
-from quadgait_env.envs.robot import RobotSim, SimOptions
-from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
+from quadgait_env.gl import select_gl_backend
 
-__all__ = ["RobotSim", "SimOptions", "WalkerSim", "WalkerSimOptions"]
+select_gl_backend()
+
+from quadgait_env.envs.config import ActionMode, CommandRanges, EnvConfig, TaskName  # noqa: E402
+from quadgait_env.envs.env import QuadGaitEnv  # noqa: E402
+from quadgait_env.envs.robot import RobotSim, SimOptions  # noqa: E402
+from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions  # noqa: E402
+
+__all__ = [
+    "ActionMode",
+    "CommandRanges",
+    "EnvConfig",
+    "QuadGaitEnv",
+    "RobotSim",
+    "SimOptions",
+    "TaskName",
+    "WalkerSim",
+    "WalkerSimOptions",
+]

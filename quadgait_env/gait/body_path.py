@@ -22,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.errors import ConfigError, QuadGaitError, as_vector, check_finite
-from quadgait_env.gait.spline import PolySegment, cubic_hermite, quintic_hermite
+from quadgait_env.gait.spline import PolySegment, cubic_hermite, cubic_hermite_fast, quintic_hermite
 
 __all__ = [
     "BodyPath",
@@ -248,26 +248,54 @@ class BodyPath:
         """
         check_finite("t", t)
         target, clamped = self.clamp_velocity(velocity_b)
-        now = self.state(t)
-        dv = np.abs(target - now.velocity_b)
-        duration = max(self.limits.min_duration_s, float(np.max(dv / self._max_a)))
-        p0, v0, a0 = now.pose, now.velocity, now.acceleration
-        quintic = self.limits.order is PathOrder.QUINTIC
-        # Ramp θ̇ linearly (or as a cubic Hermite for the quintic order): no overshoot.
-        theta1 = p0[2] + duration * (v0[2] + target[2]) / 2.0
-        if quintic:
-            theta1 += duration**2 * a0[2] / 12.0
-        end_pose = np.array([0.0, 0.0, theta1])
-        v1 = arc_state(end_pose, target, 0.0, 1)
-        a1 = arc_state(end_pose, target, 0.0, 2)
-        p1 = p0 + duration * (v0 + v1) / 2.0
-        if quintic:
-            p1 += duration**2 * (a0 - a1) / 12.0
-        p1[2] = theta1
-        self._install(t, duration, p0, p1, v0, v1, a0, a1, target)
+        if self.limits.order is PathOrder.QUINTIC:
+            duration = self._stitch_quintic(t, target)
+        else:
+            duration = self._stitch_cubic(t, target)
         if clamped:
             self.clamp_count += 1
         return StitchReport(t, target, clamped, duration)
+
+    def _ramp_duration(
+        self, heading: float, velocity: tuple[float, float, float], target: FloatArray
+    ) -> float:
+        """The shortest ramp from ``velocity`` (odometry frame) to the body twist ``target``."""
+        c, s = math.cos(heading), math.sin(heading)
+        vx, vy, w = velocity
+        ax, ay, aw = self.limits.max_acceleration
+        tx, ty, tw = target.tolist()
+        slowest = max(
+            abs(tx - (c * vx + s * vy)) / ax, abs(ty - (-s * vx + c * vy)) / ay, abs(tw - w) / aw
+        )
+        return float(max(self.limits.min_duration_s, slowest))
+
+    def _stitch_cubic(self, t: float, target: FloatArray) -> float:
+        # Plain floats: a stitch may come every tick, so this is on the per-tick path too.
+        x, y, th, vx, vy, w = self.pose_velocity(t)
+        T = self._ramp_duration(th, (vx, vy, w), target)
+        tx, ty, tw = target.tolist()
+        # θ̇ ramps linearly; the end positions make the whole velocity ramp linear: no overshoot.
+        th1 = th + T * (w + tw) / 2.0
+        c1, s1 = math.cos(th1), math.sin(th1)
+        v1 = [c1 * tx - s1 * ty, s1 * tx + c1 * ty, tw]
+        p1 = [x + T * (vx + v1[0]) / 2.0, y + T * (vy + v1[1]) / 2.0, th1]
+        seg = cubic_hermite_fast(t, T, [x, y, th], p1, [vx, vy, w], v1)
+        self._commit(t, seg, np.array(p1), target)
+        return T
+
+    def _stitch_quintic(self, t: float, target: FloatArray) -> float:
+        now = self.state(t)
+        p0, v0, a0 = now.pose, now.velocity, now.acceleration
+        T = self._ramp_duration(float(p0[2]), (float(v0[0]), float(v0[1]), float(v0[2])), target)
+        # θ̇ follows a cubic Hermite from (ω0, α0) to (ω, 0): no overshoot.
+        theta1 = p0[2] + T * (v0[2] + target[2]) / 2.0 + T**2 * a0[2] / 12.0
+        end_pose = np.array([0.0, 0.0, theta1])
+        v1 = arc_state(end_pose, target, 0.0, 1)
+        a1 = arc_state(end_pose, target, 0.0, 2)
+        p1 = p0 + T * (v0 + v1) / 2.0 + T**2 * (a0 - a1) / 12.0
+        p1[2] = theta1
+        self._commit(t, quintic_hermite(t, T, p0, p1, v0, v1, a0, a1), p1, target)
+        return T
 
     def request_pose(
         self,
@@ -329,7 +357,14 @@ class BodyPath:
             seg = quintic_hermite(t, duration, p0, p1, v0, v1, a0, a1)
         else:
             seg = cubic_hermite(t, duration, p0, p1, v0, v1)
+        self._commit(t, seg, p1, twist_b)
+
+    def _commit(
+        self, t: float, seg: PolySegment, end_pose: FloatArray, twist_b: FloatArray
+    ) -> None:
         self._segment = seg
-        self._tail = _Tail(seg.t1, p1.copy(), twist_b.copy())
+        self._tail = _Tail(
+            seg.t1, np.array(end_pose, dtype=np.float64), np.array(twist_b, dtype=np.float64)
+        )
         self.stitch_count += 1
         self.last_stitch_t = float(t)

@@ -184,8 +184,8 @@ class Walker:
         self._legs = Legs()
         self._omega_max = self.config.path.max_velocity[2]
         self._leg_constants = self.kinematics.leg_constants
+        self._leg_speed_max = self.robot.leg_joint_speed_max
         self._step_dt, self._step_max = 0.0, self.robot.leg_joint_speed_max.copy()
-        self._speed_max_arr = self.robot.joint_speed_max
         self.reset(params or GaitParams())
 
     # ---------------------------------------------------------------- state
@@ -228,6 +228,11 @@ class Walker:
     def t(self) -> float:
         """The walker's time, s."""
         return self._t
+
+    @property
+    def last(self) -> WalkerOutput:
+        """The output of the last tick (or of the reset)."""
+        return self._last
 
     @property
     def body_path(self) -> BodyPath:
@@ -291,9 +296,10 @@ class Walker:
         self._requested = None
         return self._path.request_pose(self._t, pose, duration_s, end_velocity)  # type: ignore[arg-type]
 
-    def _request_twist(self, velocity: npt.ArrayLike) -> StitchReport:
+    def _request_twist(self, velocity: npt.ArrayLike, scale: float | None = None) -> StitchReport:
         twist, clamped = self._path.clamp_velocity(velocity)
-        scale = self.gait_speed_scale(twist)
+        if scale is None:
+            scale = self.gait_speed_scale(twist)
         report = self._path.request_velocity(self._t, twist * scale)
         self._requested = twist
         if (clamped or scale < 1.0) and not report.clamped:
@@ -312,7 +318,7 @@ class Walker:
         whole twist keeps the requested arc. β near 1 (standing) gives 0: a robot whose feet do
         not lift cannot move.
         """
-        vx, vy, w = np.asarray(twist, dtype=np.float64)
+        vx, vy, w = (float(v) for v in np.asarray(twist, dtype=np.float64).reshape(3))
         if vx == 0.0 and vy == 0.0 and w == 0.0:
             return 1.0
         p, cfg = self.params, self.config
@@ -322,34 +328,54 @@ class Walker:
         peak = 4.0 / (3.0 * swing) - 1.0
         stance_s = p.beta * p.cycle_time_s
         scale = 1.0
-        for (nx, ny), jinv in zip(self._stance_neutral, self._stance_jinv, strict=True):
+        for (nx, ny), rates_x, rates_y in zip(
+            self._stance_neutral, *self._stance_rates, strict=True
+        ):
             ux, uy = vx - w * ny, vy + w * nx
             speed = math.hypot(ux, uy)
             if speed < 1e-12:
                 continue
-            rates = jinv @ np.array([ux / speed, uy / speed, 0.0])
-            capacity = 1.0 / float(np.max(np.abs(rates) / self._speed_max_arr))
-            scale = min(scale, cfg.swing_speed_margin * capacity / (speed * peak))
+            dx, dy = ux / speed, uy / speed
+            # Joint rates per m/s of foot speed in this direction, over each servo's limit.
+            load = max(abs(a * dx + b * dy) for a, b in zip(rates_x, rates_y, strict=True))
+            scale = min(scale, cfg.swing_speed_margin / (load * speed * peak))
             scale = min(scale, 2.0 * cfg.max_reach_m / (speed * stance_s))
         return scale
 
     def _update_stance_model(self) -> None:
-        """Inverse leg Jacobians at the neutral stance, for `gait_speed_scale`."""
+        """Joint rates per unit foot velocity at the neutral stance, for `gait_speed_scale`.
+
+        The columns of the inverse leg Jacobians for body-level x and y, by central differences
+        of the per-tick kernel's IK (the same transform of height and pitch as a tick).
+        """
         p = self.params
-        n = p.neutral_b()
         feet = np.zeros((N_LEGS, 3))
-        feet[:, :2] = n
-        feet[:, 2] = self.robot.paw_radius - p.body_height_m
-        cp, sp = math.cos(p.body_pitch_rad), math.sin(p.body_pitch_rad)
-        feet_b = feet.copy()
-        feet_b[:, 0] = cp * feet[:, 0] - sp * feet[:, 2]
-        feet_b[:, 2] = sp * feet[:, 0] + cp * feet[:, 2]
-        q = self.kinematics.inverse(feet_b).q
-        jac = self.kinematics.jacobian(q)
-        # Body-level foot velocity -> pitched body frame -> joint rates.
-        rot = np.array([[cp, 0.0, -sp], [0.0, 1.0, 0.0], [sp, 0.0, cp]])
-        self._stance_jinv = [np.linalg.pinv(jac[i]) @ rot for i in range(N_LEGS)]
-        self._stance_neutral = [(float(a), float(b)) for a, b in n]
+        feet[:, :2] = p.neutral_b()
+        neutral = [(float(a), float(b)) for a, b in feet[:, :2]]
+        if neutral == getattr(self, "_stance_neutral", None) and (
+            p.body_height_m,
+            p.body_pitch_rad,
+        ) == getattr(self, "_stance_pose", None):
+            return
+        lift = self.robot.paw_radius - p.body_height_m
+        buf, prev, zeros = np.empty(OUT_SIZE), np.zeros(12), np.zeros(12)
+        h = 1e-6
+        columns = []
+        for axis in (0, 1):
+            q_pm = []
+            for sign in (1.0, -1.0):
+                moved = feet.copy()
+                moved[:, axis] += sign * h
+                tick_kernel(moved, (0.0,) * 6, 0.0, 0.0, lift, p.body_pitch_rad, (0.0,) * 4,
+                            self._leg_constants, prev, zeros, False, buf)  # fmt: skip
+                q_pm.append(buf[:12].copy())
+            rates = (q_pm[0] - q_pm[1]) / (2.0 * h) / self._leg_speed_max
+            columns.append(
+                [tuple(float(v) for v in rates[3 * i : 3 * i + 3]) for i in range(N_LEGS)]
+            )
+        self._stance_rates = columns
+        self._stance_neutral = neutral
+        self._stance_pose = (p.body_height_m, p.body_pitch_rad)
 
     def max_velocity(self) -> FloatArray:
         """(3,) the largest ``(vx, vy, ω)`` the current gait walks, each on its own, m/s, rad/s."""
@@ -366,6 +392,8 @@ class Walker:
         cycles; the rest replace at once and take effect at each leg's next lift-off.
         """
         self._check_params(params)
+        if params == self.params:
+            return
         cfg = self.config
         t = self._t
         span = cfg.param_transition_s
@@ -379,15 +407,19 @@ class Walker:
         self._update_stance_model()
         if self._requested is not None:
             # The new gait may walk the last request faster or slower: re-plan toward it.
-            target = self._requested * self.gait_speed_scale(self._requested)
-            if not np.allclose(target, self._path.target_twist_b, rtol=0.0, atol=1e-12):
-                self._request_twist(self._requested)
+            scale = self.gait_speed_scale(self._requested)
+            target = (self._requested * scale).tolist()
+            now = self._path.target_twist_b.tolist()
+            if any(abs(a - b) > 1e-12 for a, b in zip(target, now, strict=True)):
+                self._request_twist(self._requested, scale)
 
     @staticmethod
     def _unit_neutrals(params: GaitParams) -> list[tuple[float, float]]:
-        n = params.neutral_b()
-        n /= np.linalg.norm(n, axis=1, keepdims=True)
-        return [(float(a), float(b)) for a, b in n]
+        out = []
+        for x, y in params.neutral_b().tolist():
+            norm = math.hypot(x, y)
+            out.append((x / norm, y / norm))
+        return out
 
     @staticmethod
     def _check_params(params: GaitParams) -> None:
@@ -462,7 +494,7 @@ class Walker:
         limit = dt is not None and self._has_q
         if dt is not None and dt != self._step_dt:
             self._step_dt = dt
-            self._step_max = self.robot.leg_joint_speed_max * (self.config.servo_speed_scale * dt)
+            self._step_max = self._leg_speed_max * (self.config.servo_speed_scale * dt)
         buf = np.empty(OUT_SIZE)
         clamped, limited, finite = tick_kernel(
             self._legs.feet_w,
@@ -483,7 +515,7 @@ class Walker:
         self._has_q = True
         self._clamped_ik += clamped
         self._rate_limited += limited
-        return WalkerOutput(
+        self._last = WalkerOutput(
             t,
             buf[:12],
             buf[12:15],
@@ -497,6 +529,7 @@ class Walker:
             pitch,
             self.counters,
         )
+        return self._last
 
     def _support_shift(self, t: float, psi: list[float]) -> tuple[float, float]:
         """Body-frame (x, y) shift of the trunk toward the support polygon, m.

@@ -11,28 +11,33 @@ from types import TracebackType
 import numpy as np
 import numpy.typing as npt
 
+from quadgait_env.gl import select_gl_backend
+
 __all__ = ["VideoWriter", "ensure_gl_backend"]
+
+
+def ensure_gl_backend() -> str:
+    """Chooses a headless OpenGL backend before MuJoCo is imported (see `quadgait_env.gl`);
+    returns its name, or raises if none can render."""
+    backend = select_gl_backend() or os.environ.get("MUJOCO_GL", "glfw")
+    probe = subprocess.run(
+        [sys.executable, "-c", _PROBE],
+        env={**os.environ, "MUJOCO_GL": backend},
+        capture_output=True,
+        timeout=120,
+    )
+    if probe.returncode != 0:
+        raise RuntimeError(
+            f"MuJoCo cannot render with MUJOCO_GL={backend}: install libegl1 (EGL) or libosmesa6 "
+            f"(OSMesa).\n{probe.stderr.decode(errors='replace')[-2000:]}"
+        )
+    return backend
+
 
 _PROBE = (
     "import mujoco; "
     "r = mujoco.Renderer(mujoco.MjModel.from_xml_string('<mujoco/>'), 8, 8); r.close()"
 )
-
-
-def ensure_gl_backend() -> str:
-    """Chooses a headless OpenGL backend before MuJoCo is imported: ``MUJOCO_GL`` if set, else
-    EGL if a context can be made, else OSMesa. Returns the backend's name."""
-    if os.environ.get("MUJOCO_GL"):
-        return os.environ["MUJOCO_GL"]
-    for backend in ("egl", "osmesa"):
-        env = {**os.environ, "MUJOCO_GL": backend}
-        probe = subprocess.run(
-            [sys.executable, "-c", _PROBE], env=env, capture_output=True, timeout=60
-        )
-        if probe.returncode == 0:
-            os.environ["MUJOCO_GL"] = backend
-            return backend
-    raise RuntimeError("no headless OpenGL backend works: install libegl1 or libosmesa6")
 
 
 class VideoWriter:

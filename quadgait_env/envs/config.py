@@ -1,0 +1,195 @@
+"""Environment settings: the typed schema of every ``gym.make`` keyword argument.
+
+Kept apart from the RL hyperparameters (those live in ``configs/`` with the agents). Every field
+validates itself; an unknown keyword is rejected by name with the list of allowed ones.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from enum import StrEnum
+from typing import Any
+
+from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
+from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
+
+__all__ = ["ActionMode", "CommandRanges", "EnvConfig", "TaskName"]
+
+
+class ActionMode(StrEnum):
+    """What the agent's action sets."""
+
+    GAIT = "gait"  # the walker's gait parameters; the task's command drives the requests
+    COMMAND = "command"  # body-twist requests (vx, vy, ω), stitched every step
+    FULL = "full"  # both
+    JOINTS = (
+        "joints"  # the 12 leg joint targets directly (offsets from the neutral pose), no walker
+    )
+
+
+class TaskName(StrEnum):
+    """The registered tasks."""
+
+    SPEED = "speed"
+    TRACK = "track"
+    WAYPOINTS = "waypoints"
+
+
+@dataclass(frozen=True)
+class CommandRanges:
+    """Ranges of the commands a task draws (body frame).
+
+    Attributes:
+        vx_mps, vy_mps, omega_radps: largest |command| of each component.
+        slow_mps: largest |linear command| of a "slow" command (a few cm/s).
+        hold_s: (shortest, longest) time a command holds before the next one.
+        waypoint_distance_m: (nearest, farthest) distance of a waypoint from the previous one.
+        waypoint_radius_m: a waypoint is reached within this distance.
+    """
+
+    vx_mps: float = 0.05
+    vy_mps: float = 0.025
+    omega_radps: float = 0.4
+    slow_mps: float = 0.02
+    hold_s: tuple[float, float] = (1.5, 4.0)
+    waypoint_distance_m: tuple[float, float] = (0.15, 0.35)
+    waypoint_radius_m: float = 0.05
+
+    def __post_init__(self) -> None:
+        for name in ("vx_mps", "vy_mps", "omega_radps", "slow_mps", "waypoint_radius_m"):
+            check_in_range(f"command_ranges.{name}", getattr(self, name), 0.0, 10.0)
+        for name in ("hold_s", "waypoint_distance_m"):
+            lo_hi = tuple(getattr(self, name))
+            if len(lo_hi) != 2:
+                raise ConfigError(f"command_ranges.{name} must be (low, high), got {lo_hi!r}")
+            check_finite(f"command_ranges.{name}", lo_hi)
+            if not 0.0 < lo_hi[0] <= lo_hi[1]:
+                raise ConfigError(
+                    f"command_ranges.{name} must satisfy 0 < low <= high, got {lo_hi!r}"
+                )
+            object.__setattr__(self, name, (float(lo_hi[0]), float(lo_hi[1])))
+
+    @classmethod
+    def from_value(cls, value: CommandRanges | Mapping[str, Any] | None) -> CommandRanges:
+        """From an instance, a mapping of field overrides (unknown keys rejected), or None."""
+        if value is None:
+            return cls()
+        if isinstance(value, CommandRanges):
+            return value
+        if not isinstance(value, Mapping):
+            raise ConfigError(f"command_ranges must be a mapping, got {type(value).__name__}")
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(value) - known)
+        if unknown:
+            raise ConfigError(f"unknown command_ranges key(s) {unknown}; allowed: {sorted(known)}")
+        return cls(**value)
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Settings of a `QuadGaitEnv`.
+
+    Attributes:
+        task: which task (`TaskName`).
+        action_mode: what the action sets (`ActionMode`).
+        robot: robot description name.
+        preset: the hand-tuned walker set-up (``configs/gaits.yaml``) that actions modulate.
+        agent_step_ticks: control ticks per agent step (1 tick = ``control_dt_s``; default 4 =
+            32 ms, the AIBO's output buffer and sensor period: ~37 decisions per crawl cycle,
+            many more than the seed's four transitions per cycle).
+        control_dt_s: the control tick, the walker's period (the AIBO's 8 ms motion frame).
+        physics_dt_s: the physics step; ``control_dt_s`` must be a whole multiple of it.
+        gait_fields: the gait parameters a ``gait`` / ``full`` action sets, in action order.
+        joint_offset_rad: a ``joints`` action of ±1 moves a joint this far from neutral.
+        reward_weights: overrides of the task's reward weights, by term name.
+        command_ranges: overrides of the task's command ranges.
+        obs_noise_std: standard deviation of Gaussian noise on the sensor observations.
+        privileged_obs: include the measured trunk velocity (a simulation-only signal).
+        settle_s: seconds of physics after a reset, standing, before the first step.
+        width, height: rendered frame size, pixels.
+    """
+
+    task: TaskName = TaskName.SPEED
+    action_mode: ActionMode = ActionMode.GAIT
+    robot: str = "ers210"
+    preset: str = "crawl"
+    agent_step_ticks: int = 4
+    control_dt_s: float = 0.008
+    physics_dt_s: float = 0.002
+    gait_fields: tuple[str, ...] = TUNABLE_FIELDS
+    joint_offset_rad: float = 0.6
+    reward_weights: Mapping[str, float] = field(default_factory=dict)
+    command_ranges: CommandRanges = field(default_factory=CommandRanges)
+    obs_noise_std: float = 0.0
+    privileged_obs: bool = True
+    settle_s: float = 0.3
+    width: int = 480
+    height: int = 480
+
+    def __post_init__(self) -> None:
+        for name, enum in (("task", TaskName), ("action_mode", ActionMode)):
+            value = getattr(self, name)
+            check_choice(name, value, [e.value for e in enum])
+            object.__setattr__(self, name, enum(value))
+        if isinstance(self.agent_step_ticks, bool) or not isinstance(self.agent_step_ticks, int):
+            raise ConfigError(
+                f"agent_step_ticks must be a whole number of ticks, got {self.agent_step_ticks!r}"
+            )
+        check_in_range("agent_step_ticks", self.agent_step_ticks, 1, 1000)
+        check_in_range("control_dt_s", self.control_dt_s, 1e-4, 0.1)
+        check_in_range("physics_dt_s", self.physics_dt_s, 1e-4, 0.02)
+        ratio = self.control_dt_s / self.physics_dt_s
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ConfigError(
+                f"control_dt_s ({self.control_dt_s}) must be a whole multiple of "
+                f"physics_dt_s ({self.physics_dt_s})"
+            )
+        fields = tuple(self.gait_fields)
+        if not fields:
+            raise ConfigError("gait_fields must name at least one gait parameter")
+        for name in fields:
+            check_choice("gait field", name, PARAM_BOUNDS)
+        if len(set(fields)) != len(fields):
+            raise ConfigError(f"gait_fields has duplicates: {fields}")
+        object.__setattr__(self, "gait_fields", fields)
+        check_in_range("joint_offset_rad", self.joint_offset_rad, 0.0, 3.0)
+        check_in_range("obs_noise_std", self.obs_noise_std, 0.0, 10.0)
+        check_in_range("settle_s", self.settle_s, 0.0, 10.0)
+        for name in ("width", "height"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or not 16 <= value <= 4096:
+                raise ConfigError(
+                    f"{name} must be a whole number of pixels in [16, 4096], got {value!r}"
+                )
+        if not isinstance(self.reward_weights, Mapping):
+            raise ConfigError(
+                f"reward_weights must map term names to weights, got {self.reward_weights!r}"
+            )
+        for name, weight in self.reward_weights.items():
+            check_finite(f"reward_weights[{name!r}]", weight)
+        object.__setattr__(self, "command_ranges", CommandRanges.from_value(self.command_ranges))
+        if not isinstance(self.privileged_obs, bool):
+            raise ConfigError(f"privileged_obs must be True or False, got {self.privileged_obs!r}")
+
+    @property
+    def agent_dt_s(self) -> float:
+        """Length of one agent step, s."""
+        return self.agent_step_ticks * self.control_dt_s
+
+    @property
+    def uses_walker(self) -> bool:
+        """False for the end-to-end ``joints`` baseline."""
+        return self.action_mode is not ActionMode.JOINTS
+
+    @classmethod
+    def from_kwargs(cls, **kwargs: Any) -> EnvConfig:
+        """From ``gym.make`` keyword arguments: an unknown one is rejected with the allowed list."""
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(kwargs) - known)
+        if unknown:
+            raise ConfigError(
+                f"unknown keyword argument(s) {unknown}; allowed: {sorted(known | {'render_mode'})}"
+            )
+        return cls(**kwargs)

@@ -1,0 +1,326 @@
+"""`QuadGaitEnv`: the seed's walk engine as the low-level controller of a Gymnasium environment.
+
+The env loop only: the simulated robot (`RobotSim`), the walker (`Walker`), the task
+(`tasks.py`), observations (`observations.py`) and reward terms (`rewards.py`) live apart.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import numpy.typing as npt
+from gymnasium import spaces
+
+from quadgait_env.config import load_gait_presets
+from quadgait_env.envs.config import ActionMode, EnvConfig
+from quadgait_env.envs.observations import ObservationLayout
+from quadgait_env.envs.rewards import StepState, weighted_terms
+from quadgait_env.envs.robot import RobotSim, SimOptions
+from quadgait_env.envs.tasks import Task, TrackTask, make_task
+from quadgait_env.errors import ConfigError, QuadGaitError, check_choice
+from quadgait_env.gait.body_path import wrap_angle
+from quadgait_env.gait.params import from_normalized, to_normalized
+from quadgait_env.gait.walker import Walker
+from quadgait_env.robots.mjcf import MjcfOptions
+
+__all__ = ["FALL_HEIGHT_M", "FALL_UPRIGHT", "QuadGaitEnv"]
+
+FloatArray = npt.NDArray[np.float64]
+
+#: The episode ends on a fall: the trunk's z axis tilted past 60° (its z component below this)...
+FALL_UPRIGHT = 0.5
+#: ... or the trunk origin outside this band of heights above the floor, m.
+FALL_HEIGHT_M = (0.05, 0.30)
+
+_RENDER_CAMERA = {"type": 1, "distance": 0.75, "elevation": -20.0, "azimuth": 135.0}
+
+
+class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
+    """An ERS-210-like quadruped in MuJoCo whose low-level controller is the seed's walker.
+
+    Each agent step runs ``agent_step_ticks`` control ticks of 8 ms; each tick the walker plans
+    and writes the servo targets, then the physics runs its substeps.
+
+    Action (``Box(-1, 1, float32)``; entries outside [-1, 1] are clipped, NaN / inf or a wrong
+    shape raise `QuadGaitError`):
+
+    | mode | size | entries |
+    |---|---|---|
+    | ``gait`` | k | the ``gait_fields`` (default β, cycle time, step height, spread, body |
+    |  |  | height, pitch), each mapped linearly from [-1, 1] onto its `PARAM_BOUNDS` |
+    | ``command`` | 3 | (vx, vy, ω) residual on the task's command, ±1 = ± the walker's |
+    |  |  | velocity limits, stitched every step |
+    | ``full`` | k + 3 | the gait fields, then the request |
+    | ``joints`` | 12 | leg joint targets as offsets from the neutral stance, |
+    |  |  | ±1 = ± ``joint_offset_rad`` (no walker) |
+
+    Observation: see `quadgait_env.envs.observations` for the index table; the instance's
+    ``observation_structure`` maps each entry to its indices.
+
+    Reward: the task's named terms (``info["reward_<name>"]``, weighted; they sum exactly to the
+    reward). Termination: a fall (`FALL_UPRIGHT`, `FALL_HEIGHT_M`) or the task accomplished;
+    truncation: the registered ``max_episode_steps``.
+
+    Args:
+        task: ``"speed"``, ``"track"`` or ``"waypoints"``.
+        render_mode: None, ``"rgb_array"`` (headless: EGL, else OSMesa) or ``"human"``.
+        **kwargs: the fields of `EnvConfig` (action_mode, agent_step_ticks, physics_dt_s,
+            reward_weights, command_ranges, obs_noise_std, ...); an unknown one raises.
+    """
+
+    metadata: dict[str, Any] = {  # noqa: RUF012 (Gymnasium's attribute; set per instance)
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 31.25,
+    }
+
+    def __init__(self, task: str = "speed", render_mode: str | None = None, **kwargs: Any) -> None:
+        self.config = cfg = EnvConfig.from_kwargs(task=task, **kwargs)
+        if render_mode is not None:
+            check_choice("render_mode", render_mode, self.metadata["render_modes"])
+        self.render_mode = render_mode
+        presets = load_gait_presets()
+        check_choice("preset", cfg.preset, presets)
+        preset = presets[cfg.preset]
+        self.base_params = preset.params
+        self.sim = RobotSim(cfg.robot, SimOptions(mjcf=MjcfOptions(timestep_s=cfg.physics_dt_s)))
+        stand = Walker(cfg.robot, preset.params, preset.walker)
+        self._q_stand = stand.reset().joint_targets.copy()
+        #: The walker (None in the ``joints`` mode, which has none).
+        self.walker: Walker | None = stand if cfg.uses_walker else None
+        self._max_velocity = np.array(preset.walker.path.max_velocity)
+        self.task: Task = make_task(
+            cfg.task, cfg.command_ranges, dict(cfg.reward_weights), self._max_velocity
+        )
+        self.n_substeps = round(cfg.control_dt_s / cfg.physics_dt_s)
+        self.layout = ObservationLayout(self._entries())
+        #: ``{entry: [indices]}``: the observation's index table.
+        self.observation_structure = self.layout.structure()
+        k = len(cfg.gait_fields)
+        n_action = {
+            ActionMode.GAIT: k,
+            ActionMode.COMMAND: 3,
+            ActionMode.FULL: k + 3,
+            ActionMode.JOINTS: 12,
+        }
+        self.action_space = spaces.Box(-1.0, 1.0, (n_action[cfg.action_mode],), np.float32)
+        self.observation_space = spaces.Box(
+            self.layout.low.astype(np.float32),
+            self.layout.high.astype(np.float32),
+            dtype=np.float32,
+        )
+        self.metadata = {**self.metadata, "render_fps": 1.0 / cfg.agent_dt_s}
+        self._renderer: Any = None
+        self._lower = self.sim.robot.leg_joint_lower
+        self._upper = self.sim.robot.leg_joint_upper
+        self._episode_t = 0.0
+        self._requested: FloatArray | None = None
+        self._last_velocity = np.zeros(3)
+
+    # ------------------------------------------------------------------ layout
+    def _entries(self) -> list[tuple[str, int]]:
+        cfg = self.config
+        entries = [("accelerometer", 3), ("gyro", 3), ("joint_angles", 12), ("paw_contacts", 4)]
+        if cfg.uses_walker:
+            entries += [
+                ("leg_phase", 8),
+                ("gait_params", len(cfg.gait_fields)),
+                ("planned_velocity", 3),
+            ]
+        else:
+            entries += [("clock", 2)]
+        entries += list(self.task.obs_entries)
+        if cfg.privileged_obs:
+            entries += [("trunk_velocity", 3)]
+        return entries
+
+    # ------------------------------------------------------------------- reset
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[npt.NDArray[np.float32], dict[str, Any]]:
+        """A new episode: the robot standing on the preset's neutral stance, at rest."""
+        super().reset(seed=seed)
+        if options:
+            raise ConfigError(f"reset takes no options, got {sorted(options)}")
+        p = self.base_params
+        if self.walker is not None:
+            self.walker.reset(p)
+        self.sim.reset(self._q_stand, p.body_height_m, (0.0, 0.0, 0.0), p.body_pitch_rad)
+        self.sim.step(round(self.config.settle_s / self.sim.dt))
+        self._episode_t = 0.0
+        self._t0 = self.sim.time
+        self._requested = None
+        self._last_velocity = np.zeros(3)
+        self._last_power = 0.0
+        position, yaw = self.sim.torso_position()[:2], self.sim.torso_yaw()
+        self.task.reset(self.np_random, position, yaw)
+        command = self.task.command(0.0, position, yaw)
+        if self.walker is not None and self.config.action_mode is ActionMode.GAIT:
+            self._request(command)
+        obs = self._observe(command, position, yaw)
+        return obs, self._info(command, None, {})
+
+    # -------------------------------------------------------------------- step
+    def step(
+        self, action: npt.ArrayLike
+    ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """One agent step; out-of-range action entries are clipped to [-1, 1]."""
+        a = self._check_action(action)
+        cfg, sim, walker = self.config, self.sim, self.walker
+        start_pos, start_yaw = sim.torso_position()[:2], sim.torso_yaw()
+        command = self.task.command(self._episode_t, start_pos, start_yaw)
+        mode = cfg.action_mode
+        k = len(cfg.gait_fields)
+        if walker is not None:
+            if mode in (ActionMode.GAIT, ActionMode.FULL):
+                walker.set_params(from_normalized(a[:k], self.base_params, cfg.gait_fields))
+            if mode in (ActionMode.COMMAND, ActionMode.FULL):
+                self._request(command + a[-3:] * self._max_velocity, force=True)
+            else:
+                self._request(command)
+        else:
+            sim.set_targets(
+                np.clip(self._q_stand + a * cfg.joint_offset_rad, self._lower, self._upper)
+            )
+        power = 0.0
+        for _ in range(cfg.agent_step_ticks):
+            if walker is not None:
+                sim.set_targets(walker.tick(cfg.control_dt_s).joint_targets)
+            sim.step(self.n_substeps)
+            power += float(np.abs(sim.actuator_forces() * sim.joint_velocities()).sum())
+        self._episode_t += cfg.agent_dt_s
+        state = self._measure(start_pos, start_yaw, power / cfg.agent_step_ticks)
+        self.task.update(state)
+        terms = weighted_terms(self.task.terms, self.task.weights, state, command)
+        reward = 0.0
+        for value in terms.values():
+            reward += value
+        terminated = state.fell or self.task.success()
+        position, yaw = state.position_w, state.yaw
+        next_command = self.task.command(self._episode_t, position, yaw)
+        obs = self._observe(next_command, position, yaw)
+        return obs, float(reward), bool(terminated), False, self._info(command, state, terms)
+
+    def _check_action(self, action: npt.ArrayLike) -> FloatArray:
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise QuadGaitError(
+                f"action must be numeric with shape {self.action_space.shape}, got {action!r}"
+            ) from None
+        if a.shape != self.action_space.shape:
+            raise QuadGaitError(
+                f"action must have shape {self.action_space.shape} for action_mode "
+                f"{self.config.action_mode.value!r}, got {a.shape}"
+            )
+        if not np.isfinite(a).all():
+            raise QuadGaitError(f"action must be finite, got {a.tolist()}")
+        return np.clip(a, -1.0, 1.0)
+
+    def _request(self, twist: FloatArray, force: bool = False) -> None:
+        assert self.walker is not None
+        if force or self._requested is None or not np.array_equal(twist, self._requested):
+            self.walker.request(velocity=twist)
+            self._requested = np.array(twist, dtype=np.float64)
+
+    def _measure(self, start_pos: FloatArray, start_yaw: float, power: float) -> StepState:
+        sim, dt = self.sim, self.config.agent_dt_s
+        pos = sim.torso_position()
+        yaw = sim.torso_yaw()
+        c, s = math.cos(start_yaw), math.sin(start_yaw)
+        dx, dy = (pos[:2] - start_pos) / dt
+        velocity = np.array([c * dx + s * dy, -s * dx + c * dy, wrap_angle(yaw - start_yaw) / dt])
+        upright = sim.torso_upright()
+        fell = upright < FALL_UPRIGHT or not FALL_HEIGHT_M[0] < pos[2] < FALL_HEIGHT_M[1]
+        self._last_velocity = velocity
+        self._last_power = power
+        return StepState(
+            sim.time - self._t0,
+            dt,
+            velocity,
+            pos[:2].copy(),
+            yaw,
+            upright,
+            float(pos[2]),
+            power,
+            bool(fell),
+        )
+
+    # ------------------------------------------------------------- observation
+    def _observe(
+        self, command: FloatArray, position: FloatArray, yaw: float
+    ) -> npt.NDArray[np.float32]:
+        cfg, sim, walker = self.config, self.sim, self.walker
+        values: dict[str, FloatArray] = {
+            "accelerometer": sim.accelerometer() / 9.81,
+            "gyro": sim.gyro(),
+            "joint_angles": sim.joint_angles(),
+            "paw_contacts": sim.paw_contacts().astype(np.float64),
+        }
+        if walker is not None:
+            phase = 2.0 * np.pi * walker.last.leg_phase
+            values["leg_phase"] = np.stack([np.sin(phase), np.cos(phase)], axis=1).reshape(-1)
+            values["gait_params"] = to_normalized(walker.params, cfg.gait_fields)
+            values["planned_velocity"] = walker.body_path.state(walker.t).velocity_b
+        else:
+            angle = 2.0 * np.pi * self._episode_t / self.base_params.cycle_time_s
+            values["clock"] = np.array([math.sin(angle), math.cos(angle)])
+        task_obs = self.task.observation(self._episode_t, position, yaw)
+        start = 0
+        for name, size in self.task.obs_entries:
+            values[name] = task_obs[start : start + size]
+            start += size
+        if cfg.privileged_obs:
+            values["trunk_velocity"] = self._last_velocity
+        obs = self.layout.assemble(values)
+        if cfg.obs_noise_std > 0.0:
+            s = self.layout.sensor_slice
+            obs[s] += self.np_random.normal(0.0, cfg.obs_noise_std, s.stop - s.start)
+        np.clip(obs, self.layout.low, self.layout.high, out=obs)
+        return obs.astype(np.float32)
+
+    def _info(
+        self, command: FloatArray, state: StepState | None, terms: dict[str, float]
+    ) -> dict[str, Any]:
+        info: dict[str, Any] = {f"reward_{name}": value for name, value in terms.items()}
+        info["t"] = self._episode_t
+        info["command"] = np.array(command, dtype=np.float64)
+        info["trunk_velocity"] = self._last_velocity.copy()
+        info["power_w"] = self._last_power
+        info["fell"] = bool(state.fell) if state is not None else False
+        info["success"] = self.task.success()
+        if isinstance(self.task, TrackTask):
+            info["command_kind"] = self.task.current(self._episode_t).kind
+        if self.walker is not None:
+            info.update(self.walker.counters._asdict())
+            info["gait_params"] = to_normalized(self.walker.params, self.config.gait_fields)
+        return info
+
+    # ------------------------------------------------------------------ render
+    def render(self) -> npt.NDArray[np.uint8] | None:
+        """A frame (``rgb_array``) or the viewer (``human``); None without a render mode."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode to gym.make")
+            return None
+        if self._renderer is None:
+            from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
+
+            camera = {**_RENDER_CAMERA, "trackbodyid": self.sim.model.body("torso").id}
+            self._renderer = MujocoRenderer(
+                self.sim.model,
+                self.sim.data,
+                camera,
+                self.config.width,
+                self.config.height,
+                camera_id=-1,
+            )
+        frame = self._renderer.render(self.render_mode)
+        return None if frame is None else np.asarray(frame, dtype=np.uint8)
+
+    def close(self) -> None:
+        """Releases the renderer."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None

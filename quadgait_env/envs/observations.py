@@ -1,0 +1,84 @@
+"""The observation vector and its documented index table.
+
+Entries, in order (sizes in brackets; the walker entries are absent in the ``joints`` mode,
+which has a free-running clock instead; task entries depend on the task):
+
+| entry | size | meaning |
+|---|---|---|
+| ``accelerometer`` | 3 | the G-sensor: specific force, trunk frame, in g (+1 z upright) |
+| ``gyro`` | 3 | trunk angular velocity, trunk frame, rad/s (a simulation extra) |
+| ``joint_angles`` | 12 | leg joints, leg order LF, RF, LH, RH; rotator, elevator, knee, rad |
+| ``paw_contacts`` | 4 | paw switches, 1 on the ground |
+| ``leg_phase`` | 8 | walker modes: (sin, cos) of each leg's phase in its cycle |
+| ``gait_params`` | k | walker modes: the walker's current gait parameters, normalised to [-1, 1] |
+| ``planned_velocity`` | 3 | walker modes: the body path's planned (vx, vy, ω), body frame |
+| ``clock`` | 2 | ``joints`` mode: (sin, cos) of a free-running clock of the preset's cycle time |
+| ``command`` | 3 | Track, Waypoints: the task's commanded (vx, vy, ω) |
+| ``waypoint_b`` | 2 | Waypoints: the next waypoint in the heading frame, m |
+| ``trunk_velocity`` | 3 | with ``privileged_obs``: measured mean (vx, vy, ω) over the last step |
+
+All entries are finite float32 copies, clipped to the bounds of the observation space
+(`ENTRY_BOUNDS`, far outside what a walking robot produces). Sensor entries (the first four) get
+the configured Gaussian noise.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["ObservationLayout"]
+
+FloatArray = npt.NDArray[np.float64]
+
+#: Entries that are sensor readings and receive observation noise.
+SENSOR_ENTRIES = ("accelerometer", "gyro", "joint_angles", "paw_contacts")
+
+#: (low, high) of each entry in the observation space.
+ENTRY_BOUNDS: dict[str, tuple[float, float]] = {
+    "accelerometer": (-20.0, 20.0),
+    "gyro": (-50.0, 50.0),
+    "joint_angles": (-np.pi, np.pi),
+    "paw_contacts": (0.0, 1.0),
+    "leg_phase": (-1.0, 1.0),
+    "gait_params": (-1.0, 1.0),
+    "planned_velocity": (-5.0, 5.0),
+    "clock": (-1.0, 1.0),
+    "command": (-5.0, 5.0),
+    "waypoint_b": (-50.0, 50.0),
+    "trunk_velocity": (-5.0, 5.0),
+}
+
+
+class ObservationLayout:
+    """Names, sizes and slices of the observation entries.
+
+    Args:
+        entries: ``(name, size)`` in order.
+    """
+
+    def __init__(self, entries: list[tuple[str, int]]) -> None:
+        self.entries = list(entries)
+        self.slices: dict[str, slice] = {}
+        start = 0
+        for name, size in self.entries:
+            self.slices[name] = slice(start, start + size)
+            start += size
+        self.size = start
+        sensor = [self.slices[n] for n in SENSOR_ENTRIES if n in self.slices]
+        self.sensor_slice = slice(sensor[0].start, sensor[-1].stop) if sensor else slice(0, 0)
+        self.low = np.empty(self.size)
+        self.high = np.empty(self.size)
+        for name, sl in self.slices.items():
+            self.low[sl], self.high[sl] = ENTRY_BOUNDS[name]
+
+    def structure(self) -> dict[str, list[int]]:
+        """``{entry: [indices]}``, the observation's index table."""
+        return {name: list(range(s.start, s.stop)) for name, s in self.slices.items()}
+
+    def assemble(self, values: dict[str, FloatArray]) -> FloatArray:
+        """The observation (float64) from each entry's values."""
+        out = np.empty(self.size)
+        for name, s in self.slices.items():
+            out[s] = values[name]
+        return out

@@ -1,0 +1,78 @@
+"""Reward terms as small functions of a `StepState`, weighted by the task's config.
+
+Every term is returned in ``info`` as ``reward_<name>`` (already weighted); the reward is their
+sum, in the order the task lists them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.errors import ConfigError
+
+__all__ = ["RewardTerm", "StepState", "tracking", "weighted_terms"]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class StepState:
+    """What happened over one agent step (measured on the simulated robot).
+
+    Attributes:
+        t: simulation time at the end of the step, s.
+        dt: length of the step, s.
+        velocity_b: (3,) mean trunk (vx, vy, ω) over the step, in the heading frame at its start.
+        position_w: (2,) trunk (x, y) in the world at the end, m.
+        yaw: trunk heading at the end, rad.
+        upright: z of the trunk's z axis (1 upright).
+        height: trunk height above the floor, m.
+        power_w: mean mechanical power of the leg servos, sum of |τ q̇|, W.
+        fell: the trunk tilted or dropped outside the documented bounds.
+    """
+
+    t: float
+    dt: float
+    velocity_b: FloatArray
+    position_w: FloatArray
+    yaw: float
+    upright: float
+    height: float
+    power_w: float
+    fell: bool
+
+
+#: A reward term: a function of the step's state (and the task's command) to an unweighted value.
+RewardTerm = Callable[[StepState, FloatArray], float]
+
+
+def tracking(error: float, sigma: float) -> float:
+    """``exp(-(error / sigma)²)``: 1 on target, falling off over ``sigma``."""
+    return math.exp(-((error / sigma) ** 2))
+
+
+def weighted_terms(
+    terms: Mapping[str, RewardTerm],
+    weights: Mapping[str, float],
+    state: StepState,
+    command: FloatArray,
+) -> dict[str, float]:
+    """Each term times its weight, in the order of ``terms``."""
+    return {name: weights[name] * fn(state, command) for name, fn in terms.items()}
+
+
+def merge_weights(
+    defaults: Mapping[str, float], overrides: Mapping[str, float], task: str
+) -> dict[str, float]:
+    """The task's default weights with ``overrides``; an unknown term is rejected by name."""
+    unknown = sorted(set(overrides) - set(defaults))
+    if unknown:
+        raise ConfigError(
+            f"unknown reward term(s) {unknown} for task {task!r}; allowed: {list(defaults)}"
+        )
+    return {**defaults, **{k: float(v) for k, v in overrides.items()}}
