@@ -124,11 +124,10 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         cfg = self.config
         entries = [("accelerometer", 3), ("gyro", 3), ("joint_angles", 12), ("paw_contacts", 4)]
         if cfg.uses_walker:
-            entries += [
-                ("leg_phase", 8),
-                ("gait_params", len(cfg.gait_fields)),
-                ("planned_velocity", 3),
-            ]
+            entries += [("leg_phase", 8)]
+            if cfg.action_mode in (ActionMode.GAIT, ActionMode.FULL):
+                entries += [("gait_params", len(cfg.gait_fields))]
+            entries += [("planned_velocity", 3)]
         else:
             entries += [("clock", 2)]
         entries += list(self.task.obs_entries)
@@ -152,6 +151,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._episode_t = 0.0
         self._t0 = self.sim.time
         self._requested = None
+        self._last_gait_action: FloatArray | None = None
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
         position, yaw = self.sim.torso_position()[:2], self.sim.torso_yaw()
@@ -174,8 +174,11 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         mode = cfg.action_mode
         k = len(cfg.gait_fields)
         if walker is not None:
-            if mode in (ActionMode.GAIT, ActionMode.FULL):
+            if mode in (ActionMode.GAIT, ActionMode.FULL) and not np.array_equal(
+                a[:k], self._last_gait_action
+            ):
                 walker.set_params(from_normalized(a[:k], self.base_params, cfg.gait_fields))
+                self._last_gait_action = a[:k].copy()
             if mode in (ActionMode.COMMAND, ActionMode.FULL):
                 self._request(command + a[-3:] * self._max_velocity, force=True)
             else:
@@ -189,7 +192,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             if walker is not None:
                 sim.set_targets(walker.tick(cfg.control_dt_s).joint_targets)
             sim.step(self.n_substeps)
-            power += float(np.abs(sim.actuator_forces() * sim.joint_velocities()).sum())
+            power += sim.leg_power()
         self._episode_t += cfg.agent_dt_s
         state = self._measure(start_pos, start_yaw, power / cfg.agent_step_ticks)
         self.task.update(state)
@@ -262,7 +265,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if walker is not None:
             phase = 2.0 * np.pi * walker.last.leg_phase
             values["leg_phase"] = np.stack([np.sin(phase), np.cos(phase)], axis=1).reshape(-1)
-            values["gait_params"] = to_normalized(walker.params, cfg.gait_fields)
+            if "gait_params" in self.layout.slices:
+                values["gait_params"] = to_normalized(walker.params, cfg.gait_fields)
             values["planned_velocity"] = walker.body_path.state(walker.t).velocity_b
         else:
             angle = 2.0 * np.pi * self._episode_t / self.base_params.cycle_time_s

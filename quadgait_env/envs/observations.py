@@ -10,7 +10,7 @@ which has a free-running clock instead; task entries depend on the task):
 | ``joint_angles`` | 12 | leg joints, leg order LF, RF, LH, RH; rotator, elevator, knee, rad |
 | ``paw_contacts`` | 4 | paw switches, 1 on the ground |
 | ``leg_phase`` | 8 | walker modes: (sin, cos) of each leg's phase in its cycle |
-| ``gait_params`` | k | walker modes: the walker's current gait parameters, normalised to [-1, 1] |
+| ``gait_params`` | k | ``gait``, ``full``: the walker's gait parameters, normalised to [-1, 1] |
 | ``planned_velocity`` | 3 | walker modes: the body path's planned (vx, vy, ω), body frame |
 | ``clock`` | 2 | ``joints`` mode: (sin, cos) of a free-running clock of the preset's cycle time |
 | ``command`` | 3 | Track, Waypoints: the task's commanded (vx, vy, ω) |

@@ -236,6 +236,15 @@ class RobotSim:
         """(12,) leg joint velocities, rad/s."""
         return self.data.qvel[self._leg_dof].copy()
 
+    def leg_power(self) -> float:
+        """Mechanical power of the leg servos now, the sum of |τ q̇| over the 12 joints, W."""
+        d = self.data
+        return float(
+            np.dot(
+                np.abs(d.actuator_force[:N_LEG_JOINTS]), np.abs(d.actuator_velocity[:N_LEG_JOINTS])
+            )
+        )
+
     def servo_targets(self) -> FloatArray:
         """(12,) the rate-limited leg servo targets now applied, rad."""
         return self.data.act[:N_LEG_JOINTS].copy()

@@ -126,15 +126,18 @@ class GaitParams:
     phase_offsets: tuple[float, float, float, float] = GAIT_PATTERNS["crawl"]
 
     def __post_init__(self) -> None:
+        # Runs for every agent step of the gait action mode: kept to plain comparisons.
         for name, (low, high) in PARAM_BOUNDS.items():
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ConfigError(f"{name} must be a number, got {value!r}")
-            check_finite(name, value)
+            if not math.isfinite(value):
+                raise ConfigError(f"{name} must be finite, got {value!r}")
             if not low <= value <= high:
                 unit = _UNITS.get(name, "")
                 raise ConfigError(f"{name} must be in [{low}, {high}]{unit}, got {value!r}")
-            object.__setattr__(self, name, float(value))
+            if type(value) is not float:
+                object.__setattr__(self, name, float(value))
         offsets = tuple(self.phase_offsets)
         if len(offsets) != len(LEGS):
             raise ConfigError(f"phase_offsets must have one entry per leg {LEGS}, got {offsets!r}")

@@ -338,7 +338,8 @@ class Walker:
             dx, dy = ux / speed, uy / speed
             # Joint rates per m/s of foot speed in this direction, over each servo's limit.
             load = max(abs(a * dx + b * dy) for a, b in zip(rates_x, rates_y, strict=True))
-            scale = min(scale, cfg.swing_speed_margin / (load * speed * peak))
+            if load > 1e-9:  # zero only where the neutral point is out of reach (the IK clamps)
+                scale = min(scale, cfg.swing_speed_margin / (load * speed * peak))
             scale = min(scale, 2.0 * cfg.max_reach_m / (speed * stance_s))
         return scale
 

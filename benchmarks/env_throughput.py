@@ -1,0 +1,177 @@
+"""Env overhead: physics steps per second inside the env vs raw mj_step loops (same run).
+
+    python benchmarks/env_throughput.py [--steps 3000] [--repeats 3]
+
+For each configuration the env is stepped (resets excluded from the timing) and its physics
+steps per second (agent steps x ticks x substeps) are compared with
+
+- ``ratio``: a raw ``mj_step`` loop on the same model with constant controls, the robot standing
+  as the env leaves it after a reset (the issue's definition);
+- ``ratio_vs_replay``: a raw loop replaying the controls the env produced, so the robot walks as
+  it did in the env: the same physics, none of the env's or the walker's Python.
+
+Gymnasium's Ant-v5 (no controller at all) is measured the same way for reference.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import os
+import statistics
+import time
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+
+import quadgait_env  # noqa: F401  (registers the ids)
+from quadgait_env.gait.params import to_normalized
+
+
+def raw_rate(model: Any, data: Any, steps: int) -> float:
+    """Physics steps per second of a bare loop from ``data`` with its controls held."""
+    data = copy.copy(data)
+    start = time.perf_counter()
+    mujoco.mj_step(model, data, 1)
+    for _ in range(steps - 1):
+        mujoco.mj_step(model, data)
+    return steps / (time.perf_counter() - start)
+
+
+def replay_rate(model: Any, data: Any, controls: list[np.ndarray], substeps: int) -> float:
+    """Physics steps per second of a bare loop replaying recorded controls."""
+    data = copy.copy(data)
+    start = time.perf_counter()
+    for ctrl in controls:
+        data.ctrl[:] = ctrl
+        mujoco.mj_step(model, data, substeps)
+    return len(controls) * substeps / (time.perf_counter() - start)
+
+
+def env_rate(
+    env: gym.Env, steps: int, policy: str, physics_per_step: int, record: Any = None
+) -> float:
+    rng = np.random.default_rng(0)
+    env.reset(seed=0)
+    unwrapped: Any = env.unwrapped
+    hold = np.zeros(env.action_space.shape, dtype=np.float32)
+    if policy == "hold" and hasattr(unwrapped, "base_params"):
+        hold = to_normalized(unwrapped.base_params, unwrapped.config.gait_fields).astype(np.float32)
+    elapsed, done_steps = 0.0, 0
+    while done_steps < steps:
+        action = (
+            hold
+            if policy == "hold"
+            else rng.uniform(-1, 1, env.action_space.shape).astype(np.float32)
+        )
+        start = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(action)
+        elapsed += time.perf_counter() - start
+        done_steps += 1
+        if terminated or truncated:
+            env.reset()
+    return done_steps * physics_per_step / elapsed
+
+
+def record_controls(env: gym.Env, steps: int, policy: str) -> tuple[Any, list[np.ndarray]]:
+    """The state after a reset, and the controls of each control tick of a run."""
+    unwrapped: Any = env.unwrapped
+    sim = unwrapped.sim
+    env.reset(seed=0)
+    start = copy.copy(sim.data)
+    controls: list[np.ndarray] = []
+    original = sim.step
+
+    def step(n: int = 1) -> None:
+        original(n)
+        controls.append(sim.data.ctrl.copy())
+
+    sim.step = step
+    try:
+        env_rate(env, steps, policy, 1)
+    finally:
+        sim.step = original
+    return start, controls
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--steps", type=int, default=3000, help="agent steps per measurement")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/env_throughput.json"))
+    args = parser.parse_args()
+    results: dict[str, Any] = {}
+    cases = [
+        (
+            "QuadGait-Speed-v0 gait, held action",
+            "QuadGait-Speed-v0",
+            {"action_mode": "gait"},
+            "hold",
+        ),
+        (
+            "QuadGait-Speed-v0 gait, random actions",
+            "QuadGait-Speed-v0",
+            {"action_mode": "gait"},
+            "random",
+        ),
+        (
+            "QuadGait-Track-v0 command, random actions",
+            "QuadGait-Track-v0",
+            {"action_mode": "command"},
+            "random",
+        ),
+        (
+            "QuadGait-Speed-v0 joints, random actions",
+            "QuadGait-Speed-v0",
+            {"action_mode": "joints"},
+            "random",
+        ),
+        ("Ant-v5 (reference), random actions", "Ant-v5", {}, "random"),
+    ]
+    for label, env_id, kwargs, policy in cases:
+        env = gym.make(env_id, **kwargs)
+        unwrapped: Any = env.unwrapped
+        ours = env_id.startswith("QuadGait")
+        per_step = (
+            unwrapped.config.agent_step_ticks * unwrapped.n_substeps
+            if ours
+            else unwrapped.frame_skip
+        )
+        model = unwrapped.sim.model if ours else unwrapped.model
+        env.reset(seed=0)
+        standing = copy.copy(unwrapped.sim.data if ours else unwrapped.data)
+        start, controls = record_controls(env, args.steps, policy) if ours else (None, [])
+        rows = []
+        for _ in range(args.repeats):
+            inside = env_rate(env, args.steps, policy, per_step)
+            raw = raw_rate(model, standing, args.steps * per_step // 4)
+            replay = replay_rate(model, start, controls, unwrapped.n_substeps) if ours else raw
+            rows.append((raw, replay, inside))
+        raw, replay, inside = (statistics.median(col) for col in zip(*rows, strict=True))
+        results[label] = {
+            "raw_physics_steps_per_s": raw,
+            "replay_physics_steps_per_s": replay,
+            "env_physics_steps_per_s": inside,
+            "ratio": raw / inside,
+            "ratio_vs_replay": replay / inside,
+        }
+        print(
+            f"{label:<44} raw {raw:7.0f}/s  replay {replay:7.0f}/s  env {inside:7.0f}/s  "
+            f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}"
+        )
+        env.close()
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = args.out.with_suffix(".part")
+    tmp.write_text(json.dumps(results, indent=2))
+    os.replace(tmp, args.out)
+    print(f"written {args.out}")
+
+
+if __name__ == "__main__":
+    main()

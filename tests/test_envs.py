@@ -1,0 +1,268 @@
+"""The Gymnasium environments: checkers, invariants, determinism, bad input, rendering, vec envs."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import quadgait_env
+from quadgait_env.envs.env import QuadGaitEnv
+from quadgait_env.errors import ConfigError, QuadGaitError
+
+IDS = list(quadgait_env.ENV_IDS)
+MODES = ["gait", "command", "full", "joints"]
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("mode", MODES)
+def test_gymnasium_and_sb3_checkers_pass_without_warnings(env_id: str, mode: str) -> None:
+    env = gym.make(env_id, action_mode=mode)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        # The render modes are checked below: "human" needs a display.
+        check_env(env.unwrapped, skip_render_check=True)
+        sb3_check_env(env.unwrapped, warn=True)
+    assert [str(w.message) for w in caught] == []
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_hundred_random_episodes_are_finite_and_terms_sum_exactly(env_id: str) -> None:
+    env = gym.make(env_id, max_episode_steps=25)
+    env.action_space.seed(0)
+    for episode in range(100):
+        obs, info = env.reset(seed=episode)
+        assert np.isfinite(obs).all() and env.observation_space.contains(obs)
+        done = False
+        while not done:
+            obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+            assert np.isfinite(obs).all() and obs.dtype == np.float32
+            assert env.observation_space.contains(obs)
+            terms = [v for k, v in info.items() if k.startswith("reward_")]
+            total = 0.0
+            for v in terms:
+                total += v
+            assert total == reward and len(terms) >= 4
+            for key in ("stitches", "clamped_ik", "clamped_requests", "trunk_velocity", "fell"):
+                assert key in info
+            done = terminated or truncated
+    env.close()
+
+
+def _rollout(env: gym.Env, seed: int, steps: int) -> tuple[list[np.ndarray], list[float]]:
+    obs, _ = env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    observations, rewards = [obs], []
+    for _ in range(steps):
+        obs, reward, terminated, truncated, _ = env.step(rng.uniform(-1, 1, env.action_space.shape))
+        observations.append(obs)
+        rewards.append(reward)
+        if terminated or truncated:
+            break
+    return observations, rewards
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_same_seed_same_rollout_bit_for_bit(env_id: str) -> None:
+    a = _rollout(gym.make(env_id, action_mode="full", obs_noise_std=0.01), 7, 60)
+    b = _rollout(gym.make(env_id, action_mode="full", obs_noise_std=0.01), 7, 60)
+    assert len(a[0]) == len(b[0])
+    for x, y in zip(a[0], b[0], strict=True):
+        np.testing.assert_array_equal(x, y)
+    assert a[1] == b[1]
+
+
+def test_reset_is_not_affected_by_earlier_steps() -> None:
+    env = gym.make("QuadGait-Track-v0", action_mode="full")
+    first, _ = env.reset(seed=3)
+    for _ in range(40):
+        env.step(env.action_space.sample())
+    again, _ = env.reset(seed=3)
+    np.testing.assert_array_equal(first, again)
+    fresh, _ = gym.make("QuadGait-Track-v0", action_mode="full").reset(seed=3)
+    np.testing.assert_array_equal(first, fresh)
+
+
+#: Observation entries allowed to stay constant over an episode, and why.
+DOCUMENTED_CONSTANT = {
+    # Speed asks for straight ahead only: no lateral or turning plan in the gait mode.
+    ("QuadGait-Speed-v0", "gait"): {"planned_velocity[1]", "planned_velocity[2]"},
+    # The pure-pursuit command and so the plan never ask for sideways motion.
+    ("QuadGait-Waypoints-v0", "gait"): {"planned_velocity[1]", "command[1]"},
+    ("QuadGait-Waypoints-v0", "command"): {"command[1]"},
+    ("QuadGait-Waypoints-v0", "joints"): {"command[1]"},
+}
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("mode", ["gait", "command", "joints"])
+def test_no_observation_element_is_constant_over_an_episode(env_id: str, mode: str) -> None:
+    env = gym.make(env_id, action_mode=mode)
+    env.action_space.seed(1)
+    observations = [env.reset(seed=1)[0]]
+    for _ in range(300):
+        obs, _, terminated, truncated, _ = env.step(0.3 * env.action_space.sample())
+        observations.append(obs)
+        if terminated or truncated:
+            break
+    stacked = np.array(observations)
+    constant = set()
+    for name, indices in env.unwrapped.observation_structure.items():
+        for j, i in enumerate(indices):
+            if np.ptp(stacked[:, i]) == 0.0:
+                constant.add(f"{name}[{j}]")
+    assert constant <= DOCUMENTED_CONSTANT.get((env_id, mode), set())
+
+
+def test_observations_do_not_share_memory() -> None:
+    env = gym.make("QuadGait-Speed-v0")
+    a, _ = env.reset(seed=0)
+    b, *_ = env.step(env.action_space.sample())
+    assert not np.shares_memory(a, b)
+
+
+@pytest.mark.parametrize("bad", [[np.nan] * 6, [np.inf] * 6, [0.0] * 5, [[0.0] * 6], "fast"])
+def test_bad_actions_raise_a_clear_error(bad: object) -> None:
+    env = gym.make("QuadGait-Speed-v0")
+    env.reset(seed=0)
+    with pytest.raises(QuadGaitError, match="action"):
+        env.unwrapped.step(bad)
+
+
+def test_out_of_range_actions_are_clipped() -> None:
+    results = []
+    for scale in (1.0, 7.5):
+        env = gym.make("QuadGait-Track-v0", action_mode="full")
+        env.reset(seed=2)
+        action = scale * np.array([1, -1, 1, -1, 1, -1, 1, 0.5, -1], dtype=np.float64)
+        results.append(env.unwrapped.step(np.clip(action, -scale, scale))[0])
+    np.testing.assert_array_equal(results[0], results[1])
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"speed": 3}, r"unknown keyword argument\(s\) \['speed'\]; allowed:"),
+        ({"action_mode": "torque"}, "unknown action_mode 'torque'; allowed: 'gait', 'command'"),
+        ({"agent_step_ticks": 0}, r"agent_step_ticks must be in \[1, 1000\]"),
+        ({"agent_step_ticks": 2.5}, "whole number"),
+        ({"physics_dt_s": 0.003}, "whole multiple"),
+        ({"reward_weights": {"speedy": 1.0}}, r"unknown reward term\(s\) \['speedy'\]"),
+        ({"command_ranges": {"vz_mps": 1.0}}, "unknown command_ranges key"),
+        ({"obs_noise_std": -1.0}, "obs_noise_std"),
+        ({"gait_fields": ("beta", "wings")}, "unknown gait field 'wings'"),
+        ({"preset": "gallop"}, "unknown preset 'gallop'"),
+        ({"robot": "ers7"}, "unknown robot 'ers7'"),
+        ({"render_mode": "ascii"}, "unknown render_mode 'ascii'"),
+    ],
+)
+def test_bad_keyword_arguments_raise_naming_them(kwargs: dict, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        gym.make("QuadGait-Speed-v0", **kwargs)
+
+
+def test_agent_step_length_sets_render_fps_and_episode_time() -> None:
+    env = gym.make("QuadGait-Speed-v0", agent_step_ticks=25)
+    assert env.unwrapped.metadata["render_fps"] == pytest.approx(1 / 0.2)
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.zeros(6))
+    assert info["t"] == pytest.approx(0.2)
+    assert gym.make("QuadGait-Speed-v0").unwrapped.metadata["render_fps"] == pytest.approx(31.25)
+
+
+def test_gait_actions_reach_the_walker_and_joint_actions_bypass_it() -> None:
+    env = gym.make("QuadGait-Speed-v0", action_mode="gait")
+    env.reset(seed=0)
+    env.step(np.ones(6))
+    walker = env.unwrapped.walker
+    assert walker.params.beta == 1.0 and walker.params.step_height_m == 0.06
+    joints = gym.make("QuadGait-Speed-v0", action_mode="joints")
+    joints.reset(seed=0)
+    assert joints.unwrapped.walker is None
+    joints.step(np.full(12, 0.2))
+    assert not np.allclose(joints.unwrapped.sim.servo_targets(), joints.unwrapped._q_stand)
+
+
+def test_the_tuned_crawl_walks_forward_in_the_speed_task() -> None:
+    env = gym.make("QuadGait-Speed-v0")
+    env.reset(seed=0)
+    neutral = np.zeros(6)  # the preset itself: action 0 is the middle of each bound, so hold it
+    base = env.unwrapped.base_params
+    from quadgait_env.gait.params import TUNABLE_FIELDS, to_normalized
+
+    hold = to_normalized(base, TUNABLE_FIELDS)
+    total_forward = 0.0
+    for _ in range(150):
+        _, _, terminated, _, info = env.step(hold)
+        total_forward += info["reward_forward"]
+        assert not terminated
+    assert neutral.shape == hold.shape
+    assert env.unwrapped.sim.torso_position()[0] > 0.1
+    assert total_forward > 0.0
+
+
+def test_rgb_array_rendering_headless() -> None:
+    env = gym.make("QuadGait-Speed-v0", render_mode="rgb_array", width=96, height=64)
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (64, 96, 3) and frame.dtype == np.uint8
+    assert frame.std() > 5.0
+    env.close()
+
+
+def test_subproc_vec_env_with_two_workers() -> None:
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    # "module:id" makes each worker import the package, which registers the ids there too.
+    vec = make_vec_env(
+        "quadgait_env:QuadGait-Track-v0", n_envs=2, seed=0, vec_env_cls=SubprocVecEnv
+    )
+    obs = vec.reset()
+    assert obs.shape == (2, vec.observation_space.shape[0])
+    for _ in range(20):
+        obs, rewards, dones, infos = vec.step(
+            np.array([vec.action_space.sample() for _ in range(2)])
+        )
+        assert np.isfinite(obs).all() and rewards.shape == (2,)
+        assert all("reward_track_lin" in info for info in infos)
+    vec.close()
+
+
+def _make_speed() -> gym.Env:
+    return gym.make("QuadGait-Speed-v0")
+
+
+def test_subproc_vec_env_from_gym_make_factories() -> None:
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    vec = SubprocVecEnv([_make_speed, _make_speed])
+    vec.seed(0)
+    vec.reset()
+    for _ in range(10):
+        obs, rewards, _, _ = vec.step(np.zeros((2, 6), dtype=np.float32))
+    assert np.isfinite(obs).all() and rewards.shape == (2,)
+    vec.close()
+
+
+@pytest.mark.parametrize("order", ["quadgait_env, gymnasium", "gymnasium, quadgait_env"])
+def test_import_registers_the_ids_in_either_order(order: str) -> None:
+    code = f"import {order}; import gymnasium; print(sorted(k for k in gymnasium.registry if 'QuadGait' in k))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == str(sorted(quadgait_env.ENV_IDS))
+
+
+def test_direct_construction_matches_make() -> None:
+    env = QuadGaitEnv("track", action_mode="command")
+    assert env.action_space.shape == (3,)
+    assert (
+        gym.make("QuadGait-Track-v0", action_mode="command").observation_space
+        == env.observation_space
+    )
