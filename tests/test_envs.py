@@ -228,9 +228,7 @@ def test_subproc_vec_env_with_two_workers() -> None:
     obs = vec.reset()
     assert obs.shape == (2, vec.observation_space.shape[0])
     for _ in range(20):
-        obs, rewards, dones, infos = vec.step(
-            np.array([vec.action_space.sample() for _ in range(2)])
-        )
+        obs, rewards, _, infos = vec.step(np.array([vec.action_space.sample() for _ in range(2)]))
         assert np.isfinite(obs).all() and rewards.shape == (2,)
         assert all("reward_track_lin" in info for info in infos)
     vec.close()
@@ -254,7 +252,8 @@ def test_subproc_vec_env_from_gym_make_factories() -> None:
 
 @pytest.mark.parametrize("order", ["quadgait_env, gymnasium", "gymnasium, quadgait_env"])
 def test_import_registers_the_ids_in_either_order(order: str) -> None:
-    code = f"import {order}; import gymnasium; print(sorted(k for k in gymnasium.registry if 'QuadGait' in k))"
+    ids = "sorted(k for k in gymnasium.registry if 'QuadGait' in k)"
+    code = f"import {order}; import gymnasium; print({ids})"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == str(sorted(quadgait_env.ENV_IDS))
 

@@ -117,7 +117,10 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._upper = self.sim.robot.leg_joint_upper
         self._episode_t = 0.0
         self._requested: FloatArray | None = None
+        self._last_gait_action: FloatArray | None = None
         self._last_velocity = np.zeros(3)
+        self._last_power = 0.0
+        self._t0 = 0.0
 
     # ------------------------------------------------------------------ layout
     def _entries(self) -> list[tuple[str, int]]:
@@ -151,7 +154,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._episode_t = 0.0
         self._t0 = self.sim.time
         self._requested = None
-        self._last_gait_action: FloatArray | None = None
+        self._last_gait_action = None
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
         position, yaw = self.sim.torso_position()[:2], self.sim.torso_yaw()
@@ -174,8 +177,9 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         mode = cfg.action_mode
         k = len(cfg.gait_fields)
         if walker is not None:
-            if mode in (ActionMode.GAIT, ActionMode.FULL) and not np.array_equal(
-                a[:k], self._last_gait_action
+            last = self._last_gait_action
+            if mode in (ActionMode.GAIT, ActionMode.FULL) and (
+                last is None or not np.array_equal(a[:k], last)
             ):
                 walker.set_params(from_normalized(a[:k], self.base_params, cfg.gait_fields))
                 self._last_gait_action = a[:k].copy()
