@@ -6,6 +6,7 @@ one, or a unit test alike.
 
 from __future__ import annotations
 
+from quadgait_env.gait.air_path import AirPath, plan_air_path
 from quadgait_env.gait.body_path import (
     BodyPath,
     BodyPathLimits,
@@ -15,7 +16,9 @@ from quadgait_env.gait.body_path import (
     arc_state,
     wrap_angle,
 )
+from quadgait_env.gait.clock import GaitClock, Ramp
 from quadgait_env.gait.kinematics import IKResult, LegKinematics
+from quadgait_env.gait.legs import Legs, LegState
 from quadgait_env.gait.params import (
     GAIT_PATTERNS,
     PARAM_BOUNDS,
@@ -24,6 +27,14 @@ from quadgait_env.gait.params import (
     from_normalized,
     to_normalized,
 )
+from quadgait_env.gait.placement import Placement, place_foot, spread_factor
+from quadgait_env.gait.program import (
+    Event,
+    EventKind,
+    ProgramPlayer,
+    random_transition_program,
+    scripted_tour,
+)
 from quadgait_env.gait.spline import (
     HERMITE_CUBIC,
     HERMITE_QUINTIC,
@@ -31,6 +42,7 @@ from quadgait_env.gait.spline import (
     cubic_hermite,
     quintic_hermite,
 )
+from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerCounters, WalkerOutput
 
 __all__ = [
     "GAIT_PATTERNS",
@@ -38,19 +50,37 @@ __all__ = [
     "HERMITE_QUINTIC",
     "PARAM_BOUNDS",
     "TUNABLE_FIELDS",
+    "AirPath",
     "BodyPath",
     "BodyPathLimits",
     "BodyState",
+    "Event",
+    "EventKind",
+    "GaitClock",
     "GaitParams",
     "IKResult",
     "LegKinematics",
+    "LegState",
+    "Legs",
     "PathOrder",
+    "Placement",
     "PolySegment",
+    "ProgramPlayer",
+    "Ramp",
     "StitchReport",
+    "Walker",
+    "WalkerConfig",
+    "WalkerCounters",
+    "WalkerOutput",
     "arc_state",
     "cubic_hermite",
     "from_normalized",
+    "place_foot",
+    "plan_air_path",
     "quintic_hermite",
+    "random_transition_program",
+    "scripted_tour",
+    "spread_factor",
     "to_normalized",
     "wrap_angle",
 ]

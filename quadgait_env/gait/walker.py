@@ -296,15 +296,20 @@ class Walker:
         self._requested = None
         return self._path.request_pose(self._t, pose, duration_s, end_velocity)  # type: ignore[arg-type]
 
-    def _request_twist(self, velocity: npt.ArrayLike, scale: float | None = None) -> StitchReport:
+    def _request_twist(
+        self, velocity: npt.ArrayLike, scale: float | None = None, replan: bool = False
+    ) -> StitchReport:
+        """Stitches a twist scaled to the gait; ``replan``: the walker re-plans an earlier
+        request for a new gait (a stitch, but not a new clamped request)."""
         twist, clamped = self._path.clamp_velocity(velocity)
         if scale is None:
             scale = self.gait_speed_scale(twist)
+        count = self._path.clamp_count
         report = self._path.request_velocity(self._t, twist * scale)
         self._requested = twist
-        if (clamped or scale < 1.0) and not report.clamped:
-            self._path.clamp_count += 1
+        if clamped or scale < 1.0:
             report = dataclasses.replace(report, clamped=True)
+        self._path.clamp_count = count + (report.clamped and not replan)
         return report
 
     def gait_speed_scale(self, twist: npt.ArrayLike) -> float:
@@ -412,7 +417,7 @@ class Walker:
             target = (self._requested * scale).tolist()
             now = self._path.target_twist_b.tolist()
             if any(abs(a - b) > 1e-12 for a, b in zip(target, now, strict=True)):
-                self._request_twist(self._requested, scale)
+                self._request_twist(self._requested, scale, replan=True)
 
     @staticmethod
     def _unit_neutrals(params: GaitParams) -> list[tuple[float, float]]:
