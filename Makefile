@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/python scripts/demo.py --out runs/demo
+	$(BIN)/python scripts/main.py --out runs/main
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

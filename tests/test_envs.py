@@ -15,6 +15,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 import quadgait_env
 from quadgait_env.envs.env import QuadGaitEnv
 from quadgait_env.errors import ConfigError, QuadGaitError
+from quadgait_env.gait.params import to_normalized
 
 IDS = list(quadgait_env.ENV_IDS)
 MODES = ["gait", "command", "full", "joints"]
@@ -107,11 +108,15 @@ def test_no_observation_element_is_constant_over_an_episode(env_id: str, mode: s
     env = gym.make(env_id, action_mode=mode)
     env.action_space.seed(1)
     observations = [env.reset(seed=1)[0]]
-    for _ in range(300):
-        obs, _, terminated, truncated, _ = env.step(0.3 * env.action_space.sample())
+    u = env.unwrapped
+    # Gait actions jitter around the preset (the middle of the bounds is not a gait that walks).
+    centre = to_normalized(u.base_params, u.config.gait_fields) if mode == "gait" else 0.0
+    for _ in range(600):
+        obs, _, terminated, truncated, _ = env.step(centre + 0.1 * env.action_space.sample())
         observations.append(obs)
         if terminated or truncated:
             break
+    assert len(observations) > 300, "the episode must be long enough to judge"
     stacked = np.array(observations)
     constant = set()
     for name, indices in env.unwrapped.observation_structure.items():

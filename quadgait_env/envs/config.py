@@ -108,6 +108,8 @@ class EnvConfig:
         obs_noise_std: standard deviation of Gaussian noise on the sensor observations.
         privileged_obs: include the measured trunk velocity (a simulation-only signal).
         settle_s: seconds of physics after a reset, standing, before the first step.
+        reset_noise_rad: each leg joint of the starting stance is offset by a uniform draw in
+            ±this (from the seeded generator), so that seeds give different episodes.
         width, height: rendered frame size, pixels.
     """
 
@@ -125,6 +127,7 @@ class EnvConfig:
     obs_noise_std: float = 0.0
     privileged_obs: bool = True
     settle_s: float = 0.3
+    reset_noise_rad: float = 0.02
     width: int = 480
     height: int = 480
 
@@ -157,6 +160,7 @@ class EnvConfig:
         check_in_range("joint_offset_rad", self.joint_offset_rad, 0.0, 3.0)
         check_in_range("obs_noise_std", self.obs_noise_std, 0.0, 10.0)
         check_in_range("settle_s", self.settle_s, 0.0, 10.0)
+        check_in_range("reset_noise_rad", self.reset_noise_rad, 0.0, 0.5)
         for name in ("width", "height"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or not 16 <= value <= 4096:

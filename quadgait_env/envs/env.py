@@ -7,6 +7,7 @@ The env loop only: the simulated robot (`RobotSim`), the walker (`Walker`), the 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
@@ -113,6 +114,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         )
         self.metadata = {**self.metadata, "render_fps": 1.0 / cfg.agent_dt_s}
         self._renderer: Any = None
+        #: Called after every physics step (for measurements such as foot slip); None: off.
+        self.on_substep: Callable[[RobotSim], None] | None = None
         self._lower = self.sim.robot.leg_joint_lower
         self._upper = self.sim.robot.leg_joint_upper
         self._episode_t = 0.0
@@ -149,7 +152,16 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         p = self.base_params
         if self.walker is not None:
             self.walker.reset(p)
-        self.sim.reset(self._q_stand, p.body_height_m, (0.0, 0.0, 0.0), p.body_pitch_rad)
+        noise = self.config.reset_noise_rad
+        start = self._q_stand + self.np_random.uniform(-noise, noise, self._q_stand.shape)
+        self.sim.reset(
+            np.clip(start, self._lower, self._upper),
+            p.body_height_m,
+            (0.0, 0.0, 0.0),
+            p.body_pitch_rad,
+        )
+        # The servos then bring the legs to the walker's stance while the robot settles.
+        self.sim.set_targets(self._q_stand)
         self.sim.step(round(self.config.settle_s / self.sim.dt))
         self._episode_t = 0.0
         self._t0 = self.sim.time
@@ -195,7 +207,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         for _ in range(cfg.agent_step_ticks):
             if walker is not None:
                 sim.set_targets(walker.tick(cfg.control_dt_s).joint_targets)
-            sim.step(self.n_substeps)
+            sim.step(self.n_substeps, self.on_substep)
             power += sim.leg_power()
         self._episode_t += cfg.agent_dt_s
         state = self._measure(start_pos, start_yaw, power / cfg.agent_step_ticks)

@@ -11,6 +11,7 @@ integration and the servo run inside ``mj_step``.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import mujoco
@@ -138,14 +139,20 @@ class RobotSim:
         if neck_q is not None:
             self._target[N_LEG_JOINTS:] = neck_q
 
-    def step(self, n: int = 1) -> None:
+    def step(self, n: int = 1, on_substep: Callable[[RobotSim], None] | None = None) -> None:
         """``n`` physics steps; each servo target moves toward its goal so as to reach it at the
         end of the ``n`` steps, no faster than the servo's speed limit (MuJoCo clamps the
-        target velocity to the actuator's control range)."""
+        target velocity to the actuator's control range). ``on_substep`` (a measurement) is
+        called after each physics step; the physics is the same with or without it."""
         d = self.data
         k = len(self._target)
         d.ctrl[:k] = (self._target - d.act[:k]) / (n * self.dt)
-        mujoco.mj_step(self.model, d, n)
+        if on_substep is None:
+            mujoco.mj_step(self.model, d, n)
+            return
+        for _ in range(n):
+            mujoco.mj_step(self.model, d)
+            on_substep(self)
 
     # --------------------------------------------------------------- accessors
     @property

@@ -80,12 +80,7 @@ class WalkerSim:
         """One control tick: the walker plans, the servos get its targets, physics runs."""
         out = self.walker.tick(self.control_dt)
         self.sim.set_targets(out.joint_targets)
-        if on_substep is None:
-            self.sim.step(self.n_substeps)
-        else:
-            for _ in range(self.n_substeps):
-                self.sim.step(1)
-                on_substep(self.sim)
+        self.sim.step(self.n_substeps, on_substep)
         self.last = out
         return out
 

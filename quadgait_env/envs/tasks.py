@@ -108,10 +108,12 @@ class SpeedTask(Task):
 
     @staticmethod
     def default_weights() -> dict[str, float]:
+        # The lateral term sees the crawl's own sway (±5 cm/s at the cycle frequency) as well as
+        # drift: weighted lightly, it steers away from crab-walking without banning the sway.
         return {
             "forward": 20.0,
-            "lateral": 10.0,
-            "turn": 1.0,
+            "lateral": 2.0,
+            "turn": 0.5,
             "energy": 0.02,
             "alive": 0.05,
             "fall": 5.0,
@@ -143,14 +145,14 @@ class Command:
     kind: str
 
 
-#: Kinds of command a tracking program draws, with their probabilities.
+#: Kinds of command a tracking program draws, each once per block of six, in random order.
 COMMAND_KINDS = (
-    ("straight", 0.2),
-    ("sideways", 0.15),
-    ("arc", 0.2),
-    ("turn", 0.15),
-    ("slow", 0.15),
-    ("zero", 0.15),
+    ("straight", 1),
+    ("sideways", 1),
+    ("arc", 1),
+    ("turn", 1),
+    ("slow", 1),
+    ("zero", 1),
 )
 
 
@@ -216,11 +218,14 @@ class TrackTask(Task):
         self, rng: np.random.Generator, position_w: FloatArray, yaw: float, horizon_s: float = 600.0
     ) -> None:
         kinds = [k for k, _ in COMMAND_KINDS]
-        probs = np.array([p for _, p in COMMAND_KINDS])
         program: list[Command] = []
         t = 0.0
+        block: list[str] = []
         while t < horizon_s:
-            kind = str(rng.choice(kinds, p=probs / probs.sum()))
+            # Every kind once per block, in random order: each episode sees them all early on.
+            if not block:
+                block = [str(k) for k in rng.permutation(kinds)]
+            kind = block.pop()
             program.append(Command(t, draw_command(rng, self.ranges, kind), kind))
             t += float(rng.uniform(*self.ranges.hold_s))
         self.program = program

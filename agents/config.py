@@ -1,0 +1,257 @@
+"""Typed training configs read from ``configs/`` YAML in rl-baselines3-zoo's layout.
+
+One file per algorithm (``configs/ppo.yml``, ``sac.yml``, ``td3.yml``) and one for the black-box
+search (``configs/search.yml``), each keyed by env id. The loader is strict: an unknown key is
+rejected by name with the allowed ones, numbers written as strings (YAML reads ``1e6`` as a
+string) are coerced by the type of the field's default, and nothing is evaluated: an activation
+function is named (``tanh``), never imported from a string.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Final
+
+from quadgait_env.config import CONFIG_DIR, load_yaml
+from quadgait_env.errors import ConfigError, check_choice
+from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
+
+__all__ = [
+    "ACTIVATIONS",
+    "METHODS",
+    "RL_METHODS",
+    "SEARCH_METHODS",
+    "RLConfig",
+    "SearchConfig",
+    "load_method_config",
+]
+
+RL_METHODS: Final = ("ppo", "sac", "td3")
+SEARCH_METHODS: Final = ("cmaes", "tpe", "random")
+METHODS: Final = RL_METHODS + SEARCH_METHODS
+
+#: Activation functions a ``policy_kwargs.activation_fn`` may name.
+ACTIVATIONS: Final = ("tanh", "relu", "elu", "leaky_relu")
+
+_RL_KEYS = (
+    "n_timesteps",
+    "n_envs",
+    "policy",
+    "normalize",
+    "env_kwargs",
+    "policy_kwargs",
+    "checkpoint_freq",
+)
+
+
+def _algo_class(algo: str) -> Any:
+    from stable_baselines3 import PPO, SAC, TD3
+
+    return {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]
+
+
+def _number(name: str, value: Any, kind: type) -> Any:
+    """``value`` as an int or float (strings like ``"1e6"`` accepted), else a ConfigError."""
+    if isinstance(value, bool):
+        raise ConfigError(f"{name} must be a number, got {value!r}")
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name} must be a number, got {value!r}") from None
+    if kind is int:
+        if number != int(number):
+            raise ConfigError(f"{name} must be a whole number, got {value!r}")
+        return int(number)
+    return number
+
+
+def _coerce_hyperparams(algo: str, values: Mapping[str, Any]) -> dict[str, Any]:
+    signature = inspect.signature(_algo_class(algo).__init__)
+    reserved = {
+        "self",
+        "policy",
+        "env",
+        "policy_kwargs",
+        "tensorboard_log",
+        "verbose",
+        "seed",
+        "device",
+        "_init_setup_model",
+    }
+    allowed = {k: p.default for k, p in signature.parameters.items() if k not in reserved}
+    out: dict[str, Any] = {}
+    for name, value in values.items():
+        if name not in allowed:
+            options = sorted(set(allowed) | set(_RL_KEYS))
+            raise ConfigError(f"unknown {algo} hyperparameter {name!r}; allowed: {options}")
+        default = allowed[name]
+        if isinstance(default, bool):
+            if not isinstance(value, bool):
+                raise ConfigError(f"{name} must be true or false, got {value!r}")
+            out[name] = value
+        elif isinstance(default, int | float) and not (isinstance(value, str) and value == "auto"):
+            out[name] = _number(name, value, type(default))
+        elif value is None or isinstance(value, int | float | str):
+            out[name] = (
+                _number(name, value, float) if isinstance(value, str) and value != "auto" else value
+            )
+        else:
+            raise ConfigError(f"{name} must be a number, 'auto' or null, got {value!r}")
+    return out
+
+
+def _policy_kwargs(values: Mapping[str, Any]) -> dict[str, Any]:
+    known = {"net_arch", "activation_fn", "log_std_init", "ortho_init"}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ConfigError(f"unknown policy_kwargs key(s) {unknown}; allowed: {sorted(known)}")
+    out = dict(values)
+    if "activation_fn" in out:
+        check_choice("activation_fn", out["activation_fn"], ACTIVATIONS)
+    if "net_arch" in out:
+        arch = out["net_arch"]
+        layers = arch if isinstance(arch, list) else None
+        if isinstance(arch, Mapping):
+            layers = [n for v in arch.values() for n in v]
+        if not layers or not all(isinstance(n, int) and n > 0 for n in layers):
+            raise ConfigError(
+                f"net_arch must be a list of layer sizes (or pi/vf lists), got {arch!r}"
+            )
+    if "log_std_init" in out:
+        out["log_std_init"] = _number("log_std_init", out["log_std_init"], float)
+    return out
+
+
+@dataclass(frozen=True)
+class RLConfig:
+    """A Stable-Baselines3 run: algorithm, environment and hyperparameters.
+
+    Attributes:
+        algo: ``ppo``, ``sac`` or ``td3``.
+        env_id: the Gymnasium id.
+        n_timesteps: total environment steps.
+        n_envs: parallel environments (DummyVecEnv).
+        policy: SB3 policy name.
+        normalize: wrap in `VecNormalize` (statistics saved with the model).
+        env_kwargs: keyword arguments of ``gym.make``.
+        policy_kwargs: network sizes and activation by name.
+        checkpoint_freq: environment steps between checkpoints.
+        hyperparams: the algorithm's constructor arguments.
+    """
+
+    algo: str
+    env_id: str
+    n_timesteps: int
+    n_envs: int = 1
+    policy: str = "MlpPolicy"
+    normalize: bool = True
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    policy_kwargs: dict[str, Any] = field(default_factory=dict)
+    checkpoint_freq: int = 10_000
+    hyperparams: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain mapping, the resolved config saved beside a run."""
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class SearchConfig:
+    """A black-box search over the walker's parameter vector.
+
+    Attributes:
+        method: ``cmaes``, ``tpe`` or ``random``.
+        env_id: the Gymnasium id whose episodes score a parameter set.
+        n_trials: total trials of the study (a rerun continues up to this number).
+        episodes: episodes (seeds 0 .. episodes - 1) per trial.
+        episode_steps: agent steps per episode.
+        fields: the gait parameters searched (normalised to [-1, 1], like the gait action).
+        sigma0: CMA-ES initial step size in the normalised space.
+        preset: the hand-tuned set-up the search starts from.
+        env_kwargs: keyword arguments of ``gym.make``.
+    """
+
+    method: str
+    env_id: str
+    n_trials: int = 30
+    episodes: int = 2
+    episode_steps: int = 250
+    fields: tuple[str, ...] = TUNABLE_FIELDS
+    sigma0: float = 0.3
+    preset: str = "crawl"
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain mapping, the resolved config saved beside a run."""
+        out = dataclasses.asdict(self)
+        out["fields"] = list(self.fields)
+        return out
+
+
+def _entry(path: Path, env_id: str) -> dict[str, Any]:
+    data = load_yaml(path)
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{path} must map env ids to settings")
+    if env_id not in data:
+        raise ConfigError(f"{path} has no settings for {env_id!r}; it has: {sorted(data)}")
+    entry = data[env_id]
+    if not isinstance(entry, Mapping):
+        raise ConfigError(f"{path}: settings of {env_id!r} must be a mapping")
+    return dict(entry)
+
+
+def load_method_config(
+    method: str, env_id: str, path: str | Path | None = None
+) -> RLConfig | SearchConfig:
+    """The config of ``method`` for ``env_id`` from ``path`` (default: ``configs/<algo>.yml`` or
+    ``configs/search.yml``)."""
+    check_choice("method", method, METHODS)
+    if method in RL_METHODS:
+        source = Path(path) if path is not None else CONFIG_DIR / f"{method}.yml"
+        entry = _entry(source, env_id)
+        try:
+            base = {k: entry.pop(k) for k in list(entry) if k in _RL_KEYS}
+            if "n_timesteps" not in base:
+                raise ConfigError(f"{source}: {env_id!r} needs n_timesteps")
+            return RLConfig(
+                algo=method,
+                env_id=env_id,
+                n_timesteps=_number("n_timesteps", base["n_timesteps"], int),
+                n_envs=_number("n_envs", base.get("n_envs", 1), int),
+                policy=str(base.get("policy", "MlpPolicy")),
+                normalize=bool(base.get("normalize", True)),
+                env_kwargs=dict(base.get("env_kwargs") or {}),
+                policy_kwargs=_policy_kwargs(base.get("policy_kwargs") or {}),
+                checkpoint_freq=_number(
+                    "checkpoint_freq", base.get("checkpoint_freq", 10_000), int
+                ),
+                hyperparams=_coerce_hyperparams(method, entry),
+            )
+        except ConfigError as exc:
+            raise ConfigError(f"{source}: {env_id!r}: {exc}") from None
+    source = Path(path) if path is not None else CONFIG_DIR / "search.yml"
+    entry = _entry(source, env_id)
+    known = {f.name for f in dataclasses.fields(SearchConfig)} - {"method", "env_id"}
+    unknown = sorted(set(entry) - known)
+    if unknown:
+        raise ConfigError(
+            f"{source}: {env_id!r}: unknown key(s) {unknown}; allowed: {sorted(known)}"
+        )
+    fields = tuple(entry.get("fields", TUNABLE_FIELDS))
+    for name in fields:
+        check_choice("search field", name, PARAM_BOUNDS)
+    return SearchConfig(
+        method=method,
+        env_id=env_id,
+        n_trials=_number("n_trials", entry.get("n_trials", 30), int),
+        episodes=_number("episodes", entry.get("episodes", 2), int),
+        episode_steps=_number("episode_steps", entry.get("episode_steps", 250), int),
+        fields=fields,
+        sigma0=_number("sigma0", entry.get("sigma0", 0.3), float),
+        preset=str(entry.get("preset", "crawl")),
+        env_kwargs=dict(entry.get("env_kwargs") or {}),
+    )

@@ -1,0 +1,122 @@
+"""SB3 models built from an `RLConfig`, and their atomic saving and loading with VecNormalize."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+
+from agents.config import RLConfig
+
+__all__ = ["atomic_save_model", "load_model", "make_env", "make_model", "make_vec_env"]
+
+
+def make_env(env_id: str, seed: int, **env_kwargs: Any) -> gym.Env:
+    """One monitored environment."""
+    from stable_baselines3.common.monitor import Monitor
+
+    import quadgait_env  # noqa: F401  (registers the ids)
+
+    env = Monitor(gym.make(env_id, **env_kwargs), info_keywords=())
+    env.reset(seed=seed)
+    return env
+
+
+def make_vec_env(
+    config: RLConfig,
+    seed: int,
+    normalize_path: Path | None = None,
+    training: bool = True,
+    monitor_dir: Path | None = None,
+) -> Any:
+    """The vectorised (and, per config, normalised) environments of a run; episode statistics go
+    to ``monitor_dir`` (the learning curves)."""
+    from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    import quadgait_env  # noqa: F401
+
+    venv = sb3_make_vec_env(
+        config.env_id,
+        n_envs=config.n_envs,
+        seed=seed,
+        env_kwargs=config.env_kwargs,
+        monitor_dir=str(monitor_dir) if monitor_dir is not None else None,
+    )
+    if config.normalize:
+        if normalize_path is not None and normalize_path.exists():
+            venv = VecNormalize.load(str(normalize_path), venv)
+            venv.training = training
+            venv.norm_reward = training
+        else:
+            venv = VecNormalize(
+                venv, norm_obs=True, norm_reward=True, gamma=config.hyperparams.get("gamma", 0.99)
+            )
+    return venv
+
+
+def _policy_kwargs(config: RLConfig) -> dict[str, Any]:
+    import torch
+
+    kwargs = dict(config.policy_kwargs)
+    if "activation_fn" in kwargs:
+        kwargs["activation_fn"] = {
+            "tanh": torch.nn.Tanh,
+            "relu": torch.nn.ReLU,
+            "elu": torch.nn.ELU,
+            "leaky_relu": torch.nn.LeakyReLU,
+        }[kwargs["activation_fn"]]
+    if config.algo != "ppo":
+        kwargs.pop("ortho_init", None)
+        kwargs.pop("log_std_init", None)
+    return kwargs
+
+
+def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | None) -> Any:
+    """A fresh model of the configured algorithm."""
+    from stable_baselines3 import PPO, SAC, TD3
+
+    algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[config.algo]
+    return algo(
+        config.policy,
+        venv,
+        seed=seed,
+        verbose=0,
+        device="cpu",
+        tensorboard_log=str(tensorboard_log) if tensorboard_log is not None else None,
+        policy_kwargs=_policy_kwargs(config),
+        **config.hyperparams,
+    )
+
+
+def load_model(config: RLConfig, path: Path, venv: Any) -> Any:
+    """A saved model attached to ``venv``."""
+    from stable_baselines3 import PPO, SAC, TD3
+
+    algo: Any = {"ppo": PPO, "sac": SAC, "td3": TD3}[config.algo]
+    return algo.load(str(path), env=venv, device="cpu")
+
+
+def _atomic(path: Path, write: Any) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def atomic_save_model(
+    model: Any, path: Path, venv: Any = None, normalize_path: Path | None = None
+) -> None:
+    """Saves the model (and the VecNormalize statistics) so that an interrupt never leaves a
+    half-written file: each is written under a temporary name and renamed into place."""
+    _atomic(path, lambda tmp: model.save(tmp))
+    if normalize_path is not None and venv is not None and hasattr(venv, "obs_rms"):
+        _atomic(normalize_path, lambda tmp: venv.save(tmp))

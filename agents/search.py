@@ -1,0 +1,189 @@
+"""Black-box search of the walker's gait parameters with Optuna (CMA-ES, TPE, random).
+
+Each trial runs the walker with one fixed parameter set (the ``gait`` action held for the whole
+episode) on the task's episodes, seeds ``0 .. episodes - 1``, and scores it by the mean episode
+return. The study lives in an RDB storage (an SQLite file in the run directory by default, or
+``--storage URL`` shared by many processes or machines), so a rerun continues it: completed
+trials are kept and never re-run; the samplers are reseeded with the number of trials already
+stored so that they do not propose the same points again.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import time
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import optuna
+
+import quadgait_env  # noqa: F401  (registers the ids)
+from agents.config import SearchConfig
+from quadgait_env.config import load_gait_presets
+from quadgait_env.gait.params import GaitParams, from_normalized, to_normalized
+
+__all__ = ["TrialResult", "evaluate_params", "run_search", "study_name"]
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """A parameter set's episodes: mean return, mean forward speed, falls, env steps."""
+
+    score: float
+    speed_cm_per_min: float
+    fall_rate: float
+    env_steps: int
+
+
+def evaluate_params(
+    params: GaitParams,
+    env_id: str,
+    fields: tuple[str, ...],
+    seeds: range,
+    episode_steps: int,
+    preset: str = "crawl",
+    env_kwargs: dict[str, Any] | None = None,
+) -> TrialResult:
+    """Runs the walker with ``params`` held on the episodes of ``seeds``."""
+    kwargs = {**(env_kwargs or {}), "action_mode": "gait", "gait_fields": fields, "preset": preset}
+    env = gym.make(env_id, max_episode_steps=episode_steps, **kwargs)
+    action = to_normalized(params, fields).astype(np.float32)
+    returns, speeds, falls, steps = [], [], 0, 0
+    for seed in seeds:
+        env.reset(seed=seed)
+        start = env.unwrapped.sim.torso_position()  # type: ignore[attr-defined]
+        total, t, done = 0.0, 0.0, False
+        while not done:
+            _, reward, terminated, truncated, info = env.step(action)
+            total += float(reward)
+            steps += 1
+            t = info["t"]
+            falls += int(info["fell"])
+            done = terminated or truncated
+        moved = env.unwrapped.sim.torso_position() - start  # type: ignore[attr-defined]
+        returns.append(total)
+        speeds.append(6000.0 * float(moved[0]) / max(t, 1e-9))
+    env.close()
+    return TrialResult(float(np.mean(returns)), float(np.mean(speeds)), falls / len(seeds), steps)
+
+
+def study_name(config: SearchConfig) -> str:
+    """The study's name in its storage."""
+    return f"{config.env_id}-{config.method}"
+
+
+def _storage(url: str, attempts: int = 8) -> optuna.storages.BaseStorage:
+    """The RDB storage at ``url``. Workers started together may race to create a new database's
+    schema; the loser sees an integrity or locking error and simply connects again."""
+    from sqlalchemy.exc import IntegrityError, OperationalError
+
+    engine: dict[str, Any] = {}
+    if url.startswith("sqlite"):
+        engine = {"connect_args": {"timeout": 120}}
+    for attempt in range(attempts):
+        try:
+            return optuna.storages.RDBStorage(url, engine_kwargs=engine)
+        except (IntegrityError, OperationalError):
+            if attempt == attempts - 1:
+                raise
+            time.sleep(0.2 * (attempt + 1))
+    raise AssertionError("unreachable")
+
+
+def _sampler(config: SearchConfig, x0: dict[str, float], seed: int) -> optuna.samplers.BaseSampler:
+    if config.method == "cmaes":
+        # x0 / sigma0 start CMA-ES at the hand-tuned preset; Optuna 5 deprecates them (to move
+        # them to OptunaHub) but keeps them working until v6.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FutureWarning)
+            return optuna.samplers.CmaEsSampler(x0=x0, sigma0=config.sigma0, seed=seed)
+    if config.method == "tpe":
+        return optuna.samplers.TPESampler(seed=seed)
+    return optuna.samplers.RandomSampler(seed=seed)
+
+
+def _write_json(path: Path, payload: dict[str, Any]) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    with os.fdopen(fd, "w") as f:
+        json.dump(payload, f, indent=2)
+    os.replace(tmp, path)
+
+
+def run_search(
+    config: SearchConfig, out_dir: Path, storage: str | None = None, n_jobs: int = 1, seed: int = 0
+) -> optuna.Study:
+    """Runs (or continues) the study up to ``config.n_trials`` completed trials; writes
+    ``best_params.json`` in ``out_dir``."""
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    url = storage or f"sqlite:///{(out_dir / 'study.db').resolve()}"
+    base = load_gait_presets()[config.preset].params
+    x0 = dict(zip(config.fields, to_normalized(base, config.fields).tolist(), strict=True))
+    store = _storage(url)
+    name = study_name(config)
+    existing = optuna.create_study(
+        study_name=name, storage=store, direction="maximize", load_if_exists=True
+    )
+    done_before = len(existing.trials)
+    study = optuna.create_study(
+        study_name=name,
+        storage=store,
+        sampler=_sampler(config, x0, seed + done_before),
+        direction="maximize",
+        load_if_exists=True,
+    )
+    if done_before == 0:
+        study.enqueue_trial(x0)  # the hand-tuned preset first: the search can only improve on it
+
+    def objective(trial: optuna.Trial) -> float:
+        x = [trial.suggest_float(f, -1.0, 1.0) for f in config.fields]
+        params = from_normalized(x, base, config.fields)
+        start = time.perf_counter()
+        seeds = range(config.episodes)
+        result = evaluate_params(
+            params,
+            config.env_id,
+            config.fields,
+            seeds,
+            config.episode_steps,
+            config.preset,
+            config.env_kwargs,
+        )
+        trial.set_user_attr("speed_cm_per_min", result.speed_cm_per_min)
+        trial.set_user_attr("fall_rate", result.fall_rate)
+        trial.set_user_attr("env_steps", result.env_steps)
+        trial.set_user_attr("wall_s", time.perf_counter() - start)
+        return result.score
+
+    complete = optuna.trial.TrialState.COMPLETE
+    remaining = config.n_trials - len(study.get_trials(states=(complete,)))
+    if remaining > 0:
+        study.optimize(
+            objective,
+            n_trials=remaining,
+            n_jobs=n_jobs,
+            callbacks=[optuna.study.MaxTrialsCallback(config.n_trials, states=(complete,))],
+        )
+    best = study.best_trial
+    params = from_normalized([best.params[f] for f in config.fields], base, config.fields)
+    _write_json(
+        out_dir / "best_params.json",
+        {
+            "study": name,
+            "trial": best.number,
+            "score": best.value,
+            "speed_cm_per_min": best.user_attrs.get("speed_cm_per_min"),
+            "fall_rate": best.user_attrs.get("fall_rate"),
+            "normalized": best.params,
+            "params": params.to_dict(),
+            "preset": config.preset,
+            "n_trials": len(study.get_trials(states=(complete,))),
+        },
+    )
+    return study

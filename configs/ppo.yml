@@ -1,0 +1,50 @@
+# PPO hyperparameters by env id (rl-baselines3-zoo layout). Read by agents/config.py (strict).
+QuadGait-Speed-v0:
+  n_timesteps: 2.0e4
+  n_envs: 2
+  policy: MlpPolicy
+  normalize: true
+  env_kwargs: {action_mode: gait}
+  n_steps: 256
+  batch_size: 128
+  n_epochs: 10
+  learning_rate: 3.0e-4
+  gamma: 0.98
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  clip_range: 0.2
+  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -1.0}
+
+QuadGait-Track-v0:
+  n_timesteps: 5.0e4
+  n_envs: 2
+  normalize: true
+  env_kwargs: {action_mode: full}
+  n_steps: 512
+  batch_size: 128
+  learning_rate: 3.0e-4
+  gamma: 0.98
+  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -1.0}
+
+QuadGait-Waypoints-v0:
+  n_timesteps: 5.0e4
+  n_envs: 2
+  normalize: true
+  env_kwargs: {action_mode: command}
+  n_steps: 512
+  batch_size: 128
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -1.0}
+
+# The end-to-end baseline: PPO on raw joint targets of the same robot (as Gymnasium's Ant).
+QuadGait-Speed-v0-joints:
+  n_timesteps: 2.0e5
+  n_envs: 2
+  normalize: true
+  env_kwargs: {action_mode: joints}
+  n_steps: 512
+  batch_size: 256
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -0.5}

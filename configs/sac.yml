@@ -1,0 +1,21 @@
+QuadGait-Speed-v0:
+  n_timesteps: 2.0e4
+  normalize: false
+  env_kwargs: {action_mode: gait}
+  learning_rate: 3.0e-4
+  buffer_size: 100000
+  learning_starts: 500
+  batch_size: 128
+  gamma: 0.98
+  policy_kwargs: {net_arch: [64, 64], activation_fn: relu}
+
+QuadGait-Track-v0:
+  n_timesteps: 5.0e4
+  normalize: false
+  env_kwargs: {action_mode: full}
+  learning_rate: 3.0e-4
+  buffer_size: 100000
+  learning_starts: 500
+  batch_size: 128
+  gamma: 0.98
+  policy_kwargs: {net_arch: [64, 64], activation_fn: relu}

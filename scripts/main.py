@@ -1,0 +1,83 @@
+"""The main job on its defaults (``make run``): walker demo, parameter search, PPO, evaluation.
+
+    python scripts/main.py --out runs/main
+
+1. the walk-engine demo (video, footfall diagram, body path, velocities) in ``<out>/demo``;
+2. a CMA-ES search of the walker's gait parameters on QuadGait-Speed-v0 (``<out>/cmaes``);
+3. a short PPO run on the same parameters (``<out>/ppo``);
+4. ``scripts/evaluate.py`` of both against the hand-tuned walker (``<out>/report``).
+
+A rerun continues: the search's study and the PPO run resume where they stopped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+SCRIPTS = Path(__file__).resolve().parent
+
+
+def _run(*args: str) -> None:
+    started = time.perf_counter()
+    print(f"\n$ {' '.join(args)}", flush=True)
+    subprocess.run([sys.executable, *args], check=True)
+    print(f"  ({time.perf_counter() - started:.0f} s)", flush=True)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--out", type=Path, default=Path("runs/main"))
+    parser.add_argument("--n-trials", type=int, default=40, help="CMA-ES trials")
+    parser.add_argument("--ppo-steps", type=int, default=20_000, help="PPO environment steps")
+    parser.add_argument("--seeds", type=int, default=5, help="evaluation seeds")
+    args = parser.parse_args()
+    started = time.perf_counter()
+    out = args.out
+    try:
+        _run(str(SCRIPTS / "demo.py"), "--out", str(out / "demo"))
+        _run(
+            str(SCRIPTS / "train.py"),
+            "--method",
+            "cmaes",
+            "--n-trials",
+            str(args.n_trials),
+            "--out",
+            str(out / "cmaes"),
+        )
+        ppo = [
+            "--method",
+            "ppo",
+            "--total-timesteps",
+            str(args.ppo_steps),
+            "--out",
+            str(out / "ppo"),
+        ]
+        if (out / "ppo" / "checkpoint.zip").exists():
+            ppo.append("--resume")
+        _run(str(SCRIPTS / "train.py"), *ppo)
+        runs = [str(out / "cmaes"), str(out / "ppo")]
+        _run(
+            str(SCRIPTS / "evaluate.py"),
+            "--runs",
+            *runs,
+            "--seeds",
+            str(args.seeds),
+            "--out",
+            str(out / "report"),
+        )
+    except subprocess.CalledProcessError as exc:
+        print(f"error: step failed with exit code {exc.returncode}", file=sys.stderr)
+        return exc.returncode
+    report = out / "report" / "report.md"
+    print(f"\nmain job done in {time.perf_counter() - started:.0f} s; report: {report}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,180 @@
+"""train.py and evaluate.py: every method on tiny budgets, resumable studies, reports, bad input."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import optuna
+import pytest
+
+from agents.config import RLConfig, SearchConfig, load_method_config
+from agents.evaluation import METRICS
+from quadgait_env.errors import ConfigError
+
+ROOT = Path(__file__).resolve().parents[1]
+TRAIN = str(ROOT / "scripts" / "train.py")
+EVALUATE = str(ROOT / "scripts" / "evaluate.py")
+
+
+def _run(*args: str, timeout: int = 600) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    base = tmp_path_factory.mktemp("runs")
+    runs = {}
+    budgets = {"ppo": "512", "sac": "600", "td3": "600"}
+    for method in ("cmaes", "tpe", "random", "ppo", "sac", "td3"):
+        out = base / method
+        budget = (
+            ["--n-trials", "3"] if method not in budgets else ["--total-timesteps", budgets[method]]
+        )
+        proc = _run(TRAIN, "--method", method, *budget, "--out", str(out))
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        assert (out / "config.json").exists() and (out / "result.json").exists()
+        runs[method] = out
+    return runs
+
+
+def test_every_method_trains_and_evaluates(trained: dict[str, Path], tmp_path: Path) -> None:
+    for method in ("cmaes", "tpe", "random"):
+        best = json.loads((trained[method] / "best_params.json").read_text())
+        assert best["n_trials"] == 3 and best["fall_rate"] is not None
+    for method in ("ppo", "sac", "td3"):
+        assert (trained[method] / "model.zip").stat().st_size > 1000
+    assert (trained["ppo"] / "vecnormalize.pkl").exists()
+    report_dir = tmp_path / "report"
+    runs = [str(p) for p in trained.values()]
+    flags = ["--seeds", "2", "--episode-steps", "40", "--no-video", "--out", str(report_dir)]
+    proc = _run(EVALUATE, "--runs", *runs, *flags)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    report = json.loads((report_dir / "report.json").read_text())
+    assert len(report["policies"]) == 7  # the hand-tuned crawl and the six runs
+    for entry in report["policies"].values():
+        assert set(entry["metrics"]) == set(METRICS)
+        assert entry["metrics"]["speed_cm_per_min"]["n"] == 2
+    text = (report_dir / "report.md").read_text()
+    assert "`speed_cm_per_min`" in text and "hand-tuned crawl" in text
+    for plot in ("footfalls.png", "body_paths.png", "tracking.png", "learning_curves.png"):
+        assert (report_dir / plot).stat().st_size > 1000
+
+
+def test_rerun_continues_the_study_without_repeating_trials(tmp_path: Path) -> None:
+    out = tmp_path / "cma"
+    assert _run(TRAIN, "--method", "cmaes", "--n-trials", "3", "--out", str(out)).returncode == 0
+    assert _run(TRAIN, "--method", "cmaes", "--n-trials", "6", "--out", str(out)).returncode == 0
+    study = optuna.load_study(
+        study_name="QuadGait-Speed-v0-cmaes", storage=f"sqlite:///{out / 'study.db'}"
+    )
+    complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    assert len(complete) == 6
+    points = {tuple(sorted(t.params.items())) for t in complete}
+    assert len(points) == 6, "a trial was repeated"
+    assert json.loads((out / "best_params.json").read_text())["n_trials"] == 6
+
+
+def test_two_processes_share_one_sqlite_study(tmp_path: Path) -> None:
+    url = f"sqlite:///{tmp_path / 'shared.db'}"
+    procs = []
+    for i in range(2):
+        cmd = [sys.executable, TRAIN, "--method", "random", "--n-trials", "6", "--storage", url]
+        cmd += ["--out", str(tmp_path / f"worker{i}"), "--seed", str(i)]
+        procs.append(
+            subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        )
+    for proc in procs:
+        _, err = proc.communicate(timeout=600)
+        assert proc.returncode == 0, err[-3000:]
+    study = optuna.load_study(study_name="QuadGait-Speed-v0-random", storage=url)
+    complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    assert 6 <= len(complete) <= 8  # MaxTrialsCallback: a worker may finish one in flight
+    for i in range(2):
+        assert (
+            json.loads((tmp_path / f"worker{i}" / "best_params.json").read_text())["n_trials"] >= 6
+        )
+
+
+def test_interrupted_training_leaves_a_resumable_run(tmp_path: Path) -> None:
+    out = tmp_path / "ppo"
+    cmd = [
+        sys.executable,
+        TRAIN,
+        "--method",
+        "ppo",
+        "--total-timesteps",
+        "200000",
+        "--out",
+        str(out),
+    ]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 240
+    while not (out / "tb").exists() and time.monotonic() < deadline:
+        time.sleep(0.5)
+    time.sleep(8)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=240)
+    assert proc.returncode == 130, err[-3000:]
+    assert (out / "checkpoint.zip").exists()
+    assert not list(out.glob(".*")), "a temporary file was left behind"
+    resumed = _run(
+        TRAIN, "--method", "ppo", "--total-timesteps", "1536", "--out", str(out), "--resume"
+    )
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    assert json.loads((out / "result.json").read_text())["env_steps"] >= 1536
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--method", "ppo", "--env-id", "QuadGait-Fly-v0"], "unknown env id 'QuadGait-Fly-v0'"),
+        (["--method", "dqn"], "invalid choice: 'dqn'"),
+        (["--method", "cmaes", "--n-trials", "0"], "--n-trials must be >= 1"),
+    ],
+)
+def test_bad_arguments_exit_with_code_two(args: list[str], message: str, tmp_path: Path) -> None:
+    proc = _run(TRAIN, *args, "--out", str(tmp_path / "x"))
+    assert proc.returncode == 2
+    assert message in proc.stderr
+
+
+def test_unknown_config_keys_exit_with_code_two(tmp_path: Path) -> None:
+    bad = tmp_path / "ppo.yml"
+    bad.write_text("QuadGait-Speed-v0: {n_timesteps: 1000, learnin_rate: 0.001}\n")
+    proc = _run(TRAIN, "--method", "ppo", "--config", str(bad), "--out", str(tmp_path / "x"))
+    assert proc.returncode == 2
+    assert "unknown ppo hyperparameter 'learnin_rate'" in proc.stderr
+    proc = _run(
+        EVALUATE, "--runs", str(tmp_path / "nothing"), "--no-video", "--out", str(tmp_path / "r")
+    )
+    assert proc.returncode == 2 and "not a training run" in proc.stderr
+
+
+def test_config_loader_is_strict_and_coerces_numbers(tmp_path: Path) -> None:
+    path = tmp_path / "ppo.yml"
+    path.write_text(
+        "E: {n_timesteps: 1e4, n_envs: '2', learning_rate: 3e-4,"
+        " policy_kwargs: {net_arch: [8], activation_fn: relu}}\n"
+    )
+    config = load_method_config("ppo", "E", path)
+    assert isinstance(config, RLConfig)
+    assert (
+        config.n_timesteps == 10_000
+        and config.n_envs == 2
+        and config.hyperparams["learning_rate"] == 3e-4
+    )
+    path.write_text("E: {n_timesteps: 100, policy_kwargs: {activation_fn: 'os.system'}}\n")
+    with pytest.raises(ConfigError, match=r"unknown activation_fn 'os\.system'"):
+        load_method_config("ppo", "E", path)
+    path.write_text("E: {n_trials: 5, foo: 1}\n")
+    with pytest.raises(ConfigError, match=r"unknown key\(s\) \['foo'\]"):
+        load_method_config("cmaes", "E", path)
+    path.write_text("E: {n_trials: 5}\n")
+    assert isinstance(load_method_config("tpe", "E", path), SearchConfig)
+    with pytest.raises(ConfigError, match="has no settings for 'F'"):
+        load_method_config("tpe", "F", path)
