@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 
 from agents.config import RLConfig
+from quadgait_env.io import atomic_path
 
 __all__ = ["atomic_save_model", "load_model", "make_env", "make_model", "make_vec_env"]
 
@@ -100,23 +99,13 @@ def load_model(config: RLConfig, path: Path, venv: Any) -> Any:
     return algo.load(str(path), env=venv, device="cpu")
 
 
-def _atomic(path: Path, write: Any) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
 def atomic_save_model(
     model: Any, path: Path, venv: Any = None, normalize_path: Path | None = None
 ) -> None:
     """Saves the model (and the VecNormalize statistics) so that an interrupt never leaves a
     half-written file: each is written under a temporary name and renamed into place."""
-    _atomic(path, lambda tmp: model.save(tmp))
+    with atomic_path(path) as tmp:
+        model.save(str(tmp))
     if normalize_path is not None and venv is not None and hasattr(venv, "obs_rms"):
-        _atomic(normalize_path, lambda tmp: venv.save(tmp))
+        with atomic_path(normalize_path) as tmp:
+            venv.save(str(tmp))

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -16,16 +13,10 @@ import numpy as np
 
 from agents.evaluation import METRICS, EpisodeLog
 from quadgait_env.constants import LEGS
+from quadgait_env.io import write_json_atomic, write_text_atomic
 from quadgait_env.viz.plots import save_figure
 
 __all__ = ["write_plots", "write_report"]
-
-
-def _atomic_text(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def _fmt(entry: dict[str, Any]) -> str:
@@ -40,7 +31,7 @@ def write_report(out: Path, payload: dict[str, Any]) -> tuple[Path, Path]:
     """Writes ``report.json`` and ``report.md`` atomically; returns their paths."""
     out.mkdir(parents=True, exist_ok=True)
     json_path, md_path = out / "report.json", out / "report.md"
-    _atomic_text(json_path, json.dumps(payload, indent=2, default=lambda v: None if v != v else v))
+    write_json_atomic(json_path, payload, default=lambda v: None if v != v else v)
     names = list(payload["policies"])
     lines = [
         f"# Evaluation on {payload['env_id']}",
@@ -57,7 +48,7 @@ def write_report(out: Path, payload: dict[str, Any]) -> tuple[Path, Path]:
     lines += ["", "Plots: " + ", ".join(f"`{p}`" for p in payload.get("plots", [])), ""]
     if payload.get("videos"):
         lines += ["Videos: " + ", ".join(f"`{v}`" for v in payload["videos"]), ""]
-    _atomic_text(md_path, "\n".join(lines))
+    write_text_atomic(md_path, "\n".join(lines))
     return json_path, md_path
 
 

@@ -10,9 +10,6 @@ stored so that they do not propose the same points again.
 
 from __future__ import annotations
 
-import json
-import os
-import tempfile
 import time
 import warnings
 from dataclasses import dataclass
@@ -27,6 +24,7 @@ import quadgait_env  # noqa: F401  (registers the ids)
 from agents.config import SearchConfig
 from quadgait_env.config import load_gait_presets
 from quadgait_env.gait.params import GaitParams, from_normalized, to_normalized
+from quadgait_env.io import write_json_atomic
 
 __all__ = ["TrialResult", "evaluate_params", "run_search", "study_name"]
 
@@ -108,13 +106,6 @@ def _sampler(config: SearchConfig, x0: dict[str, float], seed: int) -> optuna.sa
     return optuna.samplers.RandomSampler(seed=seed)
 
 
-def _write_json(path: Path, payload: dict[str, Any]) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "w") as f:
-        json.dump(payload, f, indent=2)
-    os.replace(tmp, path)
-
-
 def run_search(
     config: SearchConfig, out_dir: Path, storage: str | None = None, n_jobs: int = 1, seed: int = 0
 ) -> optuna.Study:
@@ -172,7 +163,7 @@ def run_search(
         )
     best = study.best_trial
     params = from_normalized([best.params[f] for f in config.fields], base, config.fields)
-    _write_json(
+    write_json_atomic(
         out_dir / "best_params.json",
         {
             "study": name,

@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import argparse
 import copy
-import json
-import os
 import statistics
 import time
 from pathlib import Path
@@ -30,6 +28,7 @@ import numpy as np
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from quadgait_env.gait.params import to_normalized
+from quadgait_env.io import write_json_atomic
 
 
 def raw_rate(model: Any, data: Any, steps: int) -> float:
@@ -166,10 +165,7 @@ def main() -> None:
             f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}"
         )
         env.close()
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = args.out.with_suffix(".part")
-    tmp.write_text(json.dumps(results, indent=2))
-    os.replace(tmp, args.out)
+    write_json_atomic(args.out, results)
     print(f"written {args.out}")
 
 

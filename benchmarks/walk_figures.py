@@ -14,8 +14,6 @@
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import time
 from pathlib import Path
 from typing import Any
@@ -26,6 +24,7 @@ from quadgait_env.config import GaitPreset, load_gait_presets
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
 from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+from quadgait_env.io import write_json_atomic
 
 
 def _sim(preset: GaitPreset) -> WalkerSim:
@@ -178,10 +177,7 @@ def main() -> None:
         f" {100 * tc['ratio']:.0f} %"
     )
     results["wall_s"] = time.perf_counter() - wall
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = args.out.with_suffix(".part")
-    tmp.write_text(json.dumps(results, indent=2, default=float))
-    os.replace(tmp, args.out)
+    write_json_atomic(args.out, results, default=float)
     print(f"written {args.out} ({results['wall_s']:.0f} s)")
 
 

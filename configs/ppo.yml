@@ -9,7 +9,7 @@ QuadGait-Speed-v0:
   batch_size: 128
   n_epochs: 10
   learning_rate: 3.0e-4
-  gamma: 0.98
+  gamma: 0.995               # a 6 s horizon: walking on beats diving forward and falling
   gae_lambda: 0.95
   ent_coef: 0.0
   clip_range: 0.2
@@ -46,5 +46,5 @@ QuadGait-Speed-v0-joints:
   n_steps: 512
   batch_size: 256
   learning_rate: 3.0e-4
-  gamma: 0.99
+  gamma: 0.995
   policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -0.5}

@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from quadgait_env.io import write_json_atomic
 from quadgait_env.viz.video import ensure_gl_backend
 
 
@@ -129,9 +129,7 @@ def main() -> None:
         "stances": len(meter.stances),
         "counters": ws.last.counters._asdict(),
     }
-    tmp = args.out / ".summary.json.part"
-    tmp.write_text(json.dumps(summary, indent=2))
-    os.replace(tmp, args.out / "summary.json")
+    write_json_atomic(args.out / "summary.json", summary)
     print(json.dumps(summary, indent=2))
     names = "walk.mp4, footfalls.png, body_path.png, velocity.png, summary.json"
     print(f"outputs in {args.out}/: {names}")

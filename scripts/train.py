@@ -14,15 +14,14 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 from agents.config import METHODS, RLConfig, SearchConfig, load_method_config
 from quadgait_env.errors import QuadGaitError
+from quadgait_env.io import write_json_atomic
 
 
 @dataclass(frozen=True)
@@ -90,11 +89,7 @@ def parse(argv: list[str] | None = None) -> Args:
 
 def write_json(path: Path, payload: object) -> None:
     """Atomically writes ``payload`` as JSON."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "w") as f:
-        json.dump(payload, f, indent=2, default=str)
-    os.replace(tmp, path)
+    write_json_atomic(path, payload, default=str)
 
 
 def check_env_id(env_id: str) -> None:

@@ -115,8 +115,10 @@ class SpeedTask(Task):
             "lateral": 2.0,
             "turn": 0.5,
             "energy": 0.02,
-            "alive": 0.05,
-            "fall": 5.0,
+            "alive": 0.2,
+            # Large enough that a dive forward (fast for a few seconds, then down) never pays
+            # within the agents' horizon (γ = 0.995: about 200 steps).
+            "fall": 100.0,
         }
 
     def reward_terms(self) -> dict[str, RewardTerm]:

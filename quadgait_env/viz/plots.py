@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -14,6 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from quadgait_env.constants import LEGS
+from quadgait_env.io import atomic_path
 from quadgait_env.viz.recording import WalkLog
 
 __all__ = ["plot_body_path", "plot_footfalls", "plot_velocity_tracking", "save_figure"]
@@ -22,15 +21,11 @@ __all__ = ["plot_body_path", "plot_footfalls", "plot_velocity_tracking", "save_f
 def save_figure(fig: Figure, path: Path, dpi: int = 110) -> Path:
     """Writes ``fig`` atomically (temporary file, then rename) and closes it."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=path.suffix)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=dpi)
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi)
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     return path
 
 
