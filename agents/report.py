@@ -23,6 +23,8 @@ def _fmt(entry: dict[str, Any]) -> str:
     if entry["mean"] is None:
         return "n/a"
     mean, half = entry["mean"], entry["ci95"]
+    if 0.0 < abs(mean) < 1e-3:
+        return f"{mean:.1e} ± {half:.1e}"
     digits = 0 if abs(mean) >= 100 else 3 if abs(mean) < 1 else 2
     return f"{mean:.{digits}f} ± {half:.{digits}f}"
 
