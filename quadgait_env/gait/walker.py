@@ -185,6 +185,10 @@ class Walker:
         self._omega_max = self.config.path.max_velocity[2]
         self._leg_constants = self.kinematics.leg_constants
         self._leg_speed_max = self.robot.leg_joint_speed_max
+        # The stance model of `gait_speed_scale`, recomputed when the stance changes.
+        self._stance_neutral: list[tuple[float, float]] = []
+        self._stance_pose: tuple[float, float] | None = None
+        self._stance_rates: list[list[tuple[float, ...]]] = []
         self._step_dt, self._step_max = 0.0, self.robot.leg_joint_speed_max.copy()
         self.reset(params or GaitParams())
 
@@ -358,10 +362,10 @@ class Walker:
         feet = np.zeros((N_LEGS, 3))
         feet[:, :2] = p.neutral_b()
         neutral = [(float(a), float(b)) for a, b in feet[:, :2]]
-        if neutral == getattr(self, "_stance_neutral", None) and (
-            p.body_height_m,
-            p.body_pitch_rad,
-        ) == getattr(self, "_stance_pose", None):
+        if (
+            neutral == self._stance_neutral
+            and (p.body_height_m, p.body_pitch_rad) == self._stance_pose
+        ):
             return
         lift = self.robot.paw_radius - p.body_height_m
         buf, prev, zeros = np.empty(OUT_SIZE), np.zeros(12), np.zeros(12)
