@@ -99,7 +99,12 @@ def preset_policy(preset: str, env_kwargs: dict[str, Any] | None = None) -> Poli
     presets = load_gait_presets()
     if preset not in presets:
         raise QuadGaitError(f"unknown preset {preset!r}; allowed: {sorted(presets)}")
-    kwargs = {**(env_kwargs or {}), "action_mode": "gait", "preset": preset}
+    kwargs = {
+        **(env_kwargs or {}),
+        "action_mode": "gait",
+        "preset": preset,
+        "gait_action": "absolute",
+    }
     return Policy(
         f"hand-tuned {preset}", "preset", kwargs, _held(presets[preset].params, TUNABLE_FIELDS)
     )
@@ -131,6 +136,7 @@ def load_run(run_dir: Path) -> Policy:
             "action_mode": "gait",
             "preset": config["preset"],
             "gait_fields": fields,
+            "gait_action": "absolute",
         }
         curve = [(float(s), float(v)) for s, v in result.get("curve", [])]
         return Policy(

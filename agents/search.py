@@ -50,6 +50,7 @@ def evaluate_params(
 ) -> TrialResult:
     """Runs the walker with ``params`` held on the episodes of ``seeds``."""
     kwargs = {**(env_kwargs or {}), "action_mode": "gait", "gait_fields": fields, "preset": preset}
+    kwargs["gait_action"] = "absolute"
     env = gym.make(env_id, max_episode_steps=episode_steps, **kwargs)
     action = to_normalized(params, fields).astype(np.float32)
     returns, speeds, falls, steps = [], [], 0, 0

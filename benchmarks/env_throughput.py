@@ -58,7 +58,7 @@ def env_rate(
     env.reset(seed=0)
     unwrapped: Any = env.unwrapped
     hold = np.zeros(env.action_space.shape, dtype=np.float32)
-    if policy == "hold" and hasattr(unwrapped, "base_params"):
+    if policy == "hold" and getattr(unwrapped.config, "gait_action", "") == "absolute":
         hold = to_normalized(unwrapped.base_params, unwrapped.config.gait_fields).astype(np.float32)
     elapsed, done_steps = 0.0, 0
     while done_steps < steps:

@@ -15,7 +15,6 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 import quadgait_env
 from quadgait_env.envs.env import QuadGaitEnv
 from quadgait_env.errors import ConfigError, QuadGaitError
-from quadgait_env.gait.params import to_normalized
 
 IDS = list(quadgait_env.ENV_IDS)
 MODES = ["gait", "command", "full", "joints"]
@@ -108,9 +107,8 @@ def test_no_observation_element_is_constant_over_an_episode(env_id: str, mode: s
     env = gym.make(env_id, action_mode=mode)
     env.action_space.seed(1)
     observations = [env.reset(seed=1)[0]]
-    u = env.unwrapped
-    # Gait actions jitter around the preset (the middle of the bounds is not a gait that walks).
-    centre = to_normalized(u.base_params, u.config.gait_fields) if mode == "gait" else 0.0
+    # Gait actions are offsets from the preset (the default residual mode): jitter around it.
+    centre = 0.0
     for _ in range(600):
         obs, _, terminated, truncated, _ = env.step(centre + 0.1 * env.action_space.sample())
         observations.append(obs)
@@ -183,11 +181,18 @@ def test_agent_step_length_sets_render_fps_and_episode_time() -> None:
 
 
 def test_gait_actions_reach_the_walker_and_joint_actions_bypass_it() -> None:
-    env = gym.make("QuadGait-Speed-v0", action_mode="gait")
+    env = gym.make("QuadGait-Speed-v0", action_mode="gait", gait_action="absolute")
     env.reset(seed=0)
     env.step(np.ones(6))
     walker = env.unwrapped.walker
     assert walker.params.beta == 1.0 and walker.params.step_height_m == 0.06
+    # Residual gait actions (the default): 0 is the preset, the sum is clipped to the bounds.
+    env = gym.make("QuadGait-Speed-v0", action_mode="gait")
+    env.reset(seed=0)
+    env.step(np.zeros(6))
+    assert env.unwrapped.walker.params == env.unwrapped.base_params
+    env.step(np.full(6, -1.0))
+    assert env.unwrapped.walker.params.beta == 0.5
     joints = gym.make("QuadGait-Speed-v0", action_mode="joints")
     joints.reset(seed=0)
     assert joints.unwrapped.walker is None
@@ -200,9 +205,10 @@ def test_the_tuned_crawl_walks_forward_in_the_speed_task() -> None:
     env.reset(seed=0)
     neutral = np.zeros(6)  # the preset itself: action 0 is the middle of each bound, so hold it
     base = env.unwrapped.base_params
-    from quadgait_env.gait.params import TUNABLE_FIELDS, to_normalized
+    from quadgait_env.gait.params import TUNABLE_FIELDS
 
-    hold = to_normalized(base, TUNABLE_FIELDS)
+    hold = np.zeros(len(TUNABLE_FIELDS))  # residual gait actions: 0 holds the preset
+    assert base == env.unwrapped.base_params
     total_forward = 0.0
     for _ in range(150):
         _, _, terminated, _, info = env.step(hold)

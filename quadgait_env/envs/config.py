@@ -102,6 +102,10 @@ class EnvConfig:
         control_dt_s: the control tick, the walker's period (the AIBO's 8 ms motion frame).
         physics_dt_s: the physics step; ``control_dt_s`` must be a whole multiple of it.
         gait_fields: the gait parameters a ``gait`` / ``full`` action sets, in action order.
+        gait_action: ``"residual"`` (default): a gait action is an offset from the preset in the
+            normalised space (0 = the hand-tuned walker, ±1 = the whole width of the bounds,
+            clipped to them), so a fresh policy starts from a gait that walks; ``"absolute"``:
+            the action is the normalised parameter itself (black-box search uses this).
         joint_offset_rad: a ``joints`` action of ±1 moves a joint this far from neutral.
         reward_weights: overrides of the task's reward weights, by term name.
         command_ranges: overrides of the task's command ranges.
@@ -121,6 +125,7 @@ class EnvConfig:
     control_dt_s: float = 0.008
     physics_dt_s: float = 0.002
     gait_fields: tuple[str, ...] = TUNABLE_FIELDS
+    gait_action: str = "residual"
     joint_offset_rad: float = 0.6
     reward_weights: Mapping[str, float] = field(default_factory=dict)
     command_ranges: CommandRanges = field(default_factory=CommandRanges)
@@ -157,6 +162,7 @@ class EnvConfig:
         if len(set(fields)) != len(fields):
             raise ConfigError(f"gait_fields has duplicates: {fields}")
         object.__setattr__(self, "gait_fields", fields)
+        check_choice("gait_action", self.gait_action, ("residual", "absolute"))
         check_in_range("joint_offset_rad", self.joint_offset_rad, 0.0, 3.0)
         check_in_range("obs_noise_std", self.obs_noise_std, 0.0, 10.0)
         check_in_range("settle_s", self.settle_s, 0.0, 10.0)

@@ -51,7 +51,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     | mode | size | entries |
     |---|---|---|
     | ``gait`` | k | the ``gait_fields`` (default β, cycle time, step height, spread, body |
-    |  |  | height, pitch), each mapped linearly from [-1, 1] onto its `PARAM_BOUNDS` |
+    |  |  | height, pitch) as offsets from the preset, normalised so that ±1 spans each |
+    |  |  | field's `PARAM_BOUNDS` (``gait_action="absolute"``: the normalised values) |
     | ``command`` | 3 | (vx, vy, ω) residual on the task's command, ±1 = ± the walker's |
     |  |  | velocity limits, stitched every step |
     | ``full`` | k + 3 | the gait fields, then the request |
@@ -116,6 +117,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._renderer: Any = None
         #: Called after every physics step (for measurements such as foot slip); None: off.
         self.on_substep: Callable[[RobotSim], None] | None = None
+        self._gait_origin = to_normalized(self.base_params, cfg.gait_fields)
         self._lower = self.sim.robot.leg_joint_lower
         self._upper = self.sim.robot.leg_joint_upper
         self._episode_t = 0.0
@@ -193,7 +195,10 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             if mode in (ActionMode.GAIT, ActionMode.FULL) and (
                 last is None or not np.array_equal(a[:k], last)
             ):
-                walker.set_params(from_normalized(a[:k], self.base_params, cfg.gait_fields))
+                x = a[:k] + self._gait_origin if cfg.gait_action == "residual" else a[:k]
+                walker.set_params(
+                    from_normalized(np.clip(x, -1.0, 1.0), self.base_params, cfg.gait_fields)
+                )
                 self._last_gait_action = a[:k].copy()
             if mode in (ActionMode.COMMAND, ActionMode.FULL):
                 self._request(command + a[-3:] * self._max_velocity, force=True)
