@@ -118,6 +118,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         #: Called after every physics step (for measurements such as foot slip); None: off.
         self.on_substep: Callable[[RobotSim], None] | None = None
         self._gait_origin = to_normalized(self.base_params, cfg.gait_fields)
+        #: The walker's gait parameters, normalised: updated when an action changes them.
+        self._gait_norm = self._gait_origin.copy()
         self._lower = self.sim.robot.leg_joint_lower
         self._upper = self.sim.robot.leg_joint_upper
         self._episode_t = 0.0
@@ -154,6 +156,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         p = self.base_params
         if self.walker is not None:
             self.walker.reset(p)
+        self._gait_norm = self._gait_origin.copy()
         noise = self.config.reset_noise_rad
         start = self._q_stand + self.np_random.uniform(-noise, noise, self._q_stand.shape)
         self.sim.reset(
@@ -200,6 +203,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
                     from_normalized(np.clip(x, -1.0, 1.0), self.base_params, cfg.gait_fields)
                 )
                 self._last_gait_action = a[:k].copy()
+                self._gait_norm = to_normalized(walker.params, cfg.gait_fields)
             if mode in (ActionMode.COMMAND, ActionMode.FULL):
                 self._request(command + a[-3:] * self._max_velocity, force=True)
             else:
@@ -287,7 +291,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             phase = 2.0 * np.pi * walker.last.leg_phase
             values["leg_phase"] = np.stack([np.sin(phase), np.cos(phase)], axis=1).reshape(-1)
             if "gait_params" in self.layout.slices:
-                values["gait_params"] = to_normalized(walker.params, cfg.gait_fields)
+                values["gait_params"] = self._gait_norm
             values["planned_velocity"] = walker.body_path.state(walker.t).velocity_b
         else:
             angle = 2.0 * np.pi * self._episode_t / self.base_params.cycle_time_s
@@ -320,7 +324,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             info["command_kind"] = self.task.current(self._episode_t).kind
         if self.walker is not None:
             info.update(self.walker.counters._asdict())
-            info["gait_params"] = to_normalized(self.walker.params, self.config.gait_fields)
+            info["gait_params"] = self._gait_norm.copy()
         return info
 
     # ------------------------------------------------------------------ render

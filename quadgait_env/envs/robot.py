@@ -71,14 +71,12 @@ class RobotSim:
         self.dt = float(m.opt.timestep)
         self._torso = m.body("torso").id
         self._root_qpos = int(m.jnt_qposadr[m.joint("root").id])
-        self._root_dof = int(m.jnt_dofadr[m.joint("root").id])
         self._leg_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in JOINT_NAMES])
         self._leg_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in JOINT_NAMES])
         self._neck_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in NECK_JOINTS])
         self._leg_ctrl = np.array([m.actuator(n).id for n in JOINT_NAMES])
         self._neck_ctrl = np.array([m.actuator(n).id for n in NECK_JOINTS])
         self._paw_geoms = np.array([m.geom(f"{leg}_paw").id for leg in LEGS])
-        self._floor = m.geom("floor").id
         self._sensor = {
             name: slice(
                 int(m.sensor_adr[m.sensor(name).id]),
