@@ -25,7 +25,10 @@ ENV_IDS: Final[dict[str, tuple[str, int]]] = {
     "QuadGait-Speed-v0": ("speed", 625),  # 20 s
     "QuadGait-Track-v0": ("track", 938),  # 30 s
     "QuadGait-Waypoints-v0": ("waypoints", 1250),  # 40 s
+    "QuadGait-Kick-v0": ("kick", 625),  # 20 s
 }
+#: Keyword defaults of an id beyond its task.
+_ID_KWARGS: Final[dict[str, dict[str, Any]]] = {"QuadGait-Kick-v0": {"action_mode": "command"}}
 
 
 def register_envs() -> None:
@@ -35,7 +38,10 @@ def register_envs() -> None:
     for env_id, (task, steps) in ENV_IDS.items():
         if env_id not in gymnasium.registry:
             gymnasium.register(
-                id=env_id, entry_point=_ENTRY_POINT, max_episode_steps=steps, kwargs={"task": task}
+                id=env_id,
+                entry_point=_ENTRY_POINT,
+                max_episode_steps=steps,
+                kwargs={"task": task, **_ID_KWARGS.get(env_id, {})},
             )
 
 

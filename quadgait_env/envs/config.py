@@ -35,6 +35,7 @@ class TaskName(StrEnum):
     SPEED = "speed"
     TRACK = "track"
     WAYPOINTS = "waypoints"
+    KICK = "kick"
 
 
 @dataclass(frozen=True)
@@ -114,6 +115,12 @@ class EnvConfig:
         settle_s: seconds of physics after a reset, standing, before the first step.
         reset_noise_rad: each leg joint of the starting stance is offset by a uniform draw in
             ±this (from the seeded generator), so that seeds give different episodes.
+        motion_requests: add a discrete motion-request channel to the action: its last entry,
+            binned into `MOTION_REQUESTS` (walk at 0); the motion state machine (kicks, turn in
+            place, stand) then runs the walker. Default for the kick task.
+        recover: keep an episode running through a fall: the motion state machine detects it
+            from the G-sensor and gets the robot up (the fall term is charged once per fall)
+            instead of terminating the episode. Default for the kick task.
         width, height: rendered frame size, pixels.
     """
 
@@ -133,6 +140,8 @@ class EnvConfig:
     privileged_obs: bool = True
     settle_s: float = 0.3
     reset_noise_rad: float = 0.02
+    motion_requests: bool | None = None
+    recover: bool | None = None
     width: int = 480
     height: int = 480
 
@@ -182,11 +191,28 @@ class EnvConfig:
         object.__setattr__(self, "command_ranges", CommandRanges.from_value(self.command_ranges))
         if not isinstance(self.privileged_obs, bool):
             raise ConfigError(f"privileged_obs must be True or False, got {self.privileged_obs!r}")
+        kick = self.task is TaskName.KICK
+        for name in ("motion_requests", "recover"):
+            value = getattr(self, name)
+            if value is None:
+                object.__setattr__(self, name, kick)
+            elif not isinstance(value, bool):
+                raise ConfigError(f"{name} must be True or False, got {value!r}")
+        if self.action_mode is ActionMode.JOINTS and (self.motion_requests or self.recover):
+            raise ConfigError(
+                "motion_requests and recover need the walker's motion state machine; the "
+                "'joints' action mode has none"
+            )
 
     @property
     def agent_dt_s(self) -> float:
         """Length of one agent step, s."""
         return self.agent_step_ticks * self.control_dt_s
+
+    @property
+    def uses_motions(self) -> bool:
+        """True when the motion state machine runs the walker (requests, kicks, get-ups)."""
+        return bool(self.motion_requests or self.recover)
 
     @property
     def uses_walker(self) -> bool:

@@ -16,18 +16,31 @@ import numpy.typing as npt
 from gymnasium import spaces
 
 from quadgait_env.config import load_gait_presets
-from quadgait_env.envs.config import ActionMode, EnvConfig
+from quadgait_env.envs.config import ActionMode, EnvConfig, TaskName
 from quadgait_env.envs.observations import ObservationLayout
 from quadgait_env.envs.rewards import StepState, weighted_terms
 from quadgait_env.envs.robot import RobotSim, SimOptions
-from quadgait_env.envs.tasks import Task, TrackTask, make_task
+from quadgait_env.envs.tasks import KickTask, Task, TrackTask, make_task
 from quadgait_env.errors import ConfigError, QuadGaitError, check_choice
 from quadgait_env.gait.body_path import wrap_angle
+from quadgait_env.gait.motion import MotionEngine, MotionState
 from quadgait_env.gait.params import from_normalized, to_normalized
 from quadgait_env.gait.walker import Walker
 from quadgait_env.robots.mjcf import MjcfOptions
 
-__all__ = ["FALL_HEIGHT_M", "FALL_UPRIGHT", "QuadGaitEnv"]
+__all__ = ["FALL_HEIGHT_M", "FALL_UPRIGHT", "MOTION_REQUESTS", "QuadGaitEnv"]
+
+#: The motion-request channel's states: the entry in [-1, 1] is cut into this many equal bins,
+#: in this order (0 falls in the walk bin).
+MOTION_REQUESTS: tuple[MotionState, ...] = (
+    MotionState.HEAD_KICK_LEFT,
+    MotionState.HEAD_KICK_RIGHT,
+    MotionState.DIVE_KICK,
+    MotionState.WALK,
+    MotionState.TURN,
+    MotionState.STAND,
+)
+_MOTION_STATES = list(MotionState)
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -59,15 +72,20 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     | ``joints`` | 12 | leg joint targets as offsets from the neutral stance, |
     |  |  | ±1 = ± ``joint_offset_rad`` (no walker) |
 
+    With ``motion_requests`` one more entry comes last: the motion state to go to, the value
+    binned into `MOTION_REQUESTS` (kicks, walk, turn in place, stand; 0 = walk). The motion
+    state machine routes the request along its graph. With ``recover`` a fall does not end the
+    episode: the state machine detects it from the G-sensor and gets the robot up.
+
     Observation: see `quadgait_env.envs.observations` for the index table; the instance's
     ``observation_structure`` maps each entry to its indices.
 
     Reward: the task's named terms (``info["reward_<name>"]``, weighted; they sum exactly to the
-    reward). Termination: a fall (`FALL_UPRIGHT`, `FALL_HEIGHT_M`) or the task accomplished;
-    truncation: the registered ``max_episode_steps``.
+    reward). Termination: a fall (`FALL_UPRIGHT`, `FALL_HEIGHT_M`; not with ``recover``) or the
+    task accomplished; truncation: the registered ``max_episode_steps``.
 
     Args:
-        task: ``"speed"``, ``"track"`` or ``"waypoints"``.
+        task: ``"speed"``, ``"track"``, ``"waypoints"`` or ``"kick"``.
         render_mode: None, ``"rgb_array"`` (headless: EGL, else OSMesa) or ``"human"``.
         **kwargs: the fields of `EnvConfig` (action_mode, agent_step_ticks, physics_dt_s,
             reward_weights, command_ranges, obs_noise_std, ...); an unknown one raises.
@@ -87,15 +105,24 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         check_choice("preset", cfg.preset, presets)
         preset = presets[cfg.preset]
         self.base_params = preset.params
-        self.sim = RobotSim(cfg.robot, SimOptions(mjcf=MjcfOptions(timestep_s=cfg.physics_dt_s)))
+        ball = cfg.task is TaskName.KICK
+        self.sim = RobotSim(
+            cfg.robot, SimOptions(mjcf=MjcfOptions(timestep_s=cfg.physics_dt_s, ball=ball))
+        )
         stand = Walker(cfg.robot, preset.params, preset.walker)
-        self._q_stand = stand.reset().joint_targets.copy()
+        #: The motion state machine around the walker (with ``motion_requests`` / ``recover``).
+        self.motion: MotionEngine | None = MotionEngine(stand) if cfg.uses_motions else None
+        if self.motion is not None:
+            self._q_stand = self.motion.reset(preset.params).joint_targets.copy()
+        else:
+            self._q_stand = stand.reset().joint_targets.copy()
         #: The walker (None in the ``joints`` mode, which has none).
         self.walker: Walker | None = stand if cfg.uses_walker else None
         self._max_velocity = np.array(preset.walker.path.max_velocity)
         self.task: Task = make_task(
             cfg.task, cfg.command_ranges, dict(cfg.reward_weights), self._max_velocity
         )
+        self.task.bind(self.sim)
         self.n_substeps = round(cfg.control_dt_s / cfg.physics_dt_s)
         self.layout = ObservationLayout(self._entries())
         #: ``{entry: [indices]}``: the observation's index table.
@@ -106,8 +133,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             ActionMode.COMMAND: 3,
             ActionMode.FULL: k + 3,
             ActionMode.JOINTS: 12,
-        }
-        self.action_space = spaces.Box(-1.0, 1.0, (n_action[cfg.action_mode],), np.float32)
+        }[cfg.action_mode] + int(bool(cfg.motion_requests))
+        self.action_space = spaces.Box(-1.0, 1.0, (n_action,), np.float32)
         self.observation_space = spaces.Box(
             self.layout.low.astype(np.float32),
             self.layout.high.astype(np.float32),
@@ -128,6 +155,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
         self._t0 = 0.0
+        self._target_state = MotionState.WALK
+        self._was_fallen = False
 
     # ------------------------------------------------------------------ layout
     def _entries(self) -> list[tuple[str, int]]:
@@ -138,6 +167,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             if cfg.action_mode in (ActionMode.GAIT, ActionMode.FULL):
                 entries += [("gait_params", len(cfg.gait_fields))]
             entries += [("planned_velocity", 3)]
+            if cfg.uses_motions:
+                entries += [("motion_state", len(_MOTION_STATES))]
         else:
             entries += [("clock", 2)]
         entries += list(self.task.obs_entries)
@@ -154,7 +185,10 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if options:
             raise ConfigError(f"reset takes no options, got {sorted(options)}")
         p = self.base_params
-        if self.walker is not None:
+        if self.motion is not None:
+            self.motion.reset(p)
+            self.motion.request(MotionState.WALK, (0.0, 0.0, 0.0))
+        elif self.walker is not None:
             self.walker.reset(p)
         self._gait_norm = self._gait_origin.copy()
         noise = self.config.reset_noise_rad
@@ -174,6 +208,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._last_gait_action = None
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
+        self._target_state = MotionState.WALK
+        self._was_fallen = False
         position, yaw = self.sim.torso_position()[:2], self.sim.torso_yaw()
         self.task.reset(self.np_random, position, yaw)
         command = self.task.command(0.0, position, yaw)
@@ -193,17 +229,23 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         command = self.task.command(self._episode_t, start_pos, start_yaw)
         mode = cfg.action_mode
         k = len(cfg.gait_fields)
+        if cfg.motion_requests:
+            bins = len(MOTION_REQUESTS)
+            self._target_state = MOTION_REQUESTS[min(int((a[-1] + 1.0) * 0.5 * bins), bins - 1)]
+            a = a[:-1]
         if walker is not None:
             last = self._last_gait_action
             if mode in (ActionMode.GAIT, ActionMode.FULL) and (
                 last is None or not np.array_equal(a[:k], last)
             ):
                 x = a[:k] + self._gait_origin if cfg.gait_action == "residual" else a[:k]
-                walker.set_params(
-                    from_normalized(np.clip(x, -1.0, 1.0), self.base_params, cfg.gait_fields)
-                )
+                params = from_normalized(np.clip(x, -1.0, 1.0), self.base_params, cfg.gait_fields)
+                if self.motion is not None:
+                    self.motion.set_params(params)
+                else:
+                    walker.set_params(params)
                 self._last_gait_action = a[:k].copy()
-                self._gait_norm = to_normalized(walker.params, cfg.gait_fields)
+                self._gait_norm = to_normalized(params, cfg.gait_fields)
             if mode in (ActionMode.COMMAND, ActionMode.FULL):
                 self._request(command + a[-3:] * self._max_velocity, force=True)
             else:
@@ -213,8 +255,12 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
                 np.clip(self._q_stand + a * cfg.joint_offset_rad, self._lower, self._upper)
             )
         power = 0.0
+        motion = self.motion
         for _ in range(cfg.agent_step_ticks):
-            if walker is not None:
+            if motion is not None:
+                out = motion.tick(cfg.control_dt_s, sim.accelerometer())
+                sim.set_targets(out.joint_targets, out.neck_targets)
+            elif walker is not None:
                 sim.set_targets(walker.tick(cfg.control_dt_s).joint_targets)
             sim.step(self.n_substeps, self.on_substep)
             power += sim.leg_power()
@@ -225,7 +271,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         reward = 0.0
         for value in terms.values():
             reward += value
-        terminated = state.fell or self.task.success()
+        terminated = (state.fell and not cfg.recover) or self.task.success()
         position, yaw = state.position_w, state.yaw
         next_command = self.task.command(self._episode_t, position, yaw)
         obs = self._observe(next_command, position, yaw)
@@ -249,6 +295,17 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
 
     def _request(self, twist: FloatArray, force: bool = False) -> None:
         assert self.walker is not None
+        if self.motion is not None:
+            motion = self.motion
+            if (
+                force
+                or self._target_state is not motion.target
+                or self._requested is None
+                or not np.array_equal(twist, self._requested)
+            ):
+                motion.request(self._target_state, twist)
+                self._requested = np.array(twist, dtype=np.float64)
+            return
         if force or self._requested is None or not np.array_equal(twist, self._requested):
             self.walker.request(velocity=twist)
             self._requested = np.array(twist, dtype=np.float64)
@@ -262,6 +319,9 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         velocity = np.array([c * dx + s * dy, -s * dx + c * dy, wrap_angle(yaw - start_yaw) / dt])
         upright = sim.torso_upright()
         fell = upright < FALL_UPRIGHT or not FALL_HEIGHT_M[0] < pos[2] < FALL_HEIGHT_M[1]
+        if self.config.recover:
+            # Recovering episodes run on: a fall counts once, on the step it happens.
+            fell, self._was_fallen = fell and not self._was_fallen, fell
         self._last_velocity = velocity
         self._last_power = power
         return StepState(
@@ -287,6 +347,10 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             "joint_angles": sim.joint_angles(),
             "paw_contacts": sim.paw_contacts().astype(np.float64),
         }
+        if self.motion is not None:
+            one_hot = np.zeros(len(_MOTION_STATES))
+            one_hot[_MOTION_STATES.index(self.motion.state)] = 1.0
+            values["motion_state"] = one_hot
         if walker is not None:
             phase = 2.0 * np.pi * walker.last.leg_phase
             values["leg_phase"] = np.stack([np.sin(phase), np.cos(phase)], axis=1).reshape(-1)
@@ -325,6 +389,21 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if self.walker is not None:
             info.update(self.walker.counters._asdict())
             info["gait_params"] = self._gait_norm.copy()
+        if self.motion is not None:
+            m = self.motion
+            info["motion_state"] = m.state.value
+            info["motion_target"] = m.target.value
+            info["fall_detected"] = m.detector.fallen
+            counters = m.counters
+            info["falls"] = counters.falls
+            info["recoveries"] = counters.recoveries
+            info["kicks"] = counters.kicks
+        elif self.walker is not None:
+            info["motion_state"] = MotionState.WALK.value
+        if isinstance(self.task, KickTask):
+            along, angle = self.task.ball_moved()
+            info["ball_moved_m"] = along
+            info["ball_angle_deg"] = angle
         return info
 
     # ------------------------------------------------------------------ render

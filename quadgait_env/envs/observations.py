@@ -13,8 +13,12 @@ which has a free-running clock instead; task entries depend on the task):
 | ``gait_params`` | k | ``gait``, ``full``: the walker's gait parameters, normalised to [-1, 1] |
 | ``planned_velocity`` | 3 | walker modes: the body path's planned (vx, vy, ω), body frame |
 | ``clock`` | 2 | ``joints`` mode: (sin, cos) of a free-running clock of the preset's cycle time |
-| ``command`` | 3 | Track, Waypoints: the task's commanded (vx, vy, ω) |
+| ``motion_state`` | 14 | with the motion state machine: one-hot of its `MotionState` |
+| ``command`` | 3 | Track, Waypoints, Kick: the task's commanded (vx, vy, ω) |
 | ``waypoint_b`` | 2 | Waypoints: the next waypoint in the heading frame, m |
+| ``ball_b`` | 2 | Kick: the ball in the heading frame, m |
+| ``ball_velocity_b`` | 2 | Kick: the ball's velocity in the heading frame, m/s |
+| ``goal_b`` | 2 | Kick: the goal direction in the heading frame (unit) |
 | ``trunk_velocity`` | 3 | with ``privileged_obs``: measured mean (vx, vy, ω) over the last step |
 
 All entries are finite float32 copies, clipped to the bounds of the observation space
@@ -46,6 +50,10 @@ ENTRY_BOUNDS: dict[str, tuple[float, float]] = {
     "clock": (-1.0, 1.0),
     "command": (-5.0, 5.0),
     "waypoint_b": (-50.0, 50.0),
+    "motion_state": (0.0, 1.0),
+    "ball_b": (-50.0, 50.0),
+    "ball_velocity_b": (-20.0, 20.0),
+    "goal_b": (-1.0, 1.0),
     "trunk_velocity": (-5.0, 5.0),
 }
 

@@ -19,7 +19,7 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import JOINT_NAMES, LEGS, N_LEG_JOINTS, NECK_JOINTS
-from quadgait_env.errors import QuadGaitError, check_in_range
+from quadgait_env.errors import QuadGaitError, as_vector, check_in_range
 from quadgait_env.robots import RobotDescription, get_robot
 from quadgait_env.robots.mjcf import MjcfOptions, build_mjcf
 
@@ -99,6 +99,12 @@ class RobotSim:
         )
         self._target = np.zeros(n)
         self._vel6 = np.zeros(6)
+        #: True when the scene has the ball (``MjcfOptions(ball=True)``).
+        self.has_ball = self.options.mjcf.ball
+        if self.has_ball:
+            ball = m.joint("ball")
+            self._ball_qpos = int(m.jnt_qposadr[ball.id])
+            self._ball_dof = int(m.jnt_dofadr[ball.id])
 
     # ------------------------------------------------------------- reset / step
     def reset(
@@ -151,6 +157,29 @@ class RobotSim:
         for _ in range(n):
             mujoco.mj_step(self.model, d)
             on_substep(self)
+
+    def place_ball(self, xy: npt.ArrayLike) -> None:
+        """Puts the ball at rest on the floor at world ``(x, y)``."""
+        if not self.has_ball:
+            raise QuadGaitError("this scene has no ball; build it with MjcfOptions(ball=True)")
+        x, y = as_vector("ball position", xy, 2, "(x, y)")
+        d = self.data
+        a, v = self._ball_qpos, self._ball_dof
+        d.qpos[a : a + 7] = (x, y, float(self.model.geom("ball").size[0]), 1.0, 0.0, 0.0, 0.0)
+        d.qvel[v : v + 6] = 0.0
+        mujoco.mj_forward(self.model, d)
+
+    def ball_position(self) -> FloatArray:
+        """(3,) the ball's centre in the world, m."""
+        if not self.has_ball:
+            raise QuadGaitError("this scene has no ball; build it with MjcfOptions(ball=True)")
+        return self.data.qpos[self._ball_qpos : self._ball_qpos + 3].copy()
+
+    def ball_velocity(self) -> FloatArray:
+        """(3,) the ball's linear velocity in the world, m/s."""
+        if not self.has_ball:
+            raise QuadGaitError("this scene has no ball; build it with MjcfOptions(ball=True)")
+        return self.data.qvel[self._ball_dof : self._ball_dof + 3].copy()
 
     # --------------------------------------------------------------- accessors
     @property

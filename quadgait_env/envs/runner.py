@@ -11,11 +11,12 @@ from dataclasses import dataclass, field
 
 from quadgait_env.envs.robot import RobotSim, SimOptions
 from quadgait_env.errors import ConfigError, check_in_range
+from quadgait_env.gait.motion import MotionConfig, MotionEngine, MotionOutput
 from quadgait_env.gait.params import GaitParams
 from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerOutput
 from quadgait_env.robots import RobotDescription
 
-__all__ = ["WalkerSim", "WalkerSimOptions"]
+__all__ = ["MotionSim", "WalkerSim", "WalkerSimOptions"]
 
 
 @dataclass(frozen=True)
@@ -90,3 +91,75 @@ class WalkerSim:
             out = self.tick()
             if on_tick is not None:
                 on_tick(out)
+
+
+class MotionSim:
+    """The motion state machine (`MotionEngine`) driving a `RobotSim`.
+
+    Each control tick the engine reads the simulated G-sensor (its fall detector), moves along
+    the motion graph, and writes leg and neck servo targets; then the physics runs.
+
+    Args:
+        params: gait parameters of the walk and turn states.
+        options: loop, simulation and walker settings.
+        motion: the motion engine's settings.
+        robot: robot name or description.
+    """
+
+    def __init__(
+        self,
+        params: GaitParams | None = None,
+        options: WalkerSimOptions | None = None,
+        motion: MotionConfig | None = None,
+        robot: str | RobotDescription = "ers210",
+    ) -> None:
+        self.options = options or WalkerSimOptions()
+        walker = Walker(robot, params, self.options.walker)
+        self.engine = MotionEngine(walker, motion)
+        self.sim = RobotSim(walker.robot, self.options.sim)
+        self.n_substeps = round(self.options.control_dt_s / self.sim.dt)
+        self.control_dt = self.n_substeps * self.sim.dt
+        self.last: MotionOutput = self.reset()
+
+    def reset(self, params: GaitParams | None = None) -> MotionOutput:
+        """Standing on the stand pose; physics settled for ``settle_s``."""
+        out = self.engine.reset(params)
+        p = self.engine.params
+        self.sim.reset(out.joint_targets, p.body_height_m, (0.0, 0.0, 0.0), p.body_pitch_rad)
+        self.sim.set_targets(out.joint_targets, out.neck_targets)
+        self.sim.step(round(self.options.settle_s / self.sim.dt))
+        self.last = out
+        return out
+
+    def tick(self, on_substep: Callable[[RobotSim], None] | None = None) -> MotionOutput:
+        """One control tick: G-sensor in, engine, servo targets out, physics."""
+        out = self.engine.tick(self.control_dt, self.sim.accelerometer())
+        self.sim.set_targets(out.joint_targets, out.neck_targets)
+        self.sim.step(self.n_substeps, on_substep)
+        self.last = out
+        return out
+
+    def run(self, seconds: float, on_tick: Callable[[MotionOutput], None] | None = None) -> None:
+        """Ticks for ``seconds`` of simulated time."""
+        for _ in range(round(seconds / self.control_dt)):
+            out = self.tick()
+            if on_tick is not None:
+                on_tick(out)
+
+    def push(
+        self,
+        force_xy: tuple[float, float],
+        duration_s: float,
+        on_tick: Callable[[MotionOutput], None] | None = None,
+    ) -> None:
+        """Ticks for ``duration_s`` while a horizontal force (world x, y, N) pushes the trunk."""
+        torso = self.sim.model.body("torso").id
+        applied = self.sim.data.xfrc_applied
+        try:
+            for _ in range(max(1, round(duration_s / self.control_dt))):
+                applied[torso, :3] = (float(force_xy[0]), float(force_xy[1]), 0.0)
+                out = self.tick()
+                if on_tick is not None:
+                    on_tick(out)
+        finally:
+            applied[torso, :] = 0.0

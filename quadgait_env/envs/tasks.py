@@ -4,6 +4,8 @@
 - `TrackTask` (``QuadGait-Track-v0``): follow a program of body-twist commands that change at
   random instants: straight, sideways, arcs, turns in place, slow and zero commands.
 - `WaypointsTask` (``QuadGait-Waypoints-v0``): reach a sequence of random waypoints.
+- `KickTask` (``QuadGait-Kick-v0``): walk to a ball and kick it toward a goal direction, with
+  walk requests and kick requests (the motion state machine's channel).
 
 A task's *command* is the body twist it asks for; in the ``gait`` action mode it drives the
 walker's requests, in ``command`` / ``full`` mode the agent's velocity action is added to it as a
@@ -21,8 +23,11 @@ import numpy.typing as npt
 
 from quadgait_env.envs.config import CommandRanges, TaskName
 from quadgait_env.envs.rewards import RewardTerm, StepState, merge_weights, tracking
+from quadgait_env.envs.robot import RobotSim
+from quadgait_env.gait.motion import MotionState
+from quadgait_env.gait.motion_library import BALL_SPOTS
 
-__all__ = ["TASKS", "SpeedTask", "Task", "TrackTask", "WaypointsTask", "make_task"]
+__all__ = ["TASKS", "KickTask", "SpeedTask", "Task", "TrackTask", "WaypointsTask", "make_task"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -92,6 +97,9 @@ class Task(ABC):
     def observation(self, t: float, position_w: FloatArray, yaw: float) -> FloatArray:
         """The task's observation entries, concatenated (`obs_entries`)."""
         return np.zeros(0)
+
+    def bind(self, sim: RobotSim) -> None:  # noqa: B027 (optional hook, empty by default)
+        """Gives the task the simulated scene it reads (the kick task's ball)."""
 
     def update(self, state: StepState) -> None:  # noqa: B027 (optional hook, empty by default)
         """Advances the task after a step (waypoints reached...), before its terms are read."""
@@ -328,10 +336,155 @@ class WaypointsTask(Task):
         return self.index >= len(self.waypoints)
 
 
+def _heading_frame(vector_w: FloatArray, yaw: float) -> FloatArray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([c * vector_w[0] + s * vector_w[1], -s * vector_w[0] + c * vector_w[1]])
+
+
+class KickTask(Task):
+    """Walk to the ball and kick it toward the goal direction.
+
+    Each episode puts the ball 0.3 to 0.6 m ahead, within ±30° of the robot's heading, and draws
+    a goal direction within ±90° of the heading. The task's command is a pure-pursuit twist
+    toward the dive kick's approach point (the ball's spot of `BALL_SPOTS` behind the ball along
+    the goal direction): a residual ``command`` action adds to it. Success: the ball has moved
+    ``goal_distance_m`` along the goal direction, within ``goal_cone_deg`` of it.
+    """
+
+    name = TaskName.KICK
+    obs_entries = (("ball_b", 2), ("ball_velocity_b", 2), ("goal_b", 2), ("command", 3))
+    goal_distance_m = 0.3
+    goal_cone_deg = 30.0
+    pursuit_gain = 1.5
+
+    def __init__(
+        self, ranges: CommandRanges, reward_weights: dict[str, float], max_velocity: FloatArray
+    ) -> None:
+        super().__init__(ranges, reward_weights, max_velocity)
+        self._sim: RobotSim | None = None
+        self.ball0 = np.zeros(2)
+        self.goal = np.array([1.0, 0.0])
+        self._along = 0.0
+        self._gain = 0.0
+        self._approach = 0.0
+        self._distance = 0.0
+
+    @staticmethod
+    def default_weights() -> dict[str, float]:
+        return {
+            "ball_progress": 20.0,
+            "approach": 2.0,
+            "goal": 10.0,
+            "energy": 0.02,
+            "alive": 0.0,
+            "fall": 5.0,
+        }
+
+    def reward_terms(self) -> dict[str, RewardTerm]:
+        def ball_progress(s: StepState, c: FloatArray) -> float:
+            return self._gain
+
+        def approach(s: StepState, c: FloatArray) -> float:
+            return self._approach
+
+        def goal(s: StepState, c: FloatArray) -> float:
+            return 1.0 if self.success() else 0.0
+
+        return {
+            "ball_progress": ball_progress,
+            "approach": approach,
+            "goal": goal,
+            "energy": _energy,
+            "alive": _alive,
+            "fall": _fall,
+        }
+
+    def bind(self, sim: RobotSim) -> None:
+        if not sim.has_ball:
+            raise ValueError("the kick task needs a scene with the ball")
+        self._sim = sim
+
+    def _ball(self) -> FloatArray:
+        assert self._sim is not None, "KickTask.bind(sim) first"
+        return self._sim.ball_position()[:2]
+
+    def reset(self, rng: np.random.Generator, position_w: FloatArray, yaw: float) -> None:
+        assert self._sim is not None, "KickTask.bind(sim) first"
+        distance = float(rng.uniform(0.3, 0.6))
+        bearing = yaw + float(rng.uniform(-math.pi / 6, math.pi / 6))
+        ball = np.asarray(position_w[:2]) + distance * np.array(
+            [math.cos(bearing), math.sin(bearing)]
+        )
+        self._sim.place_ball(ball)
+        goal = yaw + float(rng.uniform(-math.pi / 2, math.pi / 2))
+        self.ball0 = ball.copy()
+        self.goal = np.array([math.cos(goal), math.sin(goal)])
+        self._along = 0.0
+        self._gain = 0.0
+        self._approach = 0.0
+        self._distance = float(np.linalg.norm(self.approach_point() - position_w[:2]))
+
+    def approach_point(self) -> FloatArray:
+        """(2,) where the trunk should stand for a dive kick toward the goal, world, m."""
+        spot = BALL_SPOTS[MotionState.DIVE_KICK][0]
+        return self._ball() - spot * self.goal
+
+    def ball_moved(self) -> tuple[float, float]:
+        """(distance along the goal direction, angle off it in degrees) of the ball's travel."""
+        d = self._ball() - self.ball0
+        along = float(d @ self.goal)
+        across = float(d[0] * self.goal[1] - d[1] * self.goal[0])
+        return along, math.degrees(math.atan2(abs(across), along)) if along > 0 else 180.0
+
+    def command(self, t: float, position_w: FloatArray, yaw: float) -> FloatArray:
+        target = _heading_frame(self.approach_point() - position_w[:2], yaw)
+        distance = float(np.hypot(*target))
+        if distance < 0.02:
+            return np.zeros(3)
+        bearing = math.atan2(target[1], target[0])
+        goal_b = _heading_frame(self.goal, yaw)
+        # Near the point, turn to face the goal; far from it, head for the point.
+        heading_error = bearing if distance > 0.08 else math.atan2(goal_b[1], goal_b[0])
+        omega = float(
+            np.clip(
+                self.pursuit_gain * heading_error,
+                -self.ranges.omega_radps,
+                self.ranges.omega_radps,
+            )
+        )
+        scale = min(1.0, distance / 0.15)
+        vx = self.ranges.vx_mps * scale * max(0.0, math.cos(bearing))
+        vy = self.ranges.vy_mps * scale * math.sin(bearing) if distance <= 0.08 else 0.0
+        return np.array([vx, vy, omega])
+
+    def observation(self, t: float, position_w: FloatArray, yaw: float) -> FloatArray:
+        assert self._sim is not None
+        ball_b = _heading_frame(self._ball() - position_w[:2], yaw)
+        velocity_b = _heading_frame(self._sim.ball_velocity()[:2], yaw)
+        return np.concatenate(
+            [ball_b, velocity_b, _heading_frame(self.goal, yaw), self.command(t, position_w, yaw)]
+        )
+
+    def update(self, state: StepState) -> None:
+        along, _ = self.ball_moved()
+        self._gain = (along - self._along) / state.dt
+        self._along = along
+        distance = float(np.linalg.norm(self.approach_point() - state.position_w[:2]))
+        self._approach = (self._distance - distance) / state.dt
+        self._distance = distance
+
+    def success(self) -> bool:
+        if self._sim is None:
+            return False
+        along, angle = self.ball_moved()
+        return along >= self.goal_distance_m and angle <= self.goal_cone_deg
+
+
 TASKS: dict[TaskName, type[Task]] = {
     TaskName.SPEED: SpeedTask,
     TaskName.TRACK: TrackTask,
     TaskName.WAYPOINTS: WaypointsTask,
+    TaskName.KICK: KickTask,
 }
 
 

@@ -1,0 +1,232 @@
+"""The motion state machine's figures, measured in MuJoCo (run outside CI; about a minute).
+
+    python benchmarks/motion_figures.py [--trials 100] [--out runs/benchmarks/motion_figures.json]
+
+1. Knock-overs: the robot stands or walks, then a horizontal push of random direction and
+   strength (25-50 N for 0.1 s, enough to topple it) knocks it over; after the fall is detected
+   the action selection asks to walk on. Measured: the fall's onset (the trunk tilted past 60°,
+   the environments' fall criterion, from the true orientation), its detection by the G-sensor
+   fall detector, and when the robot is walking again (walk state, and upright for the next
+   second). A trial succeeds when the fall is detected within 0.3 s of its onset and the robot
+   walks within 5 s of the detection. A push that does not topple the robot is drawn again.
+2. Kicks: a ball placed at each kick's spot (± 1 cm), ten trials per kick: how far it went along
+   the kick's direction, and how far off that direction.
+3. False falls: the walker issue's transition program (scripted tour + 60 s of random
+   transitions) run under the motion state machine, three seeds: falls detected.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from quadgait_env.envs.robot import SimOptions
+from quadgait_env.envs.runner import MotionSim, WalkerSimOptions
+from quadgait_env.gait.motion import MotionState
+from quadgait_env.gait.motion_library import BALL_SPOTS, KICK_DIRECTIONS_DEG
+from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+from quadgait_env.io import write_json_atomic
+from quadgait_env.robots.mjcf import MjcfOptions
+
+#: The environments' fall criterion: the trunk's z axis tilted past 60°.
+ONSET_UPRIGHT = 0.5
+
+
+def knock_over(ms: MotionSim, rng: np.random.Generator, horizon_s: float = 8.0) -> dict[str, Any]:
+    """One randomised knock-over; returns its times (s, from the push) and outcome."""
+    for redraws in range(20):
+        trial = _push_once(ms, rng, horizon_s)
+        if trial is not None:
+            return {**trial, "redraws": redraws}
+    raise RuntimeError("20 pushes in a row did not topple the robot")
+
+
+def _push_once(ms: MotionSim, rng: np.random.Generator, horizon_s: float) -> dict[str, Any] | None:
+    ms.reset()
+    walking = bool(rng.random() < 0.5)
+    if walking:
+        ms.engine.request("walk", (float(rng.uniform(0.0, 0.06)), 0.0, 0.0))
+    ms.run(float(rng.uniform(0.8, 1.6)))
+    angle = float(rng.uniform(0.0, 2.0 * math.pi))
+    force = float(rng.uniform(25.0, 50.0))
+    t_push = ms.sim.time
+    onset = detected = walking_again = None
+    states: list[str] = []
+
+    def watch(out: Any) -> None:
+        nonlocal onset, detected, walking_again
+        t = ms.sim.time - t_push
+        upright = ms.sim.torso_upright()
+        if onset is None and upright < ONSET_UPRIGHT:
+            onset = t
+        if detected is None and out.counters.falls > 0:
+            detected = t
+            ms.engine.request("walk", (0.05, 0.0, 0.0))
+        if detected is not None and out.state is MotionState.WALK and walking_again is None:
+            walking_again = t
+        if walking_again is not None and upright < 0.85:
+            walking_again = None  # not walking steadily yet
+        if not states or states[-1] != out.state.value:
+            states.append(out.state.value)
+
+    ms.push((force * math.cos(angle), force * math.sin(angle)), 0.1, watch)
+    while ms.sim.time - t_push < horizon_s:
+        watch(ms.tick())
+        if walking_again is not None and ms.sim.time - t_push - walking_again > 1.0:
+            break
+    if onset is None and detected is None:
+        return None  # not toppled: draw again
+    delay = None if onset is None or detected is None else detected - onset
+    recovery = None if walking_again is None or detected is None else walking_again - detected
+    in_time = delay is not None and delay <= 0.3
+    recovered = recovery is not None and recovery <= 5.0
+    return {
+        "walking_before": walking,
+        "force_n": force,
+        "direction_deg": math.degrees(angle),
+        "onset_s": onset,
+        "detected_s": detected,
+        "walking_s": walking_again,
+        "detection_delay_s": delay,
+        "recovery_s": recovery,
+        "detected_in_time": in_time,
+        "recovered_in_time": recovered,
+        "success": in_time and recovered,
+        "states": states,
+    }
+
+
+def kick_trial(ms: MotionSim, kick: MotionState, rng: np.random.Generator) -> dict[str, Any]:
+    """The ball at the kick's spot (± 1 cm), the kick requested: where the ball went."""
+    ms.reset()
+    position, yaw = ms.sim.torso_position()[:2], ms.sim.torso_yaw()
+    c, s = math.cos(yaw), math.sin(yaw)
+    spot = np.array(BALL_SPOTS[kick]) + rng.uniform(-0.01, 0.01, 2)
+    ball0 = position + np.array([c * spot[0] - s * spot[1], s * spot[0] + c * spot[1]])
+    ms.sim.place_ball(ball0)
+    ms.engine.request(kick)
+    ms.run(4.0)
+    moved = ms.sim.ball_position()[:2] - ball0
+    direction = yaw + math.radians(KICK_DIRECTIONS_DEG[kick])
+    u = np.array([math.cos(direction), math.sin(direction)])
+    along = float(moved @ u)
+    across = float(moved[0] * u[1] - moved[1] * u[0])
+    off = math.degrees(math.atan2(abs(across), along))
+    out = ms.last
+    return {
+        "distance_m": along,
+        "off_direction_deg": off,
+        "success": along >= 0.3 and off <= 30.0,
+        "falls_detected": out.counters.falls,
+        "ended": out.state.value,
+        "upright": ms.sim.torso_upright(),
+    }
+
+
+def false_falls(seed: int, program_s: float = 60.0) -> dict[str, Any]:
+    """The transition program under the motion state machine: falls the detector reports."""
+    ms = MotionSim()
+    ms.engine.request("walk", (0.0, 0.0, 0.0))
+    ms.tick()
+    walker = ms.engine.walker
+    t0 = walker.t
+    tour = scripted_tour(walker.params, t0)
+    program = random_transition_program(
+        np.random.default_rng(seed), walker.params, program_s, t0 + 20.0
+    )
+    player = ProgramPlayer(tour + program)
+    upright = 1.0
+    max_tilt = 0.0
+    while walker.t < t0 + 20.0 + program_s + 1.0:
+        player(walker)
+        out = ms.tick()
+        upright = min(upright, ms.sim.torso_upright())
+        max_tilt = max(max_tilt, out.tilt_deg)
+    return {
+        "seed": seed,
+        "transitions": len(program) + len(tour),
+        "falls_detected": ms.last.counters.falls,
+        "truly_fell": upright < ONSET_UPRIGHT,
+        "max_filtered_tilt_deg": max_tilt,
+        "state": ms.last.state.value,
+    }
+
+
+def _median(values: list[float]) -> float | None:
+    return float(np.median(values)) if values else None
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--trials", type=int, default=100, help="knock-overs")
+    parser.add_argument("--kick-trials", type=int, default=10, help="trials per kick")
+    parser.add_argument("--seed", type=int, default=2026)
+    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/motion_figures.json"))
+    args = parser.parse_args()
+    wall = time.perf_counter()
+    rng = np.random.default_rng(args.seed)
+    ms = MotionSim()
+    trials = [knock_over(ms, rng) for _ in range(args.trials)]
+    delays = [t["detection_delay_s"] for t in trials if t["detection_delay_s"] is not None]
+    recoveries = [t["recovery_s"] for t in trials if t["recovery_s"] is not None]
+    knock = {
+        "trials": len(trials),
+        "success_rate": float(np.mean([t["success"] for t in trials])),
+        "detected_within_0_3_s": float(np.mean([t["detected_in_time"] for t in trials])),
+        "walking_within_5_s": float(np.mean([t["recovered_in_time"] for t in trials])),
+        "median_detection_delay_s": _median(delays),
+        "max_detection_delay_s": max(delays) if delays else None,
+        "median_recovery_s": _median(recoveries),
+        "max_recovery_s": max(recoveries) if recoveries else None,
+        "redraws": int(sum(t["redraws"] for t in trials)),
+    }
+    print(
+        f"knock-overs: {knock['trials']}, success {100 * knock['success_rate']:.0f} %"
+        f" (detected <= 0.3 s: {100 * knock['detected_within_0_3_s']:.0f} %,"
+        f" walking <= 5 s: {100 * knock['walking_within_5_s']:.0f} %);"
+        f" median detection delay {knock['median_detection_delay_s']:.3f} s,"
+        f" median recovery {knock['median_recovery_s']:.2f} s"
+        f" (max {knock['max_recovery_s']:.2f} s)"
+    )
+    ball = MotionSim(options=WalkerSimOptions(sim=SimOptions(mjcf=MjcfOptions(ball=True))))
+    kicks: dict[str, Any] = {}
+    for kick in (MotionState.HEAD_KICK_LEFT, MotionState.HEAD_KICK_RIGHT, MotionState.DIVE_KICK):
+        rows = [kick_trial(ball, kick, rng) for _ in range(args.kick_trials)]
+        kicks[kick.value] = {
+            "successes": int(sum(r["success"] for r in rows)),
+            "trials": len(rows),
+            "median_distance_m": _median([r["distance_m"] for r in rows]),
+            "max_off_direction_deg": max(r["off_direction_deg"] for r in rows),
+            "falls_detected": int(sum(r["falls_detected"] for r in rows)),
+            "rows": rows,
+        }
+        k = kicks[kick.value]
+        print(
+            f"{kick.value}: {k['successes']}/{k['trials']} moved >= 30 cm within 30 deg;"
+            f" median {100 * k['median_distance_m']:.0f} cm, worst {k['max_off_direction_deg']:.1f}"
+            f" deg off; falls detected {k['falls_detected']}"
+        )
+    programs = [false_falls(seed) for seed in (0, 1, 2)]
+    for p in programs:
+        print(
+            f"program seed {p['seed']}: {p['transitions']} transitions, falls detected"
+            f" {p['falls_detected']}, max filtered tilt {p['max_filtered_tilt_deg']:.1f} deg"
+        )
+    results = {
+        "knock_overs": knock,
+        "knock_over_trials": trials,
+        "kicks": kicks,
+        "false_falls": programs,
+        "wall_s": time.perf_counter() - wall,
+    }
+    write_json_atomic(args.out, results, default=float)
+    print(f"written {args.out} ({results['wall_s']:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()

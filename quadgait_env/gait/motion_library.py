@@ -1,0 +1,211 @@
+"""The keyframe motions of the ERS-210-like robot: kicks and get-ups.
+
+Each table is a list of ``(duration_s, legs, neck)`` rows: ``legs`` a (4, 3) table in degrees
+(LF, RF, LH, RH; rotator, elevator, knee), ``neck`` (tilt, pan, roll) in degrees. A motion plays
+its rows from the pose the robot is in, then returns to the stand pose and holds it.
+
+The rows were found by black-box search in MuJoCo (CMA-ES over the keyframes of each motion,
+scored from many simulated falls or ball placements): ``benchmarks/tune_motions.py`` reproduces
+them. Right-hand motions are the left-hand ones mirrored (legs swapped left for right, neck pan
+and roll negated), so the robot's two sides behave alike.
+
+- Get-up from the left side (right: mirrored); from the front; from the back, which rolls the
+  robot onto its left side and goes on as the side get-up does (the two searched as one).
+- Head kick left (right: mirrored): dip down and forward, swing the head sideways through the
+  ball at `BALL_SPOTS` toward `KICK_DIRECTIONS_DEG`.
+- Dive kick: a controlled fall forward onto the front legs that hits the ball with the head.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from quadgait_env.errors import ConfigError
+from quadgait_env.gait.motion import Keyframe, KeyframeMotion, MotionState
+
+__all__ = ["BALL_SPOTS", "KICK_DIRECTIONS_DEG", "default_motions", "mirror_keyframe"]
+
+_Row = tuple[float, tuple[tuple[float, float, float], ...], tuple[float, float, float]]
+_Table = tuple[_Row, ...]
+
+_GETUP_LEFT: _Table = (
+    (
+        0.252,
+        ((58.2, 5.9, 50.4), (11.5, 74.0, 72.1), (70.7, 12.7, 71.3), (-95.1, 72.9, 106.4)),
+        (9.6, 0.0, 0.0),
+    ),
+    (
+        0.509,
+        ((91.8, -9.7, 135.7), (-97.1, 20.3, 82.7), (63.2, 19.0, 109.8), (56.4, 55.3, 35.8)),
+        (42.7, 0.0, 0.0),
+    ),
+    (
+        0.162,
+        ((64.6, 15.5, 66.9), (26.1, 64.1, 112.7), (-46.0, 80.1, 73.6), (71.6, 1.3, 60.7)),
+        (-0.8, 0.0, 0.0),
+    ),
+    (
+        0.263,
+        ((-85.0, 85.0, 127.9), (-55.2, 47.5, 58.5), (-110.4, 40.6, 66.3), (-29.8, 74.4, 89.0)),
+        (15.4, 0.0, 0.0),
+    ),
+)
+_GETUP_BACK: _Table = (
+    (
+        0.200,
+        ((-20.3, 70.6, 114.8), (-32.1, 24.1, 135.7), (44.3, 61.5, 46.0), (40.1, -7.1, 49.0)),
+        (-20.2, 0.0, 0.0),
+    ),
+    (
+        0.336,
+        ((6.2, 20.7, 53.9), (14.1, 45.5, 64.0), (-52.7, 27.5, 118.4), (107.2, 15.1, 89.4)),
+        (-69.2, 0.0, 0.0),
+    ),
+    (
+        0.387,
+        ((44.5, 14.4, 50.1), (31.7, 43.5, 110.2), (59.9, 36.2, 64.0), (106.2, 17.4, 99.9)),
+        (33.6, 0.0, 0.0),
+    ),
+    (
+        0.156,
+        ((-91.6, 57.9, 50.1), (21.6, 58.6, 49.9), (50.2, 3.5, 38.8), (52.5, 18.7, 57.8)),
+        (23.7, 0.0, 0.0),
+    ),
+    (
+        0.264,
+        ((69.0, 20.7, 76.1), (27.7, 35.7, 29.2), (55.4, 18.6, 96.4), (0.7, 16.1, 119.8)),
+        (4.0, 0.0, 0.0),
+    ),
+    (
+        0.345,
+        ((91.6, -3.8, 133.7), (75.2, 11.6, 75.9), (50.5, 44.3, 137.2), (-51.3, 54.0, 105.2)),
+        (35.0, 0.0, 0.0),
+    ),
+    (
+        0.219,
+        ((95.0, 29.9, 68.4), (-3.7, 28.3, 54.7), (-56.8, 28.0, 64.7), (50.5, 15.3, 28.5)),
+        (-10.8, 0.0, 0.0),
+    ),
+    (
+        0.469,
+        ((-59.5, 67.7, 27.9), (-35.1, 81.6, 86.3), (-10.9, 8.4, 128.1), (-65.8, 64.3, 92.3)),
+        (18.5, 0.0, 0.0),
+    ),
+)
+_GETUP_FRONT: _Table = (
+    (
+        0.155,
+        ((13.5, 62.9, 112.9), (-14.0, 39.9, 45.1), (-28.2, 1.3, 75.2), (0.2, 35.9, 107.3)),
+        (-56.2, 0.0, 0.0),
+    ),
+    (
+        0.177,
+        ((110.2, 64.8, 97.0), (26.8, 31.6, 49.2), (18.7, 17.4, 68.5), (-28.9, 0.9, 55.8)),
+        (-1.9, 0.0, 0.0),
+    ),
+    (
+        0.249,
+        ((71.8, 22.9, 94.2), (64.7, 33.8, 64.9), (-70.2, 56.9, 50.7), (-0.6, 53.1, 100.3)),
+        (-76.5, 0.0, 0.0),
+    ),
+    (
+        0.172,
+        ((-40.1, 21.4, 119.4), (85.1, 62.8, 106.1), (-4.7, 59.8, 103.9), (-21.8, 23.1, 87.7)),
+        (-31.9, 0.0, 0.0),
+    ),
+)
+_HEAD_KICK_LEFT: _Table = (
+    (
+        0.330,
+        ((-40.6, 12.2, 59.8), (22.4, 64.7, 114.6), (-37.0, 36.1, 83.4), (-58.4, 41.7, 108.7)),
+        (-24.4, -7.8, -10.6),
+    ),
+    (
+        0.265,
+        ((77.2, 35.7, 134.4), (19.1, 32.5, 104.1), (51.3, 37.3, 97.7), (-26.1, 42.8, 120.6)),
+        (-33.1, 42.2, -7.8),
+    ),
+    (
+        0.136,
+        ((107.1, 50.2, 125.5), (47.4, 50.9, 87.3), (-48.4, 11.5, 48.9), (-18.1, 14.8, 103.3)),
+        (-46.1, 23.8, 1.1),
+    ),
+)
+_DIVE_KICK: _Table = (
+    (
+        0.374,
+        ((29.3, 33.3, 69.0), (7.0, 52.2, 75.2), (-49.6, 59.8, 31.8), (18.6, 19.4, 38.8)),
+        (-7.4, 6.1, -22.4),
+    ),
+    (
+        0.194,
+        ((86.9, 46.0, 95.9), (-40.0, 60.4, 88.5), (-20.0, 1.9, 23.8), (-29.1, 48.1, 40.4)),
+        (-74.9, 46.8, 20.2),
+    ),
+    (
+        0.438,
+        ((-98.4, 40.1, 41.3), (-43.3, 49.9, 24.0), (86.1, 27.3, 47.3), (109.4, -2.0, 112.0)),
+        (3.2, -4.7, -17.4),
+    ),
+)
+
+#: Where each kick expects the ball: its centre in the trunk's heading frame, relative to the
+#: trunk origin of the robot standing, m.
+BALL_SPOTS: dict[MotionState, tuple[float, float]] = {
+    MotionState.HEAD_KICK_LEFT: (0.20, -0.02),
+    MotionState.HEAD_KICK_RIGHT: (0.20, 0.02),
+    MotionState.DIVE_KICK: (0.22, 0.0),
+}
+#: The direction each kick sends the ball, degrees from the robot's heading (left positive).
+KICK_DIRECTIONS_DEG: dict[MotionState, float] = {
+    MotionState.HEAD_KICK_LEFT: 90.0,
+    MotionState.HEAD_KICK_RIGHT: -90.0,
+    MotionState.DIVE_KICK: 0.0,
+}
+
+#: The return to the stand pose at the end of a motion, and the hold there, s.
+_RETURN_S, _GETUP_HOLD_S, _KICK_HOLD_S = (0.4, 0.1, 0.3)
+
+
+def mirror_keyframe(frame: Keyframe) -> Keyframe:
+    """The same keyframe for the robot's other side: legs LF<->RF, LH<->RH; pan, roll negated."""
+    legs = None
+    if frame.legs is not None:
+        legs = frame.legs.reshape(4, 3)[[1, 0, 3, 2]].reshape(-1).copy()
+    neck = None
+    if frame.neck is not None:
+        neck = frame.neck * np.array([1.0, -1.0, -1.0])
+    return Keyframe(frame.duration_s, legs, neck)
+
+
+def _motion(
+    table: _Table, hold_s: float, max_tilt_deg: float = 0.0, ends_fallen: bool = False
+) -> KeyframeMotion:
+    frames = [Keyframe.degrees(d, legs, neck) for d, legs, neck in table]
+    frames += [Keyframe(_RETURN_S), Keyframe(hold_s)]
+    return KeyframeMotion(tuple(frames), max_tilt_deg=max_tilt_deg, ends_fallen=ends_fallen)
+
+
+def _mirrored(motion: KeyframeMotion) -> KeyframeMotion:
+    return KeyframeMotion(
+        tuple(mirror_keyframe(k) for k in motion.keyframes),
+        max_tilt_deg=motion.max_tilt_deg,
+        ends_fallen=motion.ends_fallen,
+    )
+
+
+def default_motions(robot: str = "ers210") -> dict[MotionState, KeyframeMotion]:
+    """The kicks and get-ups of ``robot`` (only ``"ers210"`` has them)."""
+    if robot != "ers210":
+        raise ConfigError(f"no keyframe motions for robot {robot!r}; allowed: ['ers210']")
+    getup_left = _motion(_GETUP_LEFT, _GETUP_HOLD_S, max_tilt_deg=180.0)
+    head_left = _motion(_HEAD_KICK_LEFT, _KICK_HOLD_S, max_tilt_deg=60.0)
+    return {
+        MotionState.GETUP_LEFT: getup_left,
+        MotionState.GETUP_RIGHT: _mirrored(getup_left),
+        MotionState.GETUP_FRONT: _motion(_GETUP_FRONT, _GETUP_HOLD_S, max_tilt_deg=180.0),
+        MotionState.GETUP_BACK: _motion(_GETUP_BACK, _GETUP_HOLD_S, max_tilt_deg=180.0),
+        MotionState.HEAD_KICK_LEFT: head_left,
+        MotionState.HEAD_KICK_RIGHT: _mirrored(head_left),
+        MotionState.DIVE_KICK: _motion(_DIVE_KICK, _KICK_HOLD_S, max_tilt_deg=80.0),
+    }
