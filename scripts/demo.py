@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -129,10 +130,73 @@ def main() -> None:
         "stances": len(meter.stances),
         "counters": ws.last.counters._asdict(),
     }
+    summary["motions"] = motion_demo(args.out, args.video)
     write_json_atomic(args.out / "summary.json", summary)
     print(json.dumps(summary, indent=2))
-    names = "walk.mp4, footfalls.png, body_path.png, velocity.png, summary.json"
+    names = "walk.mp4, motions.mp4, footfalls.png, body_path.png, velocity.png, summary.json"
     print(f"outputs in {args.out}/: {names}")
+
+
+def motion_demo(out: Path, video: bool) -> dict[str, object]:
+    """The motion state machine: a push knocks the walking robot over, it gets up and walks on;
+    then a head kick and a dive kick of a ball. Writes ``motions.mp4``; returns what happened."""
+    from quadgait_env.envs.robot import SimOptions
+    from quadgait_env.envs.runner import MotionSim, WalkerSimOptions
+    from quadgait_env.gait.motion import MotionState
+    from quadgait_env.gait.motion_library import BALL_SPOTS
+    from quadgait_env.robots.mjcf import MjcfOptions
+    from quadgait_env.viz.video import VideoWriter
+
+    ms = MotionSim(options=WalkerSimOptions(sim=SimOptions(mjcf=MjcfOptions(ball=True))))
+    frame_every = 5
+    writer = (
+        VideoWriter(ms.sim.model, out / "motions.mp4", fps=1.0 / (frame_every * ms.control_dt))
+        if video
+        else None
+    )
+    ticks = 0
+
+    def frame(_: object = None) -> None:
+        nonlocal ticks
+        if writer is not None and ticks % frame_every == 0:
+            writer.add(ms.sim.data)
+        ticks += 1
+
+    def place_ball(kick: MotionState) -> None:
+        yaw = ms.sim.torso_yaw()
+        c, s = math.cos(yaw), math.sin(yaw)
+        bx, by = BALL_SPOTS[kick]
+        ms.sim.place_ball(
+            ms.sim.torso_position()[:2] + np.array([c * bx - s * by, s * bx + c * by])
+        )
+
+    try:
+        ms.sim.place_ball((3.0, 3.0))  # out of the way
+        ms.engine.request("walk", (0.05, 0.0, 0.0))
+        ms.run(2.5, frame)
+        ms.push((0.0, 40.0), 0.1, frame)  # knocked over sideways
+        ms.run(6.0, frame)
+        recovered = ms.last.state.value
+        ms.engine.request("stand")
+        ms.run(3.0, frame)
+        kicks = {}
+        for kick in (MotionState.HEAD_KICK_LEFT, MotionState.DIVE_KICK):
+            place_ball(kick)
+            start = ms.sim.ball_position()[:2]
+            ms.engine.request(kick)
+            ms.run(3.0, frame)
+            kicks[kick.value] = float(np.linalg.norm(ms.sim.ball_position()[:2] - start))
+    finally:
+        if writer is not None:
+            writer.close()
+    c = ms.last.counters
+    return {
+        "falls": c.falls,
+        "recoveries": c.recoveries,
+        "state_after_recovery": recovered,
+        "ball_moved_m": kicks,
+        "history": [(round(t, 3), state.value) for t, state in ms.engine.history],
+    }
 
 
 if __name__ == "__main__":

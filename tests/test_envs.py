@@ -17,11 +17,13 @@ from quadgait_env.envs.env import QuadGaitEnv
 from quadgait_env.errors import ConfigError, QuadGaitError
 
 IDS = list(quadgait_env.ENV_IDS)
+#: The walking tasks (the kick task runs the motion state machine and has no joints mode).
+WALK_IDS = [i for i in IDS if i != "QuadGait-Kick-v0"]
 MODES = ["gait", "command", "full", "joints"]
+PAIRS = [(i, m) for i in IDS for m in MODES if not (i == "QuadGait-Kick-v0" and m == "joints")]
 
 
-@pytest.mark.parametrize("env_id", IDS)
-@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize(("env_id", "mode"), PAIRS)
 def test_gymnasium_and_sb3_checkers_pass_without_warnings(env_id: str, mode: str) -> None:
     env = gym.make(env_id, action_mode=mode)
     with warnings.catch_warnings(record=True) as caught:
@@ -101,7 +103,7 @@ DOCUMENTED_CONSTANT = {
 }
 
 
-@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("env_id", WALK_IDS)
 @pytest.mark.parametrize("mode", ["gait", "command", "joints"])
 def test_no_observation_element_is_constant_over_an_episode(env_id: str, mode: str) -> None:
     env = gym.make(env_id, action_mode=mode)
@@ -276,3 +278,73 @@ def test_direct_construction_matches_make() -> None:
         gym.make("QuadGait-Track-v0", action_mode="command").observation_space
         == env.observation_space
     )
+
+
+def test_motion_request_channel_routes_kicks_and_reports_the_state() -> None:
+    env = gym.make("QuadGait-Speed-v0", action_mode="command", motion_requests=True)
+    assert env.action_space.shape == (4,)
+    assert len(env.unwrapped.observation_structure["motion_state"]) == 14
+    env.reset(seed=0)
+    walk = np.zeros(4, np.float32)  # 0 is the walk bin
+    for _ in range(40):
+        _, _, terminated, _, info = env.step(walk)
+    assert info["motion_state"] == "walk" and not terminated
+    kick = np.array([0, 0, 0, -1.0], np.float32)  # -1: head kick left
+    seen = []
+    for _ in range(250):
+        _, _, terminated, _, info = env.step(kick)
+        seen.append(info["motion_state"])
+        assert not terminated
+    assert "stand" in seen and "head_kick_left" in seen
+    assert seen.index("stand") < seen.index("head_kick_left")  # routed through stand
+    assert info["kicks"] >= 1 and info["falls"] == 0
+
+
+def test_recover_keeps_the_episode_running_through_a_fall() -> None:
+    env = gym.make("QuadGait-Speed-v0", recover=True, max_episode_steps=400)
+    env.reset(seed=0)
+    u = env.unwrapped
+    torso = u.sim.model.body("torso").id
+    falls_charged, terminated, truncated, info = 0, False, False, {}
+    for k in range(400):
+        u.sim.data.xfrc_applied[torso, :3] = (0.0, 40.0, 0.0) if 20 <= k < 23 else 0.0
+        _, _, terminated, truncated, info = env.step(np.zeros(env.action_space.shape))
+        falls_charged += int(info["fell"])
+        assert not terminated
+        if truncated:
+            break
+    assert truncated and info["falls"] == 1 and info["recoveries"] >= 1
+    assert falls_charged == 1  # the fall term is charged once
+    assert info["motion_state"] == "walk" and u.sim.torso_upright() > 0.9
+
+
+def test_kick_task_scores_a_dive_kick_requested_through_the_channel() -> None:
+    env = gym.make("QuadGait-Kick-v0")
+    obs, info = env.reset(seed=3)
+    u = env.unwrapped
+    task = u.task
+    # The ball at the dive kick's spot, the goal straight ahead.
+    yaw = u.sim.torso_yaw()
+    heading = np.array([np.cos(yaw), np.sin(yaw)])
+    ball = u.sim.torso_position()[:2] + 0.22 * heading
+    u.sim.place_ball(ball)
+    task.ball0, task.goal = ball.copy(), heading
+    action = np.zeros(4, np.float32)
+    action[3] = -0.2  # the dive kick's bin
+    kicked = False
+    for _ in range(150):
+        obs, _, terminated, _, info = env.step(action)
+        kicked |= info["motion_state"] == "dive_kick"
+        if terminated:
+            break
+    assert kicked and terminated and info["reward_goal"] > 0
+    assert info["ball_moved_m"] >= 0.3 and info["ball_angle_deg"] <= 30.0
+    ball_b = obs[u.observation_structure["ball_b"]]
+    assert np.hypot(*ball_b) > 0.3
+
+
+def test_motion_keywords_are_validated() -> None:
+    with pytest.raises(ConfigError, match="motion state machine"):
+        gym.make("QuadGait-Speed-v0", action_mode="joints", recover=True)
+    with pytest.raises(ConfigError, match="recover must be True or False"):
+        gym.make("QuadGait-Speed-v0", recover="yes")

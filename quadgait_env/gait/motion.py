@@ -671,8 +671,10 @@ class MotionEngine:
         self._advance()
         q_new = self._targets(dt)
         step = self._speed * (self.config.servo_speed_scale * dt)
-        delta = np.clip(q_new - self._q, -step, step)
-        self._counts["rate_limited"] += int(np.count_nonzero(np.abs(q_new - self._q) > step))
+        change = q_new - self._q
+        delta = np.clip(change, -step, step)
+        # (The walker limits its own targets to the same speed: equal to the step is not over.)
+        self._counts["rate_limited"] += int(np.count_nonzero(np.abs(change) > step * (1 + 1e-9)))
         self._q = np.clip(self._q + delta, self._lower, self._upper)
         return self._output()
 
@@ -738,6 +740,11 @@ class MotionEngine:
             return False
         nxt = shortest_route(state, self.target)[0]
         if state is S.STAND:
+            # Leave only from the stand pose itself (the servo targets there, not on the way).
+            stand = np.concatenate([self._stand_legs, self._stand_neck])
+            blended = self._player is None or self._player.done(t)
+            if not (blended and np.abs(self._q - stand).max() < 1e-9):
+                return False
             if nxt in _WALKER_STATES:
                 self._start_walking(nxt)
             else:
@@ -760,7 +767,8 @@ class MotionEngine:
         w.request(velocity=self._walk_twist(state))
 
     def _stop_walking(self) -> bool:
-        """Walk → stand: zero twist, no sway, until every foot is back on its neutral point."""
+        """Walk → stand as the seed stops: zero twist and no sway; once every foot has stepped
+        back onto its neutral point, β goes to 1 (feet stay down); then stand."""
         w = self.walker
         if not self._stopping:
             self._stopping = True
@@ -769,16 +777,18 @@ class MotionEngine:
             w.set_params(self._params.replace(sway_m=0.0))
             self._stop_touchdowns = -1
             return False
-        speed = float(np.abs(w.body_path.state(w.t).velocity_b).max())
+        cycle = w.clock.cycle_time(w.t)
+        timeout = self._t - self._stop_t0 > self.config.stop_timeout_cycles * cycle
         if self._stop_touchdowns < 0:
-            if speed < 1e-4:
+            speed = float(np.abs(w.body_path.state(w.t).velocity_b).max())
+            if speed < 1e-4 or timeout:
                 self._stop_touchdowns = w.counters.touch_downs
             return False
-        settled = w.counters.touch_downs - self._stop_touchdowns >= 4 and all(w.legs.is_down)
-        timeout = self._t - self._stop_t0 > self.config.stop_timeout_cycles * (
-            w.clock.cycle_time(w.t)
-        )
-        if settled or (timeout and all(w.legs.is_down)):
+        if w.params.beta < 1.0:
+            if w.counters.touch_downs - self._stop_touchdowns >= 4 or timeout:
+                w.set_params(self._params.replace(sway_m=0.0, beta=1.0))
+            return False
+        if all(w.legs.is_down):
             self._stopping = False
             self._switch(S.STAND)
             return True

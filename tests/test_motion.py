@@ -1,0 +1,203 @@
+"""The motion state machine: graph routing, continuity, fall detection, kicks and get-ups."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from quadgait_env.envs.robot import SimOptions
+from quadgait_env.envs.runner import MotionSim, WalkerSimOptions
+from quadgait_env.errors import ConfigError, QuadGaitError
+from quadgait_env.gait.motion import (
+    MOTION_GRAPH,
+    REQUESTABLE_STATES,
+    FallDetector,
+    FallSide,
+    MotionEngine,
+    MotionState,
+    shortest_route,
+    states_reachable_from,
+)
+from quadgait_env.gait.motion_library import BALL_SPOTS, default_motions, mirror_keyframe
+from quadgait_env.gait.walker import Walker
+from quadgait_env.robots.mjcf import MjcfOptions
+
+S = MotionState
+G = 9.81
+UPRIGHT = (0.0, 0.0, G)
+DT = 0.008
+
+
+def test_illegal_direct_transitions_are_routed_through_intermediate_states() -> None:
+    assert S.HEAD_KICK_LEFT not in MOTION_GRAPH[S.WALK]
+    assert shortest_route(S.WALK, S.HEAD_KICK_LEFT) == (S.STAND, S.HEAD_KICK_LEFT)
+    assert shortest_route(S.DIVE_KICK, S.TURN) == (S.STAND, S.TURN)
+    assert shortest_route(S.GETUP_LEFT, S.WALK) == (S.STAND, S.WALK)
+    assert shortest_route(S.WALK, S.WALK) == ()
+    # The engine walks the route: walk -> stand -> head kick, never walk -> kick.
+    engine = MotionEngine(Walker())
+    engine.request("walk", (0.04, 0.0, 0.0))
+    for _ in range(200):
+        engine.tick(DT, UPRIGHT)
+    assert engine.state is S.WALK
+    assert engine.request("head_kick_left") == (S.STAND, S.HEAD_KICK_LEFT)
+    for _ in range(1000):
+        engine.tick(DT, UPRIGHT)
+    visited = [state for _, state in engine.history]
+    assert visited[:4] == [S.STAND, S.WALK, S.STAND, S.HEAD_KICK_LEFT]
+    for a, b in itertools.pairwise(visited):
+        assert b in MOTION_GRAPH[a], f"{a} -> {b} is not an edge"
+    assert engine.state is S.STAND and engine.counters.kicks == 1  # a kick is one shot
+
+
+def test_every_state_has_exits_and_reaches_every_requestable_state() -> None:
+    assert set(MOTION_GRAPH) == set(MotionState)
+    for state, exits in MOTION_GRAPH.items():
+        assert exits, f"{state} has no exit"
+        reachable = set(states_reachable_from(state))
+        assert set(exits) <= reachable
+        assert set(REQUESTABLE_STATES) - {state} <= reachable
+        for goal in REQUESTABLE_STATES:
+            route = shortest_route(state, goal)
+            assert (route[-1] if route else state) is goal
+
+
+def test_requests_for_states_that_cannot_be_requested_are_rejected() -> None:
+    engine = MotionEngine(Walker())
+    with pytest.raises(ConfigError, match="cannot be requested; allowed"):
+        engine.request("getup_left")
+    with pytest.raises(ConfigError, match="unknown motion state 'jump'; allowed"):
+        engine.request("jump")
+    with pytest.raises(QuadGaitError, match="velocity"):
+        engine.request("walk", (0.1, float("nan"), 0.0))
+    with pytest.raises(ConfigError, match="cannot be reached"):
+        shortest_route(S.STAND, S.FALLEN_LEFT)
+
+
+def test_joint_targets_are_continuous_across_every_motion_switch() -> None:
+    """Kinematic run (no physics) through every requestable switch: no tick moves a target
+    further than the servo speed allows, and at a switch the new motion starts where the last
+    one left off (the engine's rate limit never has to step in)."""
+    walker = Walker()
+    engine = MotionEngine(walker)
+    speed = np.concatenate([walker.robot.leg_joint_speed_max, walker.robot.neck_speed_max])
+    step = speed * DT * (1.0 + 1e-9)
+    rng = np.random.default_rng(0)
+    sequence = [S.WALK, S.TURN, S.HEAD_KICK_LEFT, S.WALK, S.DIVE_KICK, S.TURN, S.STAND]
+    sequence += list(rng.choice(REQUESTABLE_STATES, 12))
+    q = np.concatenate([engine.reset().joint_targets, engine.reset().neck_targets])
+    switches = 0
+    for target in sequence:
+        engine.request(target, (0.04, 0.01, 0.3))
+        for _ in range(400):
+            before = len(engine.history), engine.counters.rate_limited
+            out = engine.tick(DT, UPRIGHT)
+            q_new = np.concatenate([out.joint_targets, out.neck_targets])
+            assert np.all(np.abs(q_new - q) <= step)
+            if len(engine.history) > before[0]:
+                switches += 1
+                assert out.counters.rate_limited == before[1], f"jump entering {out.state}"
+            q = q_new
+    assert switches >= 20
+
+
+@pytest.mark.parametrize(
+    ("up", "side"),
+    [
+        ((-1.0, 0.0, 0.2), FallSide.FRONT),
+        ((0.1, 0.0, -1.0), FallSide.BACK),
+        ((1.0, 0.0, 0.2), FallSide.BACK),
+        ((0.1, -1.0, -0.3), FallSide.LEFT),
+        ((0.1, 1.0, -0.3), FallSide.RIGHT),
+    ],
+)
+def test_fall_detection_fires_for_each_side_within_0_15_s(
+    up: tuple[float, float, float], side: FallSide
+) -> None:
+    detector = FallDetector()
+    reading = G * np.array(up) / np.linalg.norm(up)
+    t = 0.0
+    while not detector.update(reading, DT):
+        t += DT
+        assert t < 0.3
+    assert detector.side is side and t <= 0.15
+    # Hysteresis: it stays fallen until upright long enough.
+    for _ in range(10):
+        detector.update(UPRIGHT, DT)
+    assert detector.fallen
+    for _ in range(60):
+        detector.update(UPRIGHT, DT)
+    assert not detector.fallen and detector.side is None
+
+
+def test_fall_detection_ignores_shocks_and_short_tilts() -> None:
+    detector = FallDetector()
+    rng = np.random.default_rng(1)
+    for k in range(2000):
+        reading = np.array(UPRIGHT) + rng.normal(0.0, 2.0, 3)
+        if k % 250 == 0:
+            reading = np.array([3.0 * G, 2.0 * G, -G])  # a hard step / a bump
+        if k % 400 < 4:
+            reading = G * np.array([0.0, -1.0, 0.1])  # 32 ms on a side reading
+        assert not detector.update(reading, DT)
+    # A motion's own tilt (a dive kick) raises the threshold while it runs.
+    tilted = G * np.array([-math.sin(math.radians(65)), 0.0, math.cos(math.radians(65))])
+    for _ in range(50):
+        assert not detector.update(tilted, DT, allowed_tilt_deg=80.0)
+    with pytest.raises(QuadGaitError, match="accelerometer"):
+        detector.update((0.0, float("inf"), 9.8), DT)
+
+
+def test_mirrored_motions_are_mirror_images() -> None:
+    motions = default_motions()
+    for left, right in ((S.GETUP_LEFT, S.GETUP_RIGHT), (S.HEAD_KICK_LEFT, S.HEAD_KICK_RIGHT)):
+        for a, b in zip(motions[left].keyframes, motions[right].keyframes, strict=True):
+            m = mirror_keyframe(a)
+            assert m.duration_s == b.duration_s
+            if a.legs is not None:
+                assert b.legs is not None and m.legs is not None
+                np.testing.assert_array_equal(m.legs, b.legs)
+                np.testing.assert_array_equal(mirror_keyframe(m).legs, a.legs)
+    with pytest.raises(ConfigError, match="no keyframe motions for robot"):
+        default_motions("spot")
+
+
+def _ball_sim() -> MotionSim:
+    return MotionSim(options=WalkerSimOptions(sim=SimOptions(mjcf=MjcfOptions(ball=True))))
+
+
+@pytest.mark.parametrize("kick", [S.HEAD_KICK_LEFT, S.DIVE_KICK])
+def test_kicks_move_the_ball_and_do_not_trigger_the_fall_detector(kick: MotionState) -> None:
+    ms = _ball_sim()
+    ms.sim.place_ball(ms.sim.torso_position()[:2] + np.array(BALL_SPOTS[kick]))
+    ball0 = ms.sim.ball_position()[:2]
+    ms.engine.request(kick)
+    ms.run(3.0)
+    out = ms.last
+    assert out.counters.falls == 0 and out.counters.kicks == 1
+    assert out.state is S.STAND and ms.sim.torso_upright() > 0.95
+    moved = ms.sim.ball_position()[:2] - ball0
+    assert np.hypot(*moved) > 0.3
+
+
+def test_a_knock_over_is_detected_and_ends_standing() -> None:
+    ms = MotionSim()
+    ms.engine.request("stand")
+    ms.run(0.5)
+    ms.push((0.0, 40.0), 0.1)
+    detected_at = None
+    for k in range(round(6.0 / ms.control_dt)):
+        out = ms.tick()
+        if detected_at is None and out.counters.falls:
+            detected_at = k * ms.control_dt
+    out = ms.last
+    assert detected_at is not None and detected_at < 0.5
+    assert out.counters.falls == 1 and out.counters.recoveries >= 1
+    assert out.state is S.STAND and not out.fallen
+    assert ms.sim.torso_upright() > 0.95
+    states = [state for _, state in ms.engine.history]
+    assert any(s.value.startswith("fallen_") for s in states)
+    assert any(s.value.startswith("getup_") for s in states)
