@@ -4,8 +4,9 @@ Each table is a list of ``(duration_s, legs, neck)`` rows: ``legs`` a (4, 3) tab
 (LF, RF, LH, RH; rotator, elevator, knee), ``neck`` (tilt, pan, roll) in degrees. A motion plays
 its rows from the pose the robot is in, then returns to the stand pose and holds it.
 
-The rows were found by black-box search in MuJoCo (CMA-ES over the keyframes of each motion,
-scored from many simulated falls or ball placements): ``benchmarks/tune_motions.py`` reproduces
+The rows were found by black-box search in MuJoCo (CMA-ES over the keyframes of each motion:
+get-ups scored on simulated falls from the state the engine is in when a get-up starts, kicks
+on noisy ball placements played through the engine); ``benchmarks/motion_figures.py`` measures
 them. Right-hand motions are the left-hand ones mirrored (legs swapped left for right, neck pan
 and roll negated), so the robot's two sides behave alike.
 
@@ -13,7 +14,8 @@ and roll negated), so the robot's two sides behave alike.
   robot onto its left side and goes on as the side get-up does (the two searched as one).
 - Head kick left (right: mirrored): dip down and forward, swing the head sideways through the
   ball at `BALL_SPOTS` toward `KICK_DIRECTIONS_DEG`.
-- Dive kick: a controlled fall forward onto the front legs that hits the ball with the head.
+- Dive kick: the trunk thrown forward and down onto the front legs (measured: 17° nose down,
+  3.6 cm lower), hitting the ball with the head.
 """
 
 from __future__ import annotations
