@@ -88,7 +88,8 @@ def test_joint_targets_are_continuous_across_every_motion_switch() -> None:
     rng = np.random.default_rng(0)
     sequence = [S.WALK, S.TURN, S.HEAD_KICK_LEFT, S.WALK, S.DIVE_KICK, S.TURN, S.STAND]
     sequence += list(rng.choice(REQUESTABLE_STATES, 12))
-    q = np.concatenate([engine.reset().joint_targets, engine.reset().neck_targets])
+    start = engine.reset()
+    q = np.concatenate([start.joint_targets, start.neck_targets])
     switches = 0
     for target in sequence:
         engine.request(target, (0.04, 0.01, 0.3))

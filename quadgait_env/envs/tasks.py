@@ -24,6 +24,7 @@ import numpy.typing as npt
 from quadgait_env.envs.config import CommandRanges, TaskName
 from quadgait_env.envs.rewards import RewardTerm, StepState, merge_weights, tracking
 from quadgait_env.envs.robot import RobotSim
+from quadgait_env.errors import ConfigError
 from quadgait_env.gait.motion import MotionState
 from quadgait_env.gait.motion_library import BALL_SPOTS
 
@@ -253,6 +254,12 @@ class TrackTask(Task):
         return self.command(t, position_w, yaw)
 
 
+def _heading_frame(vector_w: FloatArray, yaw: float) -> FloatArray:
+    """A world-frame (x, y) vector in the heading frame of ``yaw``."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([c * vector_w[0] + s * vector_w[1], -s * vector_w[0] + c * vector_w[1]])
+
+
 class WaypointsTask(Task):
     """Reach a sequence of random waypoints; the agent requests the arcs."""
 
@@ -304,9 +311,7 @@ class WaypointsTask(Task):
         """(2,) the current waypoint in the trunk's heading frame, m (zero when all are done)."""
         if self.index >= len(self.waypoints):
             return np.zeros(2)
-        dx, dy = self.waypoints[self.index] - position_w[:2]
-        c, s = math.cos(yaw), math.sin(yaw)
-        return np.array([c * dx + s * dy, -s * dx + c * dy])
+        return _heading_frame(self.waypoints[self.index] - position_w[:2], yaw)
 
     def command(self, t: float, position_w: FloatArray, yaw: float) -> FloatArray:
         bx, by = self.waypoint_b(position_w, yaw)
@@ -334,11 +339,6 @@ class WaypointsTask(Task):
 
     def success(self) -> bool:
         return self.index >= len(self.waypoints)
-
-
-def _heading_frame(vector_w: FloatArray, yaw: float) -> FloatArray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([c * vector_w[0] + s * vector_w[1], -s * vector_w[0] + c * vector_w[1]])
 
 
 class KickTask(Task):
@@ -401,7 +401,7 @@ class KickTask(Task):
 
     def bind(self, sim: RobotSim) -> None:
         if not sim.has_ball:
-            raise ValueError("the kick task needs a scene with the ball")
+            raise ConfigError("the kick task needs a scene with the ball (MjcfOptions(ball=True))")
         self._sim = sim
 
     def _ball(self) -> FloatArray:

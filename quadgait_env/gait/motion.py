@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import NamedTuple
@@ -50,6 +50,7 @@ __all__ = [
     "MotionOutput",
     "MotionState",
     "shortest_route",
+    "states_reachable_from",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -146,21 +147,39 @@ def shortest_route(
     a, b = _as_state(start), _as_state(goal)
     if a == b:
         return ()
+    previous = _breadth_first(a, graph)
+    if b not in previous:
+        raise ConfigError(f"motion state {b.value!r} cannot be reached from {a.value!r}")
+    route = [b]
+    while previous[route[-1]] != a:
+        route.append(previous[route[-1]])
+    return tuple(reversed(route))
+
+
+def states_reachable_from(
+    state: MotionState | str,
+    graph: Mapping[MotionState, Sequence[MotionState]] = MOTION_GRAPH,
+) -> list[MotionState]:
+    """Every state reachable from ``state`` along the graph's edges (itself excluded), in
+    `MotionState` order."""
+    start = _as_state(state)
+    reachable = set(_breadth_first(start, graph)) - {start}
+    return sorted(reachable, key=list(MotionState).index)
+
+
+def _breadth_first(
+    start: MotionState, graph: Mapping[MotionState, Sequence[MotionState]]
+) -> dict[MotionState, MotionState]:
+    """Each state reachable from ``start`` mapped to its predecessor on a shortest path."""
     previous: dict[MotionState, MotionState] = {}
-    queue = deque([a])
+    queue = deque([start])
     while queue:
         node = queue.popleft()
         for nxt in graph.get(node, ()):
-            if nxt in previous or nxt == a:
-                continue
-            previous[nxt] = node
-            if nxt == b:
-                route = [b]
-                while route[-1] in previous and previous[route[-1]] != a:
-                    route.append(previous[route[-1]])
-                return tuple(reversed(route))
-            queue.append(nxt)
-    raise ConfigError(f"motion state {b.value!r} cannot be reached from {a.value!r}")
+            if nxt not in previous and nxt != start:
+                previous[nxt] = node
+                queue.append(nxt)
+    return previous
 
 
 def _as_state(value: MotionState | str) -> MotionState:
@@ -535,6 +554,7 @@ class MotionEngine:
         self.detector = FallDetector(cfg.detector)
         d = cfg.detector
         self._upright_wait_s = d.upright_hold_s + 3.0 * d.filter_tau_s + 0.1
+        self._params = walker.params
         self._speed = np.concatenate(
             [walker.robot.leg_joint_speed_max, walker.robot.neck_speed_max]
         )
@@ -548,8 +568,6 @@ class MotionEngine:
         if params is not None:
             self.walker._check_params(params)
             self._params = params
-        elif not hasattr(self, "_params"):
-            self._params = self.walker.params
         self._stand_legs = self._stand_pose(self._params)
         self._stand_neck = np.array(self.config.stand_neck_rad, dtype=np.float64)
         self._q = np.concatenate([self._stand_legs, self._stand_neck])
@@ -806,8 +824,14 @@ class MotionEngine:
         self.history.append((self._t, state))
         self._walker_out = None
         motion = self.motions.get(state)
-        if motion is not None:
-            self._player = KeyframePlayer(
+        if motion is None and state is S.STAND:
+            motion = KeyframeMotion((Keyframe(self.config.stand_blend_s),))
+        # Walking has no player; a fallen robot holds the targets of the moment (the servos
+        # stiffen where the fall left them).
+        self._player = (
+            None
+            if motion is None
+            else KeyframePlayer(
                 motion,
                 self._t,
                 self._q[:N_LEG_JOINTS].copy(),
@@ -815,21 +839,7 @@ class MotionEngine:
                 self._stand_legs,
                 self._stand_neck,
             )
-        elif state is S.STAND:
-            stand = KeyframeMotion((Keyframe(self.config.stand_blend_s),))
-            self._player = KeyframePlayer(
-                stand,
-                self._t,
-                self._q[:N_LEG_JOINTS].copy(),
-                self._q[N_LEG_JOINTS:].copy(),
-                self._stand_legs,
-                self._stand_neck,
-            )
-        elif state in _FALLEN.values():
-            # Hold the targets of the moment: the servos stiffen where the fall left them.
-            self._player = None
-        else:
-            self._player = None
+        )
 
     def _targets(self, dt: float) -> FloatArray:
         state = self.state
@@ -853,17 +863,3 @@ class MotionEngine:
             self.detector.tilt_deg,
             self.counters,
         )
-
-
-def states_reachable_from(state: MotionState | str) -> Iterable[MotionState]:
-    """Every state reachable from ``state`` along the graph's edges (itself excluded)."""
-    start = _as_state(state)
-    seen: set[MotionState] = set()
-    queue = deque([start])
-    while queue:
-        for nxt in MOTION_GRAPH.get(queue.popleft(), ()):
-            if nxt not in seen:
-                seen.add(nxt)
-                queue.append(nxt)
-    seen.discard(start)
-    return sorted(seen, key=list(MotionState).index)
