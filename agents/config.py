@@ -25,6 +25,7 @@ __all__ = [
     "METHODS",
     "RL_METHODS",
     "SEARCH_METHODS",
+    "TRAINING_SEED_BASE",
     "RLConfig",
     "SearchConfig",
     "load_method_config",
@@ -33,6 +34,11 @@ __all__ = [
 RL_METHODS: Final = ("ppo", "sac", "td3")
 SEARCH_METHODS: Final = ("cmaes", "tpe", "random")
 METHODS: Final = RL_METHODS + SEARCH_METHODS
+
+#: Training environments and search trials draw their episodes (start noise, command programs)
+#: from seeds at and above this; `scripts/evaluate.py` uses seeds 0 .. N-1, so no evaluation
+#: episode has been seen in training or search.
+TRAINING_SEED_BASE: Final = 1_000_000
 
 #: Activation functions a ``policy_kwargs.activation_fn`` may name.
 ACTIVATIONS: Final = ("tanh", "relu", "elu", "leaky_relu")

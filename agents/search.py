@@ -1,8 +1,9 @@
 """Black-box search of the walker's gait parameters with Optuna (CMA-ES, TPE, random).
 
 Each trial runs the walker with one fixed parameter set (the ``gait`` action held for the whole
-episode) on the task's episodes, seeds ``0 .. episodes - 1``, and scores it by the mean episode
-return. The study lives in an RDB storage (an SQLite file in the run directory by default, or
+episode) on the task's episodes, seeds ``TRAINING_SEED_BASE + (0 .. episodes - 1)`` (apart from
+the evaluation seeds), and scores it by the mean episode return. The study lives in an RDB
+storage (an SQLite file in the run directory by default, or
 ``--storage URL`` shared by many processes or machines), so a rerun continues it: completed
 trials are kept and never re-run; the samplers are reseeded with the number of trials already
 stored so that they do not propose the same points again.
@@ -21,7 +22,7 @@ import numpy as np
 import optuna
 
 import quadgait_env  # noqa: F401  (registers the ids)
-from agents.config import SearchConfig
+from agents.config import TRAINING_SEED_BASE, SearchConfig
 from quadgait_env.config import load_gait_presets
 from quadgait_env.gait.params import GaitParams, from_normalized, to_normalized
 from quadgait_env.io import write_json_atomic
@@ -137,7 +138,7 @@ def run_search(
         x = [trial.suggest_float(f, -1.0, 1.0) for f in config.fields]
         params = from_normalized(x, base, config.fields)
         start = time.perf_counter()
-        seeds = range(config.episodes)
+        seeds = range(TRAINING_SEED_BASE, TRAINING_SEED_BASE + config.episodes)
         result = evaluate_params(
             params,
             config.env_id,

@@ -12,8 +12,9 @@ from pathlib import Path
 import optuna
 import pytest
 
-from agents.config import RLConfig, SearchConfig, load_method_config
+from agents.config import TRAINING_SEED_BASE, RLConfig, SearchConfig, load_method_config
 from agents.evaluation import METRICS
+from quadgait_env.config import load_gait_presets
 from quadgait_env.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,14 +56,39 @@ def test_every_method_trains_and_evaluates(trained: dict[str, Path], tmp_path: P
     proc = _run(EVALUATE, "--runs", *runs, *flags)
     assert proc.returncode == 0, proc.stderr[-3000:]
     report = json.loads((report_dir / "report.json").read_text())
-    assert len(report["policies"]) == 7  # the hand-tuned crawl and the six runs
+    presets = list(load_gait_presets())
+    assert len(report["policies"]) == len(presets) + 6  # every hand-tuned preset, the six runs
     for entry in report["policies"].values():
         assert set(entry["metrics"]) == set(METRICS)
         assert entry["metrics"]["speed_cm_per_min"]["n"] == 2
     text = (report_dir / "report.md").read_text()
-    assert "`speed_cm_per_min`" in text and "hand-tuned crawl" in text
+    assert "`speed_cm_per_min`" in text
+    assert all(f"hand-tuned {name}" in text for name in presets)
     for plot in ("footfalls.png", "body_paths.png", "tracking.png", "learning_curves.png"):
         assert (report_dir / plot).stat().st_size > 1000
+
+
+def test_training_and_search_episodes_are_apart_from_the_evaluation_seeds(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from agents import search
+    from agents.factory import make_vec_env
+
+    seen: list[int] = []
+    real = search.evaluate_params
+
+    def spy(params, env_id, fields, seeds, *args, **kwargs):  # type: ignore[no-untyped-def]
+        seen.extend(seeds)
+        return real(params, env_id, fields, seeds, *args, **kwargs)
+
+    monkeypatch.setattr(search, "evaluate_params", spy)
+    config = SearchConfig("random", "QuadGait-Speed-v0", n_trials=1, episodes=2, episode_steps=5)
+    search.run_search(config, tmp_path)
+    assert seen == [TRAINING_SEED_BASE, TRAINING_SEED_BASE + 1]
+    rl = RLConfig("ppo", "QuadGait-Speed-v0", n_timesteps=8, n_envs=2, normalize=False)
+    venv = make_vec_env(rl, seed=3)
+    assert venv._seeds == [TRAINING_SEED_BASE + 3, TRAINING_SEED_BASE + 4]
+    venv.close()
 
 
 def test_rerun_continues_the_study_without_repeating_trials(tmp_path: Path) -> None:
