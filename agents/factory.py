@@ -7,7 +7,7 @@ from typing import Any
 
 import gymnasium as gym
 
-from agents.config import RLConfig
+from agents.config import TRAINING_SEED_BASE, RLConfig
 from quadgait_env.io import atomic_path
 
 __all__ = ["atomic_save_model", "load_model", "make_env", "make_model", "make_vec_env"]
@@ -31,8 +31,9 @@ def make_vec_env(
     training: bool = True,
     monitor_dir: Path | None = None,
 ) -> Any:
-    """The vectorised (and, per config, normalised) environments of a run; episode statistics go
-    to ``monitor_dir`` (the learning curves)."""
+    """The vectorised (and, per config, normalised) training environments of a run, seeded from
+    ``TRAINING_SEED_BASE + seed`` (apart from the evaluation seeds); episode statistics go to
+    ``monitor_dir`` (the learning curves)."""
     from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -41,7 +42,7 @@ def make_vec_env(
     venv = sb3_make_vec_env(
         config.env_id,
         n_envs=config.n_envs,
-        seed=seed,
+        seed=TRAINING_SEED_BASE + seed,
         env_kwargs=config.env_kwargs,
         monitor_dir=str(monitor_dir) if monitor_dir is not None else None,
     )
@@ -74,9 +75,19 @@ def _policy_kwargs(config: RLConfig) -> dict[str, Any]:
     return kwargs
 
 
+def _single_thread_torch() -> None:
+    """Small MLPs gain nothing from intra-op threads, and two processes on two cores that each
+    spin several threads spend half their time in the kernel: one thread per process."""
+    import torch
+
+    torch.set_num_threads(1)
+
+
 def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | None) -> Any:
     """A fresh model of the configured algorithm."""
     from stable_baselines3 import PPO, SAC, TD3
+
+    _single_thread_torch()
 
     algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[config.algo]
     return algo(
@@ -94,6 +105,8 @@ def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | N
 def load_model(config: RLConfig, path: Path, venv: Any) -> Any:
     """A saved model attached to ``venv``."""
     from stable_baselines3 import PPO, SAC, TD3
+
+    _single_thread_torch()
 
     algo: Any = {"ppo": PPO, "sac": SAC, "td3": TD3}[config.algo]
     return algo.load(str(path), env=venv, device="cpu")
