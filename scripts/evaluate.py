@@ -2,7 +2,8 @@
 
     python scripts/evaluate.py --runs runs/cma runs/ppo --out runs/report
 
-Baselines: the hand-tuned walker (``--presets``, from ``configs/gaits.yaml``) and any run given
+Baselines: the hand-tuned walker (``--presets``, by default every set-up of ``configs/gaits.yaml``:
+the crawl the searches start from and the faster or steadier hand-tuned trots) and any run given
 in ``--runs`` (an end-to-end PPO on raw joint targets is trained with
 ``scripts/train.py --method ppo --variant joints``). Writes ``report.json`` (fixed metric names),
 ``report.md`` (mean ± 95 % interval over seeds), plots and an mp4 per policy. Bad arguments exit
@@ -41,7 +42,9 @@ def parse(argv: list[str] | None = None) -> Args:
         "--runs", type=Path, nargs="*", default=[], help="run directories of scripts/train.py"
     )
     parser.add_argument(
-        "--presets", nargs="*", default=["crawl"], help="hand-tuned presets to compare against"
+        "--presets",
+        nargs="*",
+        help="hand-tuned presets to compare against (default: all of configs/gaits.yaml)",
     )
     parser.add_argument("--env-id", help="task (default: the first run's, else QuadGait-Speed-v0)")
     parser.add_argument("--seeds", type=int, default=5, help="evaluation episodes, seeds 0 .. N-1")
@@ -55,6 +58,10 @@ def parse(argv: list[str] | None = None) -> Args:
         parser.error(f"--seeds must be >= 1, got {ns.seeds}")
     if ns.episode_steps is not None and ns.episode_steps < 4:
         parser.error(f"--episode-steps must be >= 4, got {ns.episode_steps}")
+    if ns.presets is None:
+        from quadgait_env.config import load_gait_presets
+
+        ns.presets = list(load_gait_presets())
     if not ns.runs and not ns.presets:
         parser.error("nothing to evaluate: give --runs and/or --presets")
     return Args(
