@@ -13,13 +13,20 @@ QuadGait-Speed-v0:
   gae_lambda: 0.95
   ent_coef: 0.0
   clip_range: 0.2
-  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -1.0}
+  # A gait parameter acts over a cycle, not a 32 ms step: per-step noise averages out and PPO
+  # never leaves the preset. gSDE (noise drawn once per rollout) holds each perturbed gait long
+  # enough to be scored.
+  use_sde: true
+  sde_sample_freq: -1
+  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -3.0}
 
 QuadGait-Track-v0:
   n_timesteps: 5.0e4
   n_envs: 2
   normalize: true
-  env_kwargs: {action_mode: full}
+  # From the trot (the hand-tuned set-up that tracks best), gait parameters only: the requests
+  # go to the walker as commanded (a learned velocity residual only added noise to ω).
+  env_kwargs: {action_mode: gait, preset: trot, reward_weights: {track_ang: 1.0}}
   n_steps: 512
   batch_size: 128
   learning_rate: 3.0e-4
