@@ -1,12 +1,15 @@
 """Learning efficiency: PPO on the walker's gait parameters vs PPO on raw joint targets.
 
-    python benchmarks/learning_efficiency.py [--target 250] [--gait-budget N] [--joints-budget N]
+    python benchmarks/learning_efficiency.py [--targets 400 500 600 700] [--gait-budget N]
+        [--joints-budget N]
 
 Both learn QuadGait-Speed-v0 (configs/ppo.yml: ``QuadGait-Speed-v0`` with the ``gait`` action,
 ``QuadGait-Speed-v0-joints`` with the ``joints`` action, no walker). Every ``--chunk`` steps the
-deterministic policy is evaluated on ``--seeds`` 10 s episodes; the first time it walks at
-``--target`` cm/min without a fall, its environment steps and wall time are recorded. Run it
-outside CI (minutes to an hour, by budget).
+deterministic policy is evaluated on ``--seeds`` 10 s episodes; for each target speed, the first
+evaluation that walks at least that fast without a fall records its environment steps and wall
+time. A learner stops at its budget or once it has reached every target. The table printed at
+the end gives, per target, both learners' steps and their ratio (joints / gait). Run it outside
+CI (minutes to an hour, by budget).
 """
 
 from __future__ import annotations
@@ -48,11 +51,14 @@ def evaluate(
 
 
 def learn_until(
-    config: RLConfig, target: float, budget: int, chunk: int, seeds: int, steps: int
+    config: RLConfig, targets: list[float], budget: int, chunk: int, seeds: int, steps: int
 ) -> dict[str, Any]:
+    """Trains in chunks up to ``budget`` steps; the first evaluation reaching each target."""
     venv = make_vec_env(config, seed=0)
     model = make_model(config, venv, seed=0, tensorboard_log=None)
-    history, reached, wall = [], None, 0.0
+    history: list[dict[str, Any]] = []
+    reached: dict[str, Any] = {}
+    wall = 0.0
     while model.num_timesteps < budget:
         start = time.perf_counter()
         model.learn(chunk, reset_num_timesteps=False)
@@ -71,8 +77,10 @@ def learn_until(
         mode = config.env_kwargs.get("action_mode")
         print(f"  {mode}: {model.num_timesteps:8d} steps {wall:6.0f} s", end="")
         print(f"  {speed:6.0f} cm/min  falls {fall_rate:.2f}", flush=True)
-        if reached is None and speed >= target and fall_rate == 0.0:
-            reached = history[-1]
+        for target in targets:
+            if f"{target:g}" not in reached and speed >= target and fall_rate == 0.0:
+                reached[f"{target:g}"] = history[-1]
+        if len(reached) == len(targets):
             break
     return {"reached": reached, "history": history, "budget": budget}
 
@@ -82,18 +90,24 @@ def main() -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument(
-        "--target", type=float, default=250.0, help="forward speed to reach, cm/min"
+        "--targets",
+        type=float,
+        nargs="+",
+        default=[400.0, 500.0, 600.0, 700.0],
+        help="forward speeds to reach, cm/min",
     )
-    parser.add_argument("--gait-budget", type=int, default=60_000)
-    parser.add_argument("--joints-budget", type=int, default=600_000)
-    parser.add_argument("--chunk", type=int, default=10_240)
+    parser.add_argument("--gait-budget", type=int, default=61_440)
+    parser.add_argument("--joints-budget", type=int, default=307_200)
+    parser.add_argument("--chunk", type=int, default=4_096)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--episode-steps", type=int, default=312)
     parser.add_argument(
         "--out", type=Path, default=Path("runs/benchmarks/learning_efficiency.json")
     )
     args = parser.parse_args()
-    results = {"target_cm_per_min": args.target}
+    if any(t <= 0.0 for t in args.targets) or min(args.gait_budget, args.joints_budget) < 1:
+        parser.error("--targets must be > 0 cm/min and the budgets >= 1 step")
+    results: dict[str, Any] = {"targets_cm_per_min": args.targets}
     for name, key, budget in (
         ("gait", "QuadGait-Speed-v0", args.gait_budget),
         ("joints", "QuadGait-Speed-v0-joints", args.joints_budget),
@@ -103,17 +117,24 @@ def main() -> None:
         config = replace(config, env_id="QuadGait-Speed-v0")
         print(f"PPO on {name}", flush=True)
         results[name] = learn_until(
-            config, args.target, budget, args.chunk, args.seeds, args.episode_steps
+            config, args.targets, budget, args.chunk, args.seeds, args.episode_steps
         )
-    gait, joints = results["gait"]["reached"], results["joints"]["reached"]
-    if gait and joints:
-        results["steps_ratio"] = joints["env_steps"] / gait["env_steps"]
-        ratio = results["steps_ratio"]
-        print(
-            f"joints / gait environment steps to {args.target:.0f} cm/min, no falls: {ratio:.1f}x"
-        )
-    else:
-        print(f"target reached: gait {bool(gait)}, joints {bool(joints)} (within the budgets)")
+    print("target cm/min | gait steps (wall s) | joints steps (wall s) | joints / gait")
+    ratios: dict[str, float | None] = {}
+    for target in args.targets:
+        key = f"{target:g}"
+        cells = []
+        for name in ("gait", "joints"):
+            hit = results[name]["reached"].get(key)
+            budget = results[name]["budget"]
+            cells.append(
+                f"{hit['env_steps']} ({hit['wall_s']:.0f})" if hit else f"> {budget} (not reached)"
+            )
+        gait, joints = (results[n]["reached"].get(key) for n in ("gait", "joints"))
+        ratios[key] = joints["env_steps"] / gait["env_steps"] if gait and joints else None
+        ratio = f"{ratios[key]:.2f}x" if ratios[key] is not None else "-"
+        print(f"{target:13.0f} | {cells[0]} | {cells[1]} | {ratio}")
+    results["steps_ratio"] = ratios
     write_json_atomic(args.out, results)
     print(f"written {args.out}")
 
