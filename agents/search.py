@@ -3,10 +3,10 @@
 Each trial runs the walker with one fixed parameter set (the ``gait`` action held for the whole
 episode) on the task's episodes, seeds ``TRAINING_SEED_BASE + (0 .. episodes - 1)`` (apart from
 the evaluation seeds), and scores it by the mean episode return. The study lives in an RDB
-storage (an SQLite file in the run directory by default, or
-``--storage URL`` shared by many processes or machines), so a rerun continues it: completed
-trials are kept and never re-run; the samplers are reseeded with the number of trials already
-stored so that they do not propose the same points again.
+storage (an SQLite file in the run directory by default, or ``--storage URL`` shared by many
+processes or machines), so a rerun continues it: completed trials are kept and never re-run; the
+samplers are reseeded with the number of trials already stored so that they do not propose the
+same points again.
 """
 
 from __future__ import annotations
