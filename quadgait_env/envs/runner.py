@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TypeVar
 
 from quadgait_env.envs.robot import RobotSim, SimOptions
 from quadgait_env.errors import ConfigError, check_in_range
@@ -17,6 +18,18 @@ from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerOutput
 from quadgait_env.robots import RobotDescription
 
 __all__ = ["MotionSim", "WalkerSim", "WalkerSimOptions"]
+
+_Out = TypeVar("_Out")
+
+
+def _run_ticks(
+    tick: Callable[[], _Out], ticks: int, on_tick: Callable[[_Out], None] | None
+) -> None:
+    """Calls ``tick`` ``ticks`` times, handing each output to ``on_tick``."""
+    for _ in range(ticks):
+        out = tick()
+        if on_tick is not None:
+            on_tick(out)
 
 
 @dataclass(frozen=True)
@@ -87,10 +100,7 @@ class WalkerSim:
 
     def run(self, seconds: float, on_tick: Callable[[WalkerOutput], None] | None = None) -> None:
         """Ticks for ``seconds`` of simulated time."""
-        for _ in range(round(seconds / self.control_dt)):
-            out = self.tick()
-            if on_tick is not None:
-                on_tick(out)
+        _run_ticks(self.tick, round(seconds / self.control_dt), on_tick)
 
 
 class MotionSim:
@@ -141,10 +151,7 @@ class MotionSim:
 
     def run(self, seconds: float, on_tick: Callable[[MotionOutput], None] | None = None) -> None:
         """Ticks for ``seconds`` of simulated time."""
-        for _ in range(round(seconds / self.control_dt)):
-            out = self.tick()
-            if on_tick is not None:
-                on_tick(out)
+        _run_ticks(self.tick, round(seconds / self.control_dt), on_tick)
 
     def push(
         self,
