@@ -25,6 +25,7 @@ __all__ = [
     "METHODS",
     "RL_METHODS",
     "SEARCH_METHODS",
+    "SEARCH_OBJECTIVES",
     "TRAINING_SEED_BASE",
     "RLConfig",
     "SearchConfig",
@@ -34,6 +35,8 @@ __all__ = [
 RL_METHODS: Final = ("ppo", "sac", "td3")
 SEARCH_METHODS: Final = ("cmaes", "tpe", "random")
 METHODS: Final = RL_METHODS + SEARCH_METHODS
+#: What a search trial maximises (`SearchConfig.objective`).
+SEARCH_OBJECTIVES: Final = ("return", "speed")
 
 #: Training environments and search trials draw their episodes (start noise, command programs)
 #: from seeds at and above this; `scripts/evaluate.py` uses seeds 0 .. N-1, so no evaluation
@@ -178,6 +181,10 @@ class SearchConfig:
         fields: the gait parameters searched (normalised to [-1, 1], like the gait action).
         sigma0: CMA-ES initial step size in the normalised space.
         preset: the hand-tuned set-up the search starts from.
+        objective: what a trial maximises: ``return`` (the task's mean episode return, what the
+            RL agents maximise) or ``speed`` (the mean forward speed in cm/min, an episode that
+            falls counting 0: the Speed task's headline figure, the objective of the seed's
+            evolved gait [3]).
         env_kwargs: keyword arguments of ``gym.make``.
     """
 
@@ -189,7 +196,11 @@ class SearchConfig:
     fields: tuple[str, ...] = TUNABLE_FIELDS
     sigma0: float = 0.3
     preset: str = "crawl"
+    objective: str = "return"
     env_kwargs: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        check_choice("search objective", self.objective, SEARCH_OBJECTIVES)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain mapping, the resolved config saved beside a run."""
@@ -250,14 +261,18 @@ def load_method_config(
     fields = tuple(entry.get("fields", TUNABLE_FIELDS))
     for name in fields:
         check_choice("search field", name, PARAM_BOUNDS)
-    return SearchConfig(
-        method=method,
-        env_id=env_id,
-        n_trials=_number("n_trials", entry.get("n_trials", 30), int),
-        episodes=_number("episodes", entry.get("episodes", 2), int),
-        episode_steps=_number("episode_steps", entry.get("episode_steps", 250), int),
-        fields=fields,
-        sigma0=_number("sigma0", entry.get("sigma0", 0.3), float),
-        preset=str(entry.get("preset", "crawl")),
-        env_kwargs=dict(entry.get("env_kwargs") or {}),
-    )
+    try:
+        return SearchConfig(
+            method=method,
+            env_id=env_id,
+            n_trials=_number("n_trials", entry.get("n_trials", 30), int),
+            episodes=_number("episodes", entry.get("episodes", 2), int),
+            episode_steps=_number("episode_steps", entry.get("episode_steps", 250), int),
+            fields=fields,
+            sigma0=_number("sigma0", entry.get("sigma0", 0.3), float),
+            preset=str(entry.get("preset", "crawl")),
+            objective=str(entry.get("objective", "return")),
+            env_kwargs=dict(entry.get("env_kwargs") or {}),
+        )
+    except ConfigError as exc:
+        raise ConfigError(f"{source}: {env_id!r}: {exc}") from None

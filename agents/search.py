@@ -2,7 +2,8 @@
 
 Each trial runs the walker with one fixed parameter set (the ``gait`` action held for the whole
 episode) on the task's episodes, seeds ``TRAINING_SEED_BASE + (0 .. episodes - 1)`` (apart from
-the evaluation seeds), and scores it by the mean episode return. The study lives in an RDB
+the evaluation seeds), and scores it by its config's ``objective``: the mean episode return, or
+the mean forward speed with a fallen episode counting 0 cm/min. The study lives in an RDB
 storage (an SQLite file in the run directory by default, or ``--storage URL`` shared by many
 processes or machines), so a rerun continues it: completed trials are kept and never re-run; the
 samplers are reseeded with the number of trials already stored so that they do not propose the
@@ -11,6 +12,7 @@ same points again.
 
 from __future__ import annotations
 
+import json
 import time
 import warnings
 from dataclasses import dataclass
@@ -22,8 +24,9 @@ import numpy as np
 import optuna
 
 import quadgait_env  # noqa: F401  (registers the ids)
-from agents.config import TRAINING_SEED_BASE, SearchConfig
+from agents.config import SEARCH_OBJECTIVES, TRAINING_SEED_BASE, SearchConfig
 from quadgait_env.config import load_gait_presets
+from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.gait.params import GaitParams, from_normalized, to_normalized
 from quadgait_env.io import write_json_atomic
 
@@ -32,12 +35,21 @@ __all__ = ["TrialResult", "evaluate_params", "run_search", "study_name"]
 
 @dataclass(frozen=True)
 class TrialResult:
-    """A parameter set's episodes: mean return, mean forward speed, falls, env steps."""
+    """A parameter set's episodes: mean return, mean forward speed, falls, env steps.
 
-    score: float
+    ``speed_cm_per_min`` averages every episode; ``standing_speed_cm_per_min`` counts an episode
+    that fell as 0 cm/min (a dive forward scores nothing)."""
+
+    mean_return: float
     speed_cm_per_min: float
     fall_rate: float
     env_steps: int
+    standing_speed_cm_per_min: float
+
+    def score(self, objective: str) -> float:
+        """The value a search maximises (`agents.config.SEARCH_OBJECTIVES`)."""
+        check_choice("search objective", objective, SEARCH_OBJECTIVES)
+        return self.mean_return if objective == "return" else self.standing_speed_cm_per_min
 
 
 def evaluate_params(
@@ -54,23 +66,31 @@ def evaluate_params(
     kwargs["gait_action"] = "absolute"
     env = gym.make(env_id, max_episode_steps=episode_steps, **kwargs)
     action = to_normalized(params, fields).astype(np.float32)
-    returns, speeds, falls, steps = [], [], 0, 0
+    returns, speeds, fell, steps = [], [], [], 0
     for seed in seeds:
         env.reset(seed=seed)
         start = env.unwrapped.sim.torso_position()  # type: ignore[attr-defined]
-        total, t, done = 0.0, 0.0, False
+        total, t, done, down = 0.0, 0.0, False, False
         while not done:
             _, reward, terminated, truncated, info = env.step(action)
             total += float(reward)
             steps += 1
             t = info["t"]
-            falls += int(info["fell"])
+            down = down or bool(info["fell"])
             done = terminated or truncated
         moved = env.unwrapped.sim.torso_position() - start  # type: ignore[attr-defined]
         returns.append(total)
         speeds.append(6000.0 * float(moved[0]) / max(t, 1e-9))
+        fell.append(down)
     env.close()
-    return TrialResult(float(np.mean(returns)), float(np.mean(speeds)), falls / len(seeds), steps)
+    standing = [0.0 if down else v for v, down in zip(speeds, fell, strict=True)]
+    return TrialResult(
+        float(np.mean(returns)),
+        float(np.mean(speeds)),
+        float(np.mean(fell)),
+        steps,
+        float(np.mean(standing)),
+    )
 
 
 def study_name(config: SearchConfig) -> str:
@@ -94,6 +114,35 @@ def _storage(url: str, attempts: int = 8) -> optuna.storages.BaseStorage:
                 raise
             time.sleep(0.2 * (attempt + 1))
     raise AssertionError("unreachable")
+
+
+def _scoring(config: SearchConfig) -> dict[str, Any]:
+    """What a trial's value depends on besides its point (kept with the study)."""
+    return {
+        "objective": config.objective,
+        "preset": config.preset,
+        "fields": list(config.fields),
+        "episodes": config.episodes,
+        "episode_steps": config.episode_steps,
+        "env_kwargs": config.env_kwargs,
+    }
+
+
+def _check_scoring(study: optuna.Study, config: SearchConfig) -> None:
+    """Records how the study's trials are scored; refuses to continue it scored differently
+    (the trials' values could not be compared)."""
+    scoring = json.loads(json.dumps(_scoring(config)))
+    stored = study.user_attrs.get("scoring")
+    if stored is None:
+        study.set_user_attr("scoring", scoring)
+        return
+    changed = sorted(k for k in scoring.keys() | stored.keys() if scoring.get(k) != stored.get(k))
+    if changed:
+        diff = ", ".join(f"{k}: {stored.get(k)!r} -> {scoring.get(k)!r}" for k in changed)
+        raise ConfigError(
+            f"study {study.study_name!r} was scored differently ({diff}); continue it with its "
+            "own settings or start a new one (another --out or --storage)"
+        )
 
 
 def _sampler(config: SearchConfig, x0: dict[str, float], seed: int) -> optuna.samplers.BaseSampler:
@@ -123,6 +172,7 @@ def run_search(
     existing = optuna.create_study(
         study_name=name, storage=store, direction="maximize", load_if_exists=True
     )
+    _check_scoring(existing, config)
     done_before = len(existing.trials)
     study = optuna.create_study(
         study_name=name,
@@ -148,11 +198,12 @@ def run_search(
             config.preset,
             config.env_kwargs,
         )
+        trial.set_user_attr("mean_return", result.mean_return)
         trial.set_user_attr("speed_cm_per_min", result.speed_cm_per_min)
         trial.set_user_attr("fall_rate", result.fall_rate)
         trial.set_user_attr("env_steps", result.env_steps)
         trial.set_user_attr("wall_s", time.perf_counter() - start)
-        return result.score
+        return result.score(config.objective)
 
     complete = optuna.trial.TrialState.COMPLETE
     remaining = config.n_trials - len(study.get_trials(states=(complete,)))
@@ -170,6 +221,7 @@ def run_search(
         {
             "study": name,
             "trial": best.number,
+            "objective": config.objective,
             "score": best.value,
             "speed_cm_per_min": best.user_attrs.get("speed_cm_per_min"),
             "fall_rate": best.user_attrs.get("fall_rate"),

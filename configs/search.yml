@@ -1,10 +1,13 @@
 # Black-box search over the walker's gait parameters (shared by cmaes, tpe and random), by env id.
 QuadGait-Speed-v0:
-  n_trials: 40
-  episodes: 2
-  episode_steps: 250          # 8 s episodes
-  preset: crawl
-  sigma0: 0.3
+  n_trials: 60
+  episodes: 3
+  episode_steps: 312          # 10 s episodes
+  preset: trot                # the hand-tuned trot; the fastest gaits are trots (seed §3)
+  objective: speed            # the task's headline figure; an episode that falls scores 0
+  # Around the trot good gaits sit in a narrow ridge (β near its 0.5 bound, short cycle): at
+  # σ 0.3 most samples fell or crawled and nothing beat the preset in 40 trials.
+  sigma0: 0.1
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
 
 QuadGait-Track-v0:

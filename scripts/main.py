@@ -33,7 +33,9 @@ def main() -> int:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--out", type=Path, default=Path("runs/main"))
-    parser.add_argument("--n-trials", type=int, default=40, help="CMA-ES trials")
+    parser.add_argument(
+        "--n-trials", type=int, default=None, help="CMA-ES trials (default: configs/search.yml)"
+    )
     parser.add_argument("--ppo-steps", type=int, default=20_000, help="PPO environment steps")
     parser.add_argument("--seeds", type=int, default=5, help="evaluation seeds")
     args = parser.parse_args()
@@ -41,15 +43,8 @@ def main() -> int:
     out = args.out
     try:
         _run(str(SCRIPTS / "demo.py"), "--out", str(out / "demo"))
-        _run(
-            str(SCRIPTS / "train.py"),
-            "--method",
-            "cmaes",
-            "--n-trials",
-            str(args.n_trials),
-            "--out",
-            str(out / "cmaes"),
-        )
+        trials = [] if args.n_trials is None else ["--n-trials", str(args.n_trials)]
+        _run(str(SCRIPTS / "train.py"), "--method", "cmaes", *trials, "--out", str(out / "cmaes"))
         ppo = [
             "--method",
             "ppo",

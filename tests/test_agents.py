@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import signal
 import subprocess
@@ -14,8 +15,10 @@ import pytest
 
 from agents.config import TRAINING_SEED_BASE, RLConfig, SearchConfig, load_method_config
 from agents.evaluation import METRICS
+from agents.search import evaluate_params
 from quadgait_env.config import load_gait_presets
 from quadgait_env.errors import ConfigError
+from quadgait_env.gait.params import TUNABLE_FIELDS
 
 ROOT = Path(__file__).resolve().parents[1]
 TRAIN = str(ROOT / "scripts" / "train.py")
@@ -103,6 +106,23 @@ def test_rerun_continues_the_study_without_repeating_trials(tmp_path: Path) -> N
     points = {tuple(sorted(t.params.items())) for t in complete}
     assert len(points) == 6, "a trial was repeated"
     assert json.loads((out / "best_params.json").read_text())["n_trials"] == 6
+
+
+def test_a_study_is_not_continued_with_other_scoring(tmp_path: Path) -> None:
+    out = tmp_path / "cma"
+    assert _run(TRAIN, "--method", "random", "--n-trials", "1", "--out", str(out)).returncode == 0
+    other = tmp_path / "search.yml"
+    other.write_text(
+        "QuadGait-Speed-v0: {n_trials: 2, episodes: 3, episode_steps: 312, preset: trot,"
+        " objective: return}\n"
+    )
+    proc = _run(TRAIN, "--method", "random", "--config", str(other), "--out", str(out))
+    assert proc.returncode == 2
+    assert "scored differently (objective: 'speed' -> 'return'" in proc.stderr
+    study = optuna.load_study(
+        study_name="QuadGait-Speed-v0-random", storage=f"sqlite:///{out / 'study.db'}"
+    )
+    assert len(study.trials) == 1  # nothing was added or lost
 
 
 def test_two_processes_share_one_sqlite_study(tmp_path: Path) -> None:
@@ -204,3 +224,36 @@ def test_config_loader_is_strict_and_coerces_numbers(tmp_path: Path) -> None:
     assert isinstance(load_method_config("tpe", "E", path), SearchConfig)
     with pytest.raises(ConfigError, match="has no settings for 'F'"):
         load_method_config("tpe", "F", path)
+    path.write_text("E: {n_trials: 5, objective: distance}\n")
+    with pytest.raises(ConfigError, match=r"'E'.*unknown search objective 'distance'.*'speed'"):
+        load_method_config("cmaes", "E", path)
+
+
+def test_search_objective_speed_scores_a_fallen_episode_zero() -> None:
+    from agents.search import TrialResult
+
+    result = TrialResult(
+        mean_return=-40.0,
+        speed_cm_per_min=900.0,
+        fall_rate=0.5,
+        env_steps=20,
+        standing_speed_cm_per_min=400.0,
+    )
+    assert result.score("return") == -40.0 and result.score("speed") == 400.0
+    with pytest.raises(ConfigError, match="unknown search objective"):
+        result.score("distance")
+    preset = load_gait_presets()["trot"].params
+    # A slow trot (β 0.57 of a 1.74 s cycle: two feet down for 0.7 s) tips forward: fast for the
+    # second it lasts (a search sample found by CMA-ES at σ 0.3).
+    dive = dataclasses.replace(
+        preset, beta=0.57, cycle_time_s=1.74, step_height_m=0.016, spread_m=-0.02,
+        body_height_m=0.125,
+    )  # fmt: skip
+    walked = evaluate_params(preset, "QuadGait-Speed-v0", TUNABLE_FIELDS, range(2), 60, "trot")
+    assert walked.fall_rate == 0.0
+    assert walked.standing_speed_cm_per_min == pytest.approx(walked.speed_cm_per_min)
+    assert walked.score("speed") > 300.0
+    fallen = evaluate_params(dive, "QuadGait-Speed-v0", TUNABLE_FIELDS, range(2), 200, "trot")
+    assert fallen.fall_rate == 1.0 and fallen.env_steps < 200
+    assert fallen.speed_cm_per_min > walked.speed_cm_per_min  # the dive is "fast"...
+    assert fallen.score("speed") == 0.0  # ... and scores nothing
