@@ -1,20 +1,23 @@
 """Learning efficiency: PPO on the walker's gait parameters vs PPO on raw joint targets.
 
-    python benchmarks/learning_efficiency.py [--targets 400 500 600 700] [--gait-budget N]
-        [--joints-budget N]
+    python benchmarks/learning_efficiency.py [--targets 500 700 900 1100] [--gait-budget N]
+        [--joints-budget N] [--search-trials N]
 
 Both learn QuadGait-Speed-v0 (configs/ppo.yml: ``QuadGait-Speed-v0`` with the ``gait`` action,
 ``QuadGait-Speed-v0-joints`` with the ``joints`` action, no walker). Every ``--chunk`` steps the
 deterministic policy is evaluated on ``--seeds`` 10 s episodes; for each target speed, the first
 evaluation that walks at least that fast without a fall records its environment steps and wall
-time. A learner stops at its budget or once it has reached every target. The table printed at
-the end gives, per target, both learners' steps and their ratio (joints / gait). Run it outside
-CI (minutes to an hour, by budget).
+time. A learner stops at its budget or once it has reached every target. For reference a third
+learner sets the same gait parameters by black-box search (CMA-ES, configs/search.yml): each
+time its best trial improves, that parameter set is evaluated the same way, at the environment
+steps of all its trials so far. The table printed at the end gives, per target, each learner's
+steps and the ratio joints / gait. Run it outside CI (minutes, by budget).
 """
 
 from __future__ import annotations
 
 import argparse
+import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -24,9 +27,14 @@ import gymnasium as gym
 import numpy as np
 
 import quadgait_env  # noqa: F401
-from agents.config import RLConfig, load_method_config
+from agents.config import RLConfig, SearchConfig, load_method_config
 from agents.factory import make_model, make_vec_env
+from agents.search import evaluate_params, run_search
+from quadgait_env.config import load_gait_presets
+from quadgait_env.gait.params import from_normalized
 from quadgait_env.io import write_json_atomic
+
+LEARNERS = ("gait", "joints", "search")
 
 
 def evaluate(
@@ -85,6 +93,47 @@ def learn_until(
     return {"reached": reached, "history": history, "budget": budget}
 
 
+def search_until(
+    config: SearchConfig, targets: list[float], seeds: int, steps: int
+) -> dict[str, Any]:
+    """Runs the search; evaluates each new best parameter set as `learn_until` does a policy."""
+    with tempfile.TemporaryDirectory() as folder:
+        study = run_search(config, Path(folder))
+        trials = sorted(study.trials, key=lambda t: t.number)
+    base = load_gait_presets()[config.preset].params
+    history: list[dict[str, Any]] = []
+    reached: dict[str, Any] = {}
+    env_steps, wall, best = 0, 0.0, -np.inf
+    for trial in trials:
+        if trial.value is None:
+            continue
+        env_steps += int(trial.user_attrs["env_steps"])
+        wall += float(trial.user_attrs["wall_s"])
+        if trial.value <= best:
+            continue
+        best = trial.value
+        params = from_normalized([trial.params[f] for f in config.fields], base, config.fields)
+        result = evaluate_params(
+            params, config.env_id, config.fields, range(1000, 1000 + seeds), steps, config.preset
+        )
+        history.append(
+            {
+                "env_steps": env_steps,
+                "wall_s": wall,
+                "trial": trial.number,
+                "speed_cm_per_min": result.speed_cm_per_min,
+                "fall_rate": result.fall_rate,
+            }
+        )
+        print(f"  search: {env_steps:8d} steps {wall:6.0f} s  trial {trial.number:3d}", end="")
+        print(f"  {result.speed_cm_per_min:6.0f} cm/min  falls {result.fall_rate:.2f}", flush=True)
+        for target in targets:
+            key = f"{target:g}"
+            if key not in reached and result.speed_cm_per_min >= target and not result.fall_rate:
+                reached[key] = history[-1]
+    return {"reached": reached, "history": history, "budget": env_steps}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -93,11 +142,14 @@ def main() -> None:
         "--targets",
         type=float,
         nargs="+",
-        default=[400.0, 500.0, 600.0, 700.0],
+        default=[500.0, 700.0, 900.0, 1100.0],
         help="forward speeds to reach, cm/min",
     )
-    parser.add_argument("--gait-budget", type=int, default=61_440)
-    parser.add_argument("--joints-budget", type=int, default=307_200)
+    parser.add_argument("--gait-budget", type=int, default=204_800)
+    parser.add_argument("--joints-budget", type=int, default=204_800)
+    parser.add_argument(
+        "--search-trials", type=int, default=None, help="CMA-ES trials (default: the config's)"
+    )
     parser.add_argument("--chunk", type=int, default=4_096)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--episode-steps", type=int, default=312)
@@ -107,6 +159,8 @@ def main() -> None:
     args = parser.parse_args()
     if any(t <= 0.0 for t in args.targets) or min(args.gait_budget, args.joints_budget) < 1:
         parser.error("--targets must be > 0 cm/min and the budgets >= 1 step")
+    if args.search_trials is not None and args.search_trials < 1:
+        parser.error("--search-trials must be >= 1")
     results: dict[str, Any] = {"targets_cm_per_min": args.targets}
     for name, key, budget in (
         ("gait", "QuadGait-Speed-v0", args.gait_budget),
@@ -119,12 +173,19 @@ def main() -> None:
         results[name] = learn_until(
             config, args.targets, budget, args.chunk, args.seeds, args.episode_steps
         )
-    print("target cm/min | gait steps (wall s) | joints steps (wall s) | joints / gait")
+    search = load_method_config("cmaes", "QuadGait-Speed-v0")
+    assert isinstance(search, SearchConfig)
+    if args.search_trials is not None:
+        search = replace(search, n_trials=args.search_trials)
+    print(f"CMA-ES on gait parameters from {search.preset!r}", flush=True)
+    results["search"] = search_until(search, args.targets, args.seeds, args.episode_steps)
+    print("target cm/min | gait PPO steps (wall s) | joints PPO steps (wall s) | ", end="")
+    print("CMA-ES steps (wall s) | joints / gait")
     ratios: dict[str, float | None] = {}
     for target in args.targets:
         key = f"{target:g}"
         cells = []
-        for name in ("gait", "joints"):
+        for name in LEARNERS:
             hit = results[name]["reached"].get(key)
             budget = results[name]["budget"]
             cells.append(
@@ -133,7 +194,7 @@ def main() -> None:
         gait, joints = (results[n]["reached"].get(key) for n in ("gait", "joints"))
         ratios[key] = joints["env_steps"] / gait["env_steps"] if gait and joints else None
         ratio = f"{ratios[key]:.2f}x" if ratios[key] is not None else "-"
-        print(f"{target:13.0f} | {cells[0]} | {cells[1]} | {ratio}")
+        print(f"{target:13.0f} | {' | '.join(cells)} | {ratio}")
     results["steps_ratio"] = ratios
     write_json_atomic(args.out, results)
     print(f"written {args.out}")

@@ -31,7 +31,10 @@ QuadGait-Track-v0:
   batch_size: 128
   learning_rate: 3.0e-4
   gamma: 0.98
-  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -1.0}
+  # gSDE as on Speed: with per-step noise (log std -1) ω RMSE was 0.22, with gSDE 0.18.
+  use_sde: true
+  sde_sample_freq: -1
+  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -3.0}
 
 QuadGait-Waypoints-v0:
   n_timesteps: 5.0e4
