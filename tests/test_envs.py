@@ -221,6 +221,31 @@ def test_the_tuned_crawl_walks_forward_in_the_speed_task() -> None:
     assert total_forward > 0.0
 
 
+@pytest.mark.parametrize("env_id", IDS)
+def test_action_rate_term_is_the_squared_change_of_the_action(env_id: str) -> None:
+    env = gym.make(env_id, reward_weights={"action_rate": 2.0})
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    last = None
+    for _ in range(4):
+        action = rng.uniform(-1.5, 1.5, env.action_space.shape)  # clipped to [-1, 1]
+        _, _, _, _, info = env.step(action)
+        clipped = np.clip(action, -1.0, 1.0)
+        change = 0.0 if last is None else float(np.sum((clipped - last) ** 2))
+        assert info["reward_action_rate"] == pytest.approx(-2.0 * change, rel=1e-12)
+        last = clipped
+    env.reset(seed=1)
+    _, _, _, _, info = env.step(np.zeros(env.action_space.shape))
+    assert info["reward_action_rate"] == 0.0  # a new episode starts without a change
+    plain = gym.make(env_id)
+    plain.reset(seed=0)
+    for _ in range(2):
+        _, _, _, _, info = plain.step(plain.action_space.sample())
+        assert info["reward_action_rate"] == 0.0  # weight 0 by default: the tasks are unchanged
+    env.close()
+    plain.close()
+
+
 def test_rgb_array_rendering_headless() -> None:
     env = gym.make("QuadGait-Speed-v0", render_mode="rgb_array", width=96, height=64)
     env.reset(seed=0)

@@ -152,6 +152,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._episode_t = 0.0
         self._requested: FloatArray | None = None
         self._last_gait_action: FloatArray | None = None
+        self._last_action: FloatArray | None = None
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
         self._t0 = 0.0
@@ -206,6 +207,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._t0 = self.sim.time
         self._requested = None
         self._last_gait_action = None
+        self._last_action = None
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
         self._target_state = MotionState.WALK
@@ -224,6 +226,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """One agent step; out-of-range action entries are clipped to [-1, 1]."""
         a = self._check_action(action)
+        change = 0.0 if self._last_action is None else float(np.sum((a - self._last_action) ** 2))
+        self._last_action = a.copy()
         cfg, sim, walker = self.config, self.sim, self.walker
         start_pos, start_yaw = sim.torso_position()[:2], sim.torso_yaw()
         command = self.task.command(self._episode_t, start_pos, start_yaw)
@@ -265,7 +269,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             sim.step(self.n_substeps, self.on_substep)
             power += sim.leg_power()
         self._episode_t += cfg.agent_dt_s
-        state = self._measure(start_pos, start_yaw, power / cfg.agent_step_ticks)
+        state = self._measure(start_pos, start_yaw, power / cfg.agent_step_ticks, change)
         self.task.update(state)
         terms = weighted_terms(self.task.terms, self.task.weights, state, command)
         reward = 0.0
@@ -310,7 +314,9 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             self.walker.request(velocity=twist)
             self._requested = np.array(twist, dtype=np.float64)
 
-    def _measure(self, start_pos: FloatArray, start_yaw: float, power: float) -> StepState:
+    def _measure(
+        self, start_pos: FloatArray, start_yaw: float, power: float, action_rate: float = 0.0
+    ) -> StepState:
         sim, dt = self.sim, self.config.agent_dt_s
         pos = sim.torso_position()
         yaw = sim.torso_yaw()
@@ -334,6 +340,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             float(pos[2]),
             power,
             bool(fell),
+            action_rate,
         )
 
     # ------------------------------------------------------------- observation

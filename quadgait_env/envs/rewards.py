@@ -34,6 +34,8 @@ class StepState:
         height: trunk height above the floor, m.
         power_w: mean mechanical power of the leg servos, sum of |τ q̇|, W.
         fell: the trunk tilted or dropped outside the documented bounds.
+        action_rate: ``Σ (a_t − a_{t−1})²`` over the action's entries (0 on an episode's first
+            step): how much the agent changed its action since the last step.
     """
 
     t: float
@@ -45,6 +47,7 @@ class StepState:
     height: float
     power_w: float
     fell: bool
+    action_rate: float = 0.0
 
 
 #: A reward term: a function of the step's state (and the task's command) to an unweighted value.

@@ -49,6 +49,10 @@ def _energy(s: StepState, c: FloatArray) -> float:
     return -s.power_w
 
 
+def _action_rate(s: StepState, c: FloatArray) -> float:
+    return -s.action_rate
+
+
 def _alive(s: StepState, c: FloatArray) -> float:
     return 0.0 if s.fell else 1.0
 
@@ -124,6 +128,7 @@ class SpeedTask(Task):
             "lateral": 2.0,
             "turn": 0.5,
             "energy": 0.02,
+            "action_rate": 0.0,
             "alive": 0.2,
             # Large enough that a dive forward (fast for a few seconds, then down) never pays
             # within the agents' horizon (γ = 0.995: about 200 steps).
@@ -136,6 +141,7 @@ class SpeedTask(Task):
             "lateral": _lateral,
             "turn": _turn,
             "energy": _energy,
+            "action_rate": _action_rate,
             "alive": _alive,
             "fall": _fall,
         }
@@ -206,7 +212,14 @@ class TrackTask(Task):
 
     @staticmethod
     def default_weights() -> dict[str, float]:
-        return {"track_lin": 1.0, "track_ang": 0.5, "energy": 0.02, "alive": 0.0, "fall": 5.0}
+        return {
+            "track_lin": 1.0,
+            "track_ang": 0.5,
+            "energy": 0.02,
+            "action_rate": 0.0,
+            "alive": 0.0,
+            "fall": 5.0,
+        }
 
     def reward_terms(self) -> dict[str, RewardTerm]:
         def track_lin(s: StepState, c: FloatArray) -> float:
@@ -221,6 +234,7 @@ class TrackTask(Task):
             "track_lin": track_lin,
             "track_ang": track_ang,
             "energy": _energy,
+            "action_rate": _action_rate,
             "alive": _alive,
             "fall": _fall,
         }
@@ -271,7 +285,14 @@ class WaypointsTask(Task):
 
     @staticmethod
     def default_weights() -> dict[str, float]:
-        return {"progress": 10.0, "reached": 2.0, "energy": 0.02, "alive": 0.0, "fall": 5.0}
+        return {
+            "progress": 10.0,
+            "reached": 2.0,
+            "energy": 0.02,
+            "action_rate": 0.0,
+            "alive": 0.0,
+            "fall": 5.0,
+        }
 
     def reward_terms(self) -> dict[str, RewardTerm]:
         def progress(s: StepState, c: FloatArray) -> float:
@@ -284,6 +305,7 @@ class WaypointsTask(Task):
             "progress": progress,
             "reached": reached,
             "energy": _energy,
+            "action_rate": _action_rate,
             "alive": _alive,
             "fall": _fall,
         }
@@ -376,6 +398,7 @@ class KickTask(Task):
             "approach": 2.0,
             "goal": 10.0,
             "energy": 0.02,
+            "action_rate": 0.0,
             "alive": 0.0,
             "fall": 5.0,
         }
@@ -395,6 +418,7 @@ class KickTask(Task):
             "approach": approach,
             "goal": goal,
             "energy": _energy,
+            "action_rate": _action_rate,
             "alive": _alive,
             "fall": _fall,
         }
