@@ -110,16 +110,29 @@ def write_plots(
     save_figure(fig, out / "body_paths.png")
     written.append("body_paths.png")
 
-    fig, axes = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
-    first = next(iter(logs.values()))
-    for i, (ax, label) in enumerate(zip(axes, ("vx [m/s]", "vy [m/s]", "ω [rad/s]"), strict=True)):
-        ax.plot(first.t, np.array(first.command)[:, i], color="k", lw=1.2, label="command")
-        for name, log in logs.items():
-            ax.plot(log.t, np.array(log.velocity)[:, i], lw=0.8, alpha=0.8, label=name)
-        ax.set_ylabel(label)
-    axes[0].legend(fontsize=7, loc="upper right")
-    axes[-1].set_xlabel("t [s]")
-    fig.suptitle("tracking: measured trunk velocity (per step) vs command")
+    # One row per policy (a shared panel of seven noisy traces is unreadable): the per-step
+    # velocity that the RMSE scores, thin, and its mean over 0.5 s, bold.
+    fig, axes = plt.subplots(
+        len(logs), 3, figsize=(13, 1.7 * len(logs) + 0.6), sharex=True, squeeze=False
+    )
+    labels = ("vx [m/s]", "vy [m/s]", "ω [rad/s]")
+    for row, (name, log) in zip(axes, logs.items(), strict=True):
+        t = np.array(log.t)
+        velocity, command = np.array(log.velocity), np.array(log.command)
+        width = max(1, round(0.5 / max(float(np.median(np.diff(t))), 1e-9))) if len(t) > 1 else 1
+        kernel = np.ones(min(width, len(t)))
+        counts = np.convolve(np.ones(len(t)), kernel, mode="same")  # fewer samples at the ends
+        for i, ax in enumerate(row):
+            line = ax.plot(t, velocity[:, i], lw=0.5, alpha=0.45)[0]
+            mean = np.convolve(velocity[:, i], kernel, mode="same") / counts
+            ax.plot(t, mean, lw=1.4, color=line.get_color(), label="measured (0.5 s mean)")
+            ax.plot(t, command[:, i], color="k", lw=1.0, label="command")
+            ax.set_title(f"{name}: {labels[i]}", fontsize=8)
+            ax.tick_params(labelsize=7)
+    axes[0, 0].legend(fontsize=7, loc="upper right")
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle("tracking: measured trunk velocity (thin: per step, as scored) vs command")
     fig.tight_layout()
     save_figure(fig, out / "tracking.png")
     written.append("tracking.png")

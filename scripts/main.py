@@ -4,10 +4,11 @@
 
 1. the walk-engine demo (video, footfall diagram, body path, velocities) in ``<out>/demo``;
 2. a CMA-ES search of the walker's gait parameters on QuadGait-Speed-v0 (``<out>/cmaes``);
-3. a short PPO run on the same parameters (``<out>/ppo``);
-4. ``scripts/evaluate.py`` of both against the hand-tuned walker (``<out>/report``).
+3. a short PPO run on the same parameters (``<out>/ppo``) and, as long, the end-to-end baseline:
+   PPO on raw joint targets (``<out>/ppo_joints``);
+4. ``scripts/evaluate.py`` of the three against the hand-tuned walker (``<out>/report``).
 
-A rerun continues: the search's study and the PPO run resume where they stopped.
+A rerun continues: the search's study and the PPO runs resume where they stopped.
 """
 
 from __future__ import annotations
@@ -36,7 +37,9 @@ def main() -> int:
     parser.add_argument(
         "--n-trials", type=int, default=None, help="CMA-ES trials (default: configs/search.yml)"
     )
-    parser.add_argument("--ppo-steps", type=int, default=20_000, help="PPO environment steps")
+    parser.add_argument(
+        "--ppo-steps", type=int, default=20_000, help="environment steps of each PPO run"
+    )
     parser.add_argument("--seeds", type=int, default=5, help="evaluation seeds")
     args = parser.parse_args()
     started = time.perf_counter()
@@ -45,18 +48,12 @@ def main() -> int:
         _run(str(SCRIPTS / "demo.py"), "--out", str(out / "demo"))
         trials = [] if args.n_trials is None else ["--n-trials", str(args.n_trials)]
         _run(str(SCRIPTS / "train.py"), "--method", "cmaes", *trials, "--out", str(out / "cmaes"))
-        ppo = [
-            "--method",
-            "ppo",
-            "--total-timesteps",
-            str(args.ppo_steps),
-            "--out",
-            str(out / "ppo"),
-        ]
-        if (out / "ppo" / "checkpoint.zip").exists():
-            ppo.append("--resume")
-        _run(str(SCRIPTS / "train.py"), *ppo)
-        runs = [str(out / "cmaes"), str(out / "ppo")]
+        for name, variant in (("ppo", []), ("ppo_joints", ["--variant", "joints"])):
+            ppo = ["--method", "ppo", *variant, "--total-timesteps", str(args.ppo_steps)]
+            if (out / name / "checkpoint.zip").exists():
+                ppo.append("--resume")
+            _run(str(SCRIPTS / "train.py"), *ppo, "--out", str(out / name))
+        runs = [str(out / "cmaes"), str(out / "ppo"), str(out / "ppo_joints")]
         _run(
             str(SCRIPTS / "evaluate.py"),
             "--runs",
