@@ -1,7 +1,7 @@
 """Learning efficiency: PPO on the walker's gait parameters vs PPO on raw joint targets.
 
     python benchmarks/learning_efficiency.py [--targets 500 700 900 1100] [--gait-budget N]
-        [--joints-budget N] [--search-trials N]
+        [--joints-budget N] [--search-trials N] [--gait-preset trot]
 
 Both learn QuadGait-Speed-v0 (configs/ppo.yml: ``QuadGait-Speed-v0`` with the ``gait`` action,
 ``QuadGait-Speed-v0-joints`` with the ``joints`` action, no walker). Every ``--chunk`` steps the
@@ -150,6 +150,11 @@ def main() -> None:
     parser.add_argument(
         "--search-trials", type=int, default=None, help="CMA-ES trials (default: the config's)"
     )
+    parser.add_argument(
+        "--gait-preset",
+        default=None,
+        help="hand-tuned set-up the gait PPO starts from (default: the config's, the crawl)",
+    )
     parser.add_argument("--chunk", type=int, default=4_096)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--episode-steps", type=int, default=312)
@@ -159,6 +164,9 @@ def main() -> None:
     args = parser.parse_args()
     if any(t <= 0.0 for t in args.targets) or min(args.gait_budget, args.joints_budget) < 1:
         parser.error("--targets must be > 0 cm/min and the budgets >= 1 step")
+    presets = load_gait_presets()
+    if args.gait_preset is not None and args.gait_preset not in presets:
+        parser.error(f"--gait-preset must be one of {sorted(presets)}, got {args.gait_preset!r}")
     if args.search_trials is not None and args.search_trials < 1:
         parser.error("--search-trials must be >= 1")
     results: dict[str, Any] = {"targets_cm_per_min": args.targets}
@@ -169,6 +177,8 @@ def main() -> None:
         config = load_method_config("ppo", key)
         assert isinstance(config, RLConfig)
         config = replace(config, env_id="QuadGait-Speed-v0")
+        if name == "gait" and args.gait_preset is not None:
+            config = replace(config, env_kwargs={**config.env_kwargs, "preset": args.gait_preset})
         print(f"PPO on {name}", flush=True)
         results[name] = learn_until(
             config, args.targets, budget, args.chunk, args.seeds, args.episode_steps
