@@ -133,7 +133,16 @@ def _check_scoring(study: optuna.Study, config: SearchConfig) -> None:
     (the trials' values could not be compared)."""
     scoring = json.loads(json.dumps(_scoring(config)))
     stored = study.user_attrs.get("scoring")
+    if stored is None and study.trials:
+        # A worker that started at the same moment may have recorded it meanwhile.
+        stored = study.user_attrs.get("scoring")
     if stored is None:
+        if study.trials:
+            raise ConfigError(
+                f"study {study.study_name!r} has {len(study.trials)} trials but no record of how "
+                "they were scored (an older quadgait made it); start a new study (another --out "
+                "or --storage)"
+            )
         study.set_user_attr("scoring", scoring)
         return
     changed = sorted(k for k in scoring.keys() | stored.keys() if scoring.get(k) != stored.get(k))

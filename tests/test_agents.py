@@ -123,6 +123,9 @@ def test_a_study_is_not_continued_with_other_scoring(tmp_path: Path) -> None:
         study_name="QuadGait-Speed-v0-random", storage=f"sqlite:///{out / 'study.db'}"
     )
     assert len(study.trials) == 1  # nothing was added or lost
+    study.set_user_attr("scoring", None)  # as a study of an older version, without the record
+    proc = _run(TRAIN, "--method", "random", "--n-trials", "2", "--out", str(out))
+    assert proc.returncode == 2 and "no record of how they were scored" in proc.stderr
 
 
 def test_two_processes_share_one_sqlite_study(tmp_path: Path) -> None:
