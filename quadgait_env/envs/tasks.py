@@ -79,8 +79,10 @@ class Task(ABC):
     ) -> None:
         self.ranges = ranges
         self.max_velocity = np.asarray(max_velocity, dtype=np.float64)
-        self.weights = merge_weights(self.default_weights(), reward_weights, self.name.value)
-        self.terms = self.reward_terms()
+        # Every task ends with the action-rate term, weight 0 unless ``reward_weights`` sets one.
+        defaults = {**self.default_weights(), "action_rate": 0.0}
+        self.weights = merge_weights(defaults, reward_weights, self.name.value)
+        self.terms = {**self.reward_terms(), "action_rate": _action_rate}
 
     @staticmethod
     @abstractmethod
@@ -128,7 +130,6 @@ class SpeedTask(Task):
             "lateral": 2.0,
             "turn": 0.5,
             "energy": 0.02,
-            "action_rate": 0.0,
             "alive": 0.2,
             # Large enough that a dive forward (fast for a few seconds, then down) never pays
             # within the agents' horizon (γ = 0.995: about 200 steps).
@@ -141,7 +142,6 @@ class SpeedTask(Task):
             "lateral": _lateral,
             "turn": _turn,
             "energy": _energy,
-            "action_rate": _action_rate,
             "alive": _alive,
             "fall": _fall,
         }
@@ -216,7 +216,6 @@ class TrackTask(Task):
             "track_lin": 1.0,
             "track_ang": 0.5,
             "energy": 0.02,
-            "action_rate": 0.0,
             "alive": 0.0,
             "fall": 5.0,
         }
@@ -234,7 +233,6 @@ class TrackTask(Task):
             "track_lin": track_lin,
             "track_ang": track_ang,
             "energy": _energy,
-            "action_rate": _action_rate,
             "alive": _alive,
             "fall": _fall,
         }
@@ -289,7 +287,6 @@ class WaypointsTask(Task):
             "progress": 10.0,
             "reached": 2.0,
             "energy": 0.02,
-            "action_rate": 0.0,
             "alive": 0.0,
             "fall": 5.0,
         }
@@ -305,7 +302,6 @@ class WaypointsTask(Task):
             "progress": progress,
             "reached": reached,
             "energy": _energy,
-            "action_rate": _action_rate,
             "alive": _alive,
             "fall": _fall,
         }
@@ -398,7 +394,6 @@ class KickTask(Task):
             "approach": 2.0,
             "goal": 10.0,
             "energy": 0.02,
-            "action_rate": 0.0,
             "alive": 0.0,
             "fall": 5.0,
         }
@@ -418,7 +413,6 @@ class KickTask(Task):
             "approach": approach,
             "goal": goal,
             "energy": _energy,
-            "action_rate": _action_rate,
             "alive": _alive,
             "fall": _fall,
         }
