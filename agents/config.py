@@ -16,12 +16,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final
 
-from quadgait_env.config import CONFIG_DIR, load_yaml
 from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
+from quadgait_env.schema import check_keys, from_mapping, load_yaml, to_number
 
 __all__ = [
     "ACTIVATIONS",
+    "CONFIG_DIR",
     "METHODS",
     "RL_METHODS",
     "SEARCH_METHODS",
@@ -29,8 +30,12 @@ __all__ = [
     "TRAINING_SEED_BASE",
     "RLConfig",
     "SearchConfig",
+    "algorithm_class",
     "load_method_config",
 ]
+
+#: The repository's ``configs/`` folder: agent and search settings by env id.
+CONFIG_DIR: Final = Path(__file__).resolve().parents[1] / "configs"
 
 RL_METHODS: Final = ("ppo", "sac", "td3")
 SEARCH_METHODS: Final = ("cmaes", "tpe", "random")
@@ -57,29 +62,16 @@ _RL_KEYS = (
 )
 
 
-def _algo_class(algo: str) -> Any:
+def algorithm_class(algo: str) -> Any:
+    """The Stable-Baselines3 class of an `RL_METHODS` name (the one algorithm table)."""
+    check_choice("RL algorithm", algo, RL_METHODS)
     from stable_baselines3 import PPO, SAC, TD3
 
     return {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]
 
 
-def _number(name: str, value: Any, kind: type) -> Any:
-    """``value`` as an int or float (strings like ``"1e6"`` accepted), else a ConfigError."""
-    if isinstance(value, bool):
-        raise ConfigError(f"{name} must be a number, got {value!r}")
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} must be a number, got {value!r}") from None
-    if kind is int:
-        if number != int(number):
-            raise ConfigError(f"{name} must be a whole number, got {value!r}")
-        return int(number)
-    return number
-
-
 def _coerce_hyperparams(algo: str, values: Mapping[str, Any]) -> dict[str, Any]:
-    signature = inspect.signature(_algo_class(algo).__init__)
+    signature = inspect.signature(algorithm_class(algo).__init__)
     reserved = {
         "self",
         "policy",
@@ -103,10 +95,12 @@ def _coerce_hyperparams(algo: str, values: Mapping[str, Any]) -> dict[str, Any]:
                 raise ConfigError(f"{name} must be true or false, got {value!r}")
             out[name] = value
         elif isinstance(default, int | float) and not (isinstance(value, str) and value == "auto"):
-            out[name] = _number(name, value, type(default))
+            out[name] = to_number(name, value, type(default))
         elif value is None or isinstance(value, int | float | str):
             out[name] = (
-                _number(name, value, float) if isinstance(value, str) and value != "auto" else value
+                to_number(name, value, float)
+                if isinstance(value, str) and value != "auto"
+                else value
             )
         else:
             raise ConfigError(f"{name} must be a number, 'auto' or null, got {value!r}")
@@ -114,10 +108,9 @@ def _coerce_hyperparams(algo: str, values: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def _policy_kwargs(values: Mapping[str, Any]) -> dict[str, Any]:
-    known = {"net_arch", "activation_fn", "log_std_init", "ortho_init"}
-    unknown = sorted(set(values) - known)
-    if unknown:
-        raise ConfigError(f"unknown policy_kwargs key(s) {unknown}; allowed: {sorted(known)}")
+    check_keys(
+        "policy_kwargs key", values, ("net_arch", "activation_fn", "log_std_init", "ortho_init")
+    )
     out = dict(values)
     if "activation_fn" in out:
         check_choice("activation_fn", out["activation_fn"], ACTIVATIONS)
@@ -131,7 +124,7 @@ def _policy_kwargs(values: Mapping[str, Any]) -> dict[str, Any]:
                 f"net_arch must be a list of layer sizes (or pi/vf lists), got {arch!r}"
             )
     if "log_std_init" in out:
-        out["log_std_init"] = _number("log_std_init", out["log_std_init"], float)
+        out["log_std_init"] = to_number("log_std_init", out["log_std_init"], float)
     return out
 
 
@@ -201,6 +194,8 @@ class SearchConfig:
 
     def __post_init__(self) -> None:
         check_choice("search objective", self.objective, SEARCH_OBJECTIVES)
+        for name in self.fields:
+            check_choice("search field", name, PARAM_BOUNDS)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain mapping, the resolved config saved beside a run."""
@@ -237,13 +232,13 @@ def load_method_config(
             return RLConfig(
                 algo=method,
                 env_id=env_id,
-                n_timesteps=_number("n_timesteps", base["n_timesteps"], int),
-                n_envs=_number("n_envs", base.get("n_envs", 1), int),
+                n_timesteps=to_number("n_timesteps", base["n_timesteps"], int),
+                n_envs=to_number("n_envs", base.get("n_envs", 1), int),
                 policy=str(base.get("policy", "MlpPolicy")),
                 normalize=bool(base.get("normalize", True)),
                 env_kwargs=dict(base.get("env_kwargs") or {}),
                 policy_kwargs=_policy_kwargs(base.get("policy_kwargs") or {}),
-                checkpoint_freq=_number(
+                checkpoint_freq=to_number(
                     "checkpoint_freq", base.get("checkpoint_freq", 10_000), int
                 ),
                 hyperparams=_coerce_hyperparams(method, entry),
@@ -252,27 +247,16 @@ def load_method_config(
             raise ConfigError(f"{source}: {env_id!r}: {exc}") from None
     source = Path(path) if path is not None else CONFIG_DIR / "search.yml"
     entry = _entry(source, env_id)
-    known = {f.name for f in dataclasses.fields(SearchConfig)} - {"method", "env_id"}
-    unknown = sorted(set(entry) - known)
-    if unknown:
-        raise ConfigError(
-            f"{source}: {env_id!r}: unknown key(s) {unknown}; allowed: {sorted(known)}"
-        )
-    fields = tuple(entry.get("fields", TUNABLE_FIELDS))
-    for name in fields:
-        check_choice("search field", name, PARAM_BOUNDS)
     try:
-        return SearchConfig(
-            method=method,
-            env_id=env_id,
-            n_trials=_number("n_trials", entry.get("n_trials", 30), int),
-            episodes=_number("episodes", entry.get("episodes", 2), int),
-            episode_steps=_number("episode_steps", entry.get("episode_steps", 250), int),
-            fields=fields,
-            sigma0=_number("sigma0", entry.get("sigma0", 0.3), float),
-            preset=str(entry.get("preset", "crawl")),
-            objective=str(entry.get("objective", "return")),
-            env_kwargs=dict(entry.get("env_kwargs") or {}),
+        check_keys(
+            "search setting",
+            entry,
+            [
+                f.name
+                for f in dataclasses.fields(SearchConfig)
+                if f.name not in ("method", "env_id")
+            ],
         )
+        return from_mapping(SearchConfig, {**entry, "method": method, "env_id": env_id}, "key")
     except ConfigError as exc:
         raise ConfigError(f"{source}: {env_id!r}: {exc}") from None

@@ -1,13 +1,12 @@
 """Evaluation of policies (trained runs and baselines) on the same tasks, seeds and commands.
 
 A `Policy` maps observations to actions: a gait parameter set held for the whole episode (the
-hand-tuned presets of ``configs/gaits.yaml`` and black-box search results) or an SB3 model with
+hand-tuned presets of `quadgait_env.presets` and black-box search results) or an SB3 model with
 its VecNormalize statistics. `run_episode` rolls one out and measures the metrics of the report.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import pickle
 from collections.abc import Callable
@@ -20,10 +19,13 @@ import numpy as np
 import numpy.typing as npt
 
 import quadgait_env  # noqa: F401  (registers the ids)
-from quadgait_env.config import load_gait_presets
+from agents.config import SEARCH_METHODS, algorithm_class
+from agents.runs import RunDir
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.errors import QuadGaitError
 from quadgait_env.gait.params import TUNABLE_FIELDS, GaitParams, to_normalized
+from quadgait_env.gait.walker import StitchEvent
+from quadgait_env.presets import load_gait_presets
 
 __all__ = [
     "METRICS",
@@ -95,7 +97,7 @@ def _held(params: GaitParams, fields: tuple[str, ...]) -> Callable[[Any], npt.ND
 
 
 def preset_policy(preset: str, env_kwargs: dict[str, Any] | None = None) -> Policy:
-    """The hand-tuned walker: a preset of ``configs/gaits.yaml`` held for the whole episode."""
+    """The hand-tuned walker: a preset of `quadgait_env.presets` held for the whole episode."""
     presets = load_gait_presets()
     if preset not in presets:
         raise QuadGaitError(f"unknown preset {preset!r}; allowed: {sorted(presets)}")
@@ -111,24 +113,12 @@ def preset_policy(preset: str, env_kwargs: dict[str, Any] | None = None) -> Poli
 
 
 def load_run(run_dir: Path) -> Policy:
-    """The policy a ``scripts/train.py`` run directory holds."""
-    config_path = run_dir / "config.json"
-    if not config_path.exists():
-        raise QuadGaitError(f"{run_dir} is not a training run (no config.json)")
-    config = json.loads(config_path.read_text())
-    result = (
-        json.loads((run_dir / "result.json").read_text())
-        if (run_dir / "result.json").exists()
-        else {}
-    )
-    method = config["method"]
-    if method in ("cmaes", "tpe", "random"):
-        best_path = run_dir / "best_params.json"
-        if not best_path.exists():
-            raise QuadGaitError(
-                f"{run_dir}: the search has no completed trial yet (no best_params.json)"
-            )
-        best = json.loads(best_path.read_text())
+    """The policy a ``scripts/train.py`` run directory holds (`RunDir`)."""
+    run = RunDir(run_dir)
+    config, result = run.config(), run.result()
+    method = config.get("method")
+    if method in SEARCH_METHODS:
+        best = run.best_params()
         fields = tuple(config["fields"])
         params = GaitParams.from_dict(best["params"])
         kwargs = {
@@ -141,29 +131,23 @@ def load_run(run_dir: Path) -> Policy:
         curve = [(float(s), float(v)) for s, v in result.get("curve", [])]
         return Policy(
             f"{method} ({run_dir.name})",
-            method,
+            str(method),
             kwargs,
             _held(params, fields),
             int(result.get("env_steps", 0)),
             float(result.get("wall_time_s", 0.0)),
             curve,
         )
-    return _load_rl(run_dir, config, result)
+    if "algo" not in config:
+        raise QuadGaitError(f"{run.config_path} names neither a search method nor an algorithm")
+    return _load_rl(run, config, result)
 
 
-def _load_rl(run_dir: Path, config: dict[str, Any], result: dict[str, Any]) -> Policy:
-    from stable_baselines3 import PPO, SAC, TD3
-
-    model_path = run_dir / "model.zip"
-    if not model_path.exists():
-        model_path = run_dir / "checkpoint.zip"
-    if not model_path.exists():
-        raise QuadGaitError(f"{run_dir}: no model.zip or checkpoint.zip")
-    algo: Any = {"ppo": PPO, "sac": SAC, "td3": TD3}[config["algo"]]
-    model = algo.load(str(model_path), device="cpu")
+def _load_rl(run: RunDir, config: dict[str, Any], result: dict[str, Any]) -> Policy:
+    model = algorithm_class(config["algo"]).load(str(run.trained_model()), device="cpu")
     normalizer = None
-    if (run_dir / "vecnormalize.pkl").exists():
-        with (run_dir / "vecnormalize.pkl").open("rb") as f:
+    if run.normalize_path.exists():
+        with run.normalize_path.open("rb") as f:
             normalizer = pickle.load(f)
         normalizer.training = False
 
@@ -172,15 +156,14 @@ def _load_rl(run_dir: Path, config: dict[str, Any], result: dict[str, Any]) -> P
         action, _ = model.predict(x, deterministic=True)
         return np.asarray(action, dtype=np.float32)
 
-    curve = _monitor_curve(run_dir / "monitor")
     return Policy(
-        f"{config['algo']} ({run_dir.name})",
+        f"{config['algo']} ({run.path.name})",
         config["algo"],
         dict(config.get("env_kwargs", {})),
         act,
         int(result.get("env_steps", 0)),
         float(result.get("wall_time_s", 0.0)),
-        curve,
+        _monitor_curve(run.monitor_dir),
     )
 
 
@@ -232,7 +215,12 @@ def run_episode(
     walker = u.walker
     log = EpisodeLog(gait_fields=tuple(u.config.gait_fields))
     if walker is not None:
-        _watch_stitches(walker, jumps, log)
+
+        def on_stitch(event: StitchEvent) -> None:
+            jumps.append(event.velocity_jump)
+            log.stitch_positions.append(event.pose[:2].copy())
+
+        walker.on_stitch = on_stitch
     obs, info = env.reset(seed=seed)
     start = u.sim.torso_position()[:2].copy()
     heading = u.sim.torso_yaw()
@@ -294,23 +282,6 @@ def run_episode(
         metrics["transitions_per_cycle"] = math.nan
     env.close()
     return metrics, log
-
-
-def _watch_stitches(walker: Any, jumps: list[float], log: EpisodeLog) -> None:
-    """Records the planned-velocity jump at every stitch the env makes (the C¹ check)."""
-    for name in ("request", "set_params"):
-        original = getattr(walker, name)
-
-        def wrapped(*args: Any, _original: Any = original, **kwargs: Any) -> Any:
-            before = walker.body_path.evaluate(walker.t, 1)
-            stitches = walker.body_path.stitch_count
-            out = _original(*args, **kwargs)
-            if walker.body_path.stitch_count > stitches:
-                jumps.append(float(np.max(np.abs(walker.body_path.evaluate(walker.t, 1) - before))))
-                log.stitch_positions.append(walker.body_path.evaluate(walker.t)[:2].copy())
-            return out
-
-        setattr(walker, name, wrapped)
 
 
 def _tracking(log: EpisodeLog) -> dict[str, float]:

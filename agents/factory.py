@@ -7,7 +7,7 @@ from typing import Any
 
 import gymnasium as gym
 
-from agents.config import TRAINING_SEED_BASE, RLConfig
+from agents.config import TRAINING_SEED_BASE, RLConfig, algorithm_class
 from quadgait_env.io import atomic_path
 
 __all__ = ["atomic_save_model", "load_model", "make_env", "make_model", "make_vec_env"]
@@ -85,12 +85,8 @@ def _single_thread_torch() -> None:
 
 def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | None) -> Any:
     """A fresh model of the configured algorithm."""
-    from stable_baselines3 import PPO, SAC, TD3
-
     _single_thread_torch()
-
-    algo = {"ppo": PPO, "sac": SAC, "td3": TD3}[config.algo]
-    return algo(
+    return algorithm_class(config.algo)(
         config.policy,
         venv,
         seed=seed,
@@ -104,12 +100,8 @@ def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | N
 
 def load_model(config: RLConfig, path: Path, venv: Any) -> Any:
     """A saved model attached to ``venv``."""
-    from stable_baselines3 import PPO, SAC, TD3
-
     _single_thread_torch()
-
-    algo: Any = {"ppo": PPO, "sac": SAC, "td3": TD3}[config.algo]
-    return algo.load(str(path), env=venv, device="cpu")
+    return algorithm_class(config.algo).load(str(path), env=venv, device="cpu")
 
 
 def atomic_save_model(

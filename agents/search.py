@@ -25,10 +25,10 @@ import optuna
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.config import SEARCH_OBJECTIVES, TRAINING_SEED_BASE, SearchConfig
-from quadgait_env.config import load_gait_presets
+from agents.runs import RunDir
 from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.gait.params import GaitParams, from_normalized, to_normalized
-from quadgait_env.io import write_json_atomic
+from quadgait_env.presets import load_gait_presets
 
 __all__ = ["TrialResult", "evaluate_params", "run_search", "study_name"]
 
@@ -69,7 +69,8 @@ def evaluate_params(
     returns, speeds, fell, steps = [], [], [], 0
     for seed in seeds:
         env.reset(seed=seed)
-        start = env.unwrapped.sim.torso_position()  # type: ignore[attr-defined]
+        sim = env.unwrapped.sim  # type: ignore[attr-defined]
+        start = sim.torso_position()
         total, t, done, down = 0.0, 0.0, False, False
         while not done:
             _, reward, terminated, truncated, info = env.step(action)
@@ -78,7 +79,7 @@ def evaluate_params(
             t = info["t"]
             down = down or bool(info["fell"])
             done = terminated or truncated
-        moved = env.unwrapped.sim.torso_position() - start  # type: ignore[attr-defined]
+        moved = sim.torso_position() - start
         returns.append(total)
         speeds.append(6000.0 * float(moved[0]) / max(t, 1e-9))
         fell.append(down)
@@ -173,7 +174,8 @@ def run_search(
     ``best_params.json`` in ``out_dir``."""
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     out_dir.mkdir(parents=True, exist_ok=True)
-    url = storage or f"sqlite:///{(out_dir / 'study.db').resolve()}"
+    run = RunDir(out_dir)
+    url = storage or run.study_url
     base = load_gait_presets()[config.preset].params
     x0 = dict(zip(config.fields, to_normalized(base, config.fields).tolist(), strict=True))
     store = _storage(url)
@@ -225,8 +227,7 @@ def run_search(
         )
     best = study.best_trial
     params = from_normalized([best.params[f] for f in config.fields], base, config.fields)
-    write_json_atomic(
-        out_dir / "best_params.json",
+    run.write_best_params(
         {
             "study": name,
             "trial": best.number,

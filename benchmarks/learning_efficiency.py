@@ -30,9 +30,9 @@ import quadgait_env  # noqa: F401
 from agents.config import RLConfig, SearchConfig, load_method_config
 from agents.factory import make_model, make_vec_env
 from agents.search import evaluate_params, run_search
-from quadgait_env.config import load_gait_presets
 from quadgait_env.gait.params import from_normalized
 from quadgait_env.io import write_json_atomic
+from quadgait_env.presets import load_gait_presets
 
 LEARNERS = ("gait", "joints", "search")
 

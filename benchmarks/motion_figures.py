@@ -27,8 +27,7 @@ import numpy as np
 
 from quadgait_env.envs.robot import SimOptions
 from quadgait_env.envs.runner import MotionSim, WalkerSimOptions
-from quadgait_env.gait.motion import MotionState
-from quadgait_env.gait.motion_library import BALL_SPOTS, KICK_DIRECTIONS_DEG
+from quadgait_env.gait.motion import BALL_SPOTS, KICK_DIRECTIONS_DEG, MotionState
 from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
 from quadgait_env.io import write_json_atomic
 from quadgait_env.robots.mjcf import MjcfOptions

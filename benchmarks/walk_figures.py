@@ -2,8 +2,8 @@
 
     python benchmarks/walk_figures.py [--quick] [--out runs/benchmarks/walk_figures.json]
 
-1. Straight-line speed of each hand-tuned preset of ``configs/gaits.yaml`` (20 s after a 2 s
-   start, cm/min, fall, foot slip).
+1. Straight-line speed of each hand-tuned preset (``quadgait_env/presets/ers210.yaml``; 20 s
+   after a 2 s start, cm/min, fall, foot slip).
 2. The transition program (scripted tour + 60 s of random transitions) over several seeds: falls,
    transitions, the largest jump of the planned body velocity at a stitch, foot slip.
 3. Turning in place and on an arc: measured ω against the accepted request at steady state.
@@ -20,11 +20,11 @@ from typing import Any
 
 import numpy as np
 
-from quadgait_env.config import GaitPreset, load_gait_presets
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
 from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
 from quadgait_env.io import write_json_atomic
+from quadgait_env.presets import GaitPreset, load_gait_presets
 
 
 def _sim(preset: GaitPreset) -> WalkerSim:
@@ -61,11 +61,10 @@ def transition_program(
         np.random.default_rng(seed), walker.params, program_s, t0 + 20.0
     )
     player = ProgramPlayer(tour + program)
-    meter, upright, jump = FootSlipMeter(), 1.0, 0.0
+    meter, upright, jumps = FootSlipMeter(), 1.0, [0.0]
+    walker.on_stitch = lambda event: jumps.append(event.velocity_jump)
     while walker.t < t0 + 20.0 + program_s + 1.0:
-        before = walker.body_path.evaluate(walker.t, 1)
-        if player(walker):
-            jump = max(jump, float(np.max(np.abs(walker.body_path.evaluate(walker.t, 1) - before))))
+        player(walker)
         ws.tick(meter)
         upright = min(upright, ws.sim.torso_upright())
     return {
@@ -73,7 +72,7 @@ def transition_program(
         "transitions": len(program),
         "stitches": ws.last.counters.stitches,
         "fell": upright < 0.5,
-        "max_planned_velocity_jump": jump,
+        "max_planned_velocity_jump": max(jumps),
         "foot_slip_mm_per_stance": meter.mean_slip_mm(),
         "stances": len(meter.stances),
     }

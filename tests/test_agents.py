@@ -16,9 +16,9 @@ import pytest
 from agents.config import TRAINING_SEED_BASE, RLConfig, SearchConfig, load_method_config
 from agents.evaluation import METRICS
 from agents.search import evaluate_params
-from quadgait_env.config import load_gait_presets
 from quadgait_env.errors import ConfigError
 from quadgait_env.gait.params import TUNABLE_FIELDS
+from quadgait_env.presets import load_gait_presets
 
 ROOT = Path(__file__).resolve().parents[1]
 TRAIN = str(ROOT / "scripts" / "train.py")

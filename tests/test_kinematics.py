@@ -107,7 +107,7 @@ def test_bad_shapes_and_values_raise() -> None:
 
 
 def test_compiled_tick_kernel_ik_equals_the_array_ik() -> None:
-    from quadgait_env.gait._kernel import OUT_SIZE, tick_kernel
+    from quadgait_env.gait._kernel import OUT_SIZE, pack_leg_constants, tick_kernel
 
     rng = np.random.default_rng(9)
     reachable = KIN.forward(_branch_angles(rng, 300))
@@ -119,7 +119,7 @@ def test_compiled_tick_kernel_ik_equals_the_array_ik() -> None:
             # Identity body pose, no shift, height or pitch: the kernel's feet_b are its input.
             clamped, limited, finite = tick_kernel(
                 targets[n], (0.0,) * 6, 0.0, 0.0, 0.0, 0.0, (0.0,) * 4,
-                KIN.leg_constants, prev, np.zeros(12), False, out,
+                pack_leg_constants(KIN), prev, np.zeros(12), False, out,
             )  # fmt: skip
             assert finite and limited == 0
             np.testing.assert_allclose(out[18:30], targets[n].reshape(-1), rtol=0, atol=1e-15)

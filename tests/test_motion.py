@@ -12,16 +12,18 @@ from quadgait_env.envs.robot import SimOptions
 from quadgait_env.envs.runner import MotionSim, WalkerSimOptions
 from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.gait.motion import (
+    BALL_SPOTS,
     MOTION_GRAPH,
     REQUESTABLE_STATES,
     FallDetector,
     FallSide,
     MotionEngine,
     MotionState,
+    default_motions,
+    mirror_keyframe,
     shortest_route,
     states_reachable_from,
 )
-from quadgait_env.gait.motion_library import BALL_SPOTS, default_motions, mirror_keyframe
 from quadgait_env.gait.walker import Walker
 from quadgait_env.robots.mjcf import MjcfOptions
 

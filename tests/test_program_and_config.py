@@ -7,11 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from quadgait_env.config import load_gait_presets
 from quadgait_env.errors import ConfigError
 from quadgait_env.gait.params import GaitParams
 from quadgait_env.gait.program import EventKind, ProgramPlayer, random_transition_program
 from quadgait_env.gait.walker import Walker, WalkerConfig
+from quadgait_env.presets import load_gait_presets
 
 
 def test_random_program_has_what_the_stress_test_needs() -> None:
@@ -66,22 +66,22 @@ def test_bad_preset_files_raise_clear_errors(tmp_path: Path, text: str, message:
     path = tmp_path / "gaits.yaml"
     path.write_text(text)
     with pytest.raises(ConfigError, match=message):
-        load_gait_presets(path)
+        load_gait_presets(path=path)
 
 
 def test_numbers_written_as_strings_are_coerced(tmp_path: Path) -> None:
     path = tmp_path / "gaits.yaml"
     path.write_text(
         "a: {params: {step_height_m: 1e-2},"
-        " walker: {servo_speed_scale: '1e0', path: {max_velocity: [0.1, 0.1, 1.0]}}}"
+        " walker: {max_reach_m: '6.5e-2', path: {max_velocity: [0.1, 0.1, 1.0]}}}"
     )
-    preset = load_gait_presets(path)["a"]
+    preset = load_gait_presets(path=path)["a"]
     assert preset.params.step_height_m == 0.01
-    assert preset.walker.servo_speed_scale == 1.0
+    assert preset.walker.max_reach_m == 0.065
     assert preset.walker.path.max_velocity == (0.1, 0.1, 1.0)
     assert isinstance(preset.walker, WalkerConfig)
 
 
 def test_missing_file() -> None:
     with pytest.raises(ConfigError, match="not found"):
-        load_gait_presets("/nonexistent/gaits.yaml")
+        load_gait_presets(path="/nonexistent/gaits.yaml")

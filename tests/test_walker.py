@@ -9,7 +9,8 @@ import pytest
 
 from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
-from quadgait_env.gait.walker import Walker, WalkerConfig
+from quadgait_env.gait.walker import StitchEvent, Walker, WalkerConfig
+from quadgait_env.robots import get_robot
 
 DT = 0.008
 
@@ -87,13 +88,18 @@ def test_invariants_under_a_request_at_every_tick() -> None:
 def test_planned_velocity_is_continuous_at_every_stitch() -> None:
     rng = np.random.default_rng(2)
     walker = Walker()
+    events: list[StitchEvent] = []
+    walker.on_stitch = events.append
     worst = 0.0
     for _ in range(1000):
-        before = walker.body_path.evaluate(walker.t, 1)
+        before = walker.planned_state(1)
         walker.request(velocity=rng.uniform(-1, 1, 3) * [0.1, 0.05, 1.0])
-        worst = max(worst, float(np.max(np.abs(walker.body_path.evaluate(walker.t, 1) - before))))
+        worst = max(worst, float(np.max(np.abs(walker.planned_state(1) - before))))
         walker.tick(DT)
     assert worst < 1e-12
+    # The walker's own stitch log says the same, once per request.
+    assert len(events) == 1000 == walker.counters.stitches
+    assert max(e.velocity_jump for e in events) < 1e-12
 
 
 def test_a_request_faster_than_the_gait_walks_is_clamped_and_reported() -> None:
@@ -108,22 +114,23 @@ def test_a_request_faster_than_the_gait_walks_is_clamped_and_reported() -> None:
     assert report.velocity_b[2] / report.velocity_b[0] == pytest.approx(2.0)
     # A faster gait walks the same request faster: set_params re-plans toward it.
     walker.set_params(GaitParams.for_pattern("trot", beta=0.5, cycle_time_s=0.5, sway_m=0.0))
-    assert walker.body_path.target_twist_b[0] > report.velocity_b[0]
+    assert walker.target_twist()[0] > report.velocity_b[0]
 
 
 def test_turning_spreads_the_stance_at_the_next_placements() -> None:
     params = GaitParams(turn_spread=0.2)
     walker = Walker(params=params)
     walker.request(velocity=(0.0, 0.0, 2.0))
-    omega = walker.body_path.target_twist_b[2]
+    omega = walker.target_twist()[2]
     factor = 1.0 + 0.2 * min(1.0, abs(omega) / walker.config.path.max_velocity[2])
     assert factor > 1.01
     neutral = params.neutral_b()
     radii: dict[int, list[float]] = {i: [] for i in range(4)}
     for _ in range(round(4 * params.cycle_time_s / DT)):
         walker.tick(DT)
-        for i, path in enumerate(walker.legs.air):
-            if path is not None and walker.legs.swing[i] == 0.0:
+        legs = walker.legs_snapshot()
+        for i, path in enumerate(legs.air):
+            if path is not None and legs.swing[i] == 0.0:
                 # Turning in place: the body stays at the origin, so the target's distance from
                 # it is the radius of the spread neutral point.
                 radii[i].append(float(np.hypot(*path.target_w[:2])))
@@ -139,7 +146,7 @@ def test_bad_input_raises_and_leaves_the_walker_unchanged() -> None:
     for _ in range(50):
         walker.tick(DT)
     t, stitches, params = walker.t, walker.counters.stitches, walker.params
-    target = walker.body_path.target_twist_b
+    target = walker.target_twist()
     for bad in ((np.nan, 0, 0), (0, np.inf, 0), (0.1, 0.0), "fast"):
         with pytest.raises(QuadGaitError):
             walker.request(velocity=bad)  # type: ignore[arg-type]
@@ -155,7 +162,7 @@ def test_bad_input_raises_and_leaves_the_walker_unchanged() -> None:
         with pytest.raises(QuadGaitError, match="dt"):
             walker.tick(dt)
     assert walker.t == t and walker.counters.stitches == stitches and walker.params == params
-    np.testing.assert_array_equal(walker.body_path.target_twist_b, target)
+    np.testing.assert_array_equal(walker.target_twist(), target)
 
 
 def test_pose_requests_walk_to_the_pose() -> None:
@@ -168,7 +175,11 @@ def test_pose_requests_walk_to_the_pose() -> None:
 
 
 def test_bad_config_raises() -> None:
+    with pytest.raises(ConfigError, match="max_reach_m"):
+        WalkerConfig(max_reach_m=0.0)
     with pytest.raises(ConfigError, match="servo_speed_scale"):
-        WalkerConfig(servo_speed_scale=0.0)
+        Walker(get_robot("ers210").with_servo_speed_scale(0.0))
+    with pytest.raises(ConfigError, match="unknown walker setting"):
+        WalkerConfig.from_dict({"servo_speed_scale": 1.0})
     with pytest.raises(ConfigError, match="allowed"):
         Walker("aibo-ers7000")

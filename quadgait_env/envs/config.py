@@ -14,6 +14,7 @@ from typing import Any
 
 from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
+from quadgait_env.schema import check_keys, from_mapping
 
 __all__ = ["ActionMode", "CommandRanges", "EnvConfig", "TaskName"]
 
@@ -79,13 +80,7 @@ class CommandRanges:
             return cls()
         if isinstance(value, CommandRanges):
             return value
-        if not isinstance(value, Mapping):
-            raise ConfigError(f"command_ranges must be a mapping, got {type(value).__name__}")
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(value) - known)
-        if unknown:
-            raise ConfigError(f"unknown command_ranges key(s) {unknown}; allowed: {sorted(known)}")
-        return cls(**value)
+        return from_mapping(cls, value, "command_ranges key")
 
 
 @dataclass(frozen=True)
@@ -96,7 +91,10 @@ class EnvConfig:
         task: which task (`TaskName`).
         action_mode: what the action sets (`ActionMode`).
         robot: robot description name.
-        preset: the hand-tuned walker set-up (``configs/gaits.yaml``) that actions modulate.
+        preset: the hand-tuned walker set-up (`quadgait_env.presets`) that actions modulate.
+        servo_speed_scale: the robot's servo speed limits as a multiple of the recommended
+            maxima (`RobotDescription.servo_speed_scale`: the walker, the motion engine and the
+            simulated servos all move within them).
         agent_step_ticks: control ticks per agent step (1 tick = ``control_dt_s``; default 4 =
             32 ms, the AIBO's output buffer and sensor period: ~37 decisions per crawl cycle,
             many more than the seed's four transitions per cycle).
@@ -128,6 +126,7 @@ class EnvConfig:
     action_mode: ActionMode = ActionMode.GAIT
     robot: str = "ers210"
     preset: str = "crawl"
+    servo_speed_scale: float = 1.0
     agent_step_ticks: int = 4
     control_dt_s: float = 0.008
     physics_dt_s: float = 0.002
@@ -173,6 +172,7 @@ class EnvConfig:
         object.__setattr__(self, "gait_fields", fields)
         check_choice("gait_action", self.gait_action, ("residual", "absolute"))
         check_in_range("joint_offset_rad", self.joint_offset_rad, 0.0, 3.0)
+        check_in_range("servo_speed_scale", self.servo_speed_scale, 1e-3, 10.0)
         check_in_range("obs_noise_std", self.obs_noise_std, 0.0, 10.0)
         check_in_range("settle_s", self.settle_s, 0.0, 10.0)
         check_in_range("reset_noise_rad", self.reset_noise_rad, 0.0, 0.5)
@@ -222,10 +222,5 @@ class EnvConfig:
     @classmethod
     def from_kwargs(cls, **kwargs: Any) -> EnvConfig:
         """From ``gym.make`` keyword arguments: an unknown one is rejected with the allowed list."""
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(kwargs) - known)
-        if unknown:
-            raise ConfigError(
-                f"unknown keyword argument(s) {unknown}; allowed: {sorted(known | {'render_mode'})}"
-            )
+        check_keys("keyword argument", kwargs, [f.name for f in dataclasses.fields(cls)])
         return cls(**kwargs)

@@ -1,12 +1,13 @@
 """`QuadGaitEnv`: the seed's walk engine as the low-level controller of a Gymnasium environment.
 
-The env loop only: the simulated robot (`RobotSim`), the walker (`Walker`), the task
-(`tasks.py`), observations (`observations.py`) and reward terms (`rewards.py`) live apart.
+The env loop only, shaped like Gymnasium's Ant: check → decode → controller → tick loop →
+measure → reward → observe. The simulated robot (`RobotSim`), the action layout
+(`actions.py`), the controller (`controllers.py`: joints, walker or motion state machine), the
+tick loop (`runner.ControlLoop`), the task (`tasks/`), observations and reward terms live apart.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
@@ -15,32 +16,29 @@ import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
 
-from quadgait_env.config import load_gait_presets
+from quadgait_env.envs.actions import MOTION_REQUESTS, ActionLayout
 from quadgait_env.envs.config import ActionMode, EnvConfig, TaskName
+from quadgait_env.envs.controllers import (
+    Controller,
+    JointsController,
+    MotionController,
+    WalkerController,
+)
 from quadgait_env.envs.observations import ObservationLayout
 from quadgait_env.envs.rewards import StepState, weighted_terms
 from quadgait_env.envs.robot import RobotSim, SimOptions
-from quadgait_env.envs.tasks import KickTask, Task, TrackTask, make_task
-from quadgait_env.errors import ConfigError, QuadGaitError, check_choice
-from quadgait_env.gait.body_path import wrap_angle
-from quadgait_env.gait.motion import MotionEngine, MotionState
-from quadgait_env.gait.params import from_normalized, to_normalized
+from quadgait_env.envs.runner import ControlLoop
+from quadgait_env.envs.tasks import Task, make_task
+from quadgait_env.errors import ConfigError, check_choice
+from quadgait_env.frames import to_body, wrap_angle
+from quadgait_env.gait.motion import MotionEngine
+from quadgait_env.gait.params import to_normalized
 from quadgait_env.gait.walker import Walker
+from quadgait_env.presets import load_gait_presets
+from quadgait_env.robots import get_robot
 from quadgait_env.robots.mjcf import MjcfOptions
 
 __all__ = ["FALL_HEIGHT_M", "FALL_UPRIGHT", "MOTION_REQUESTS", "QuadGaitEnv"]
-
-#: The motion-request channel's states: the entry in [-1, 1] is cut into this many equal bins,
-#: in this order (0 falls in the walk bin).
-MOTION_REQUESTS: tuple[MotionState, ...] = (
-    MotionState.HEAD_KICK_LEFT,
-    MotionState.HEAD_KICK_RIGHT,
-    MotionState.DIVE_KICK,
-    MotionState.WALK,
-    MotionState.TURN,
-    MotionState.STAND,
-)
-_MOTION_STATES = list(MotionState)
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -50,16 +48,18 @@ FALL_UPRIGHT = 0.5
 FALL_HEIGHT_M = (0.05, 0.30)
 
 _RENDER_CAMERA = {"type": 1, "distance": 0.75, "elevation": -20.0, "azimuth": 135.0}
+_SENSORS = (("accelerometer", 3), ("gyro", 3), ("joint_angles", 12), ("paw_contacts", 4))
 
 
 class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     """An ERS-210-like quadruped in MuJoCo whose low-level controller is the seed's walker.
 
-    Each agent step runs ``agent_step_ticks`` control ticks of 8 ms; each tick the walker plans
-    and writes the servo targets, then the physics runs its substeps.
+    Each agent step runs ``agent_step_ticks`` control ticks of 8 ms; each tick the controller
+    (the walker, the motion state machine, or the joints baseline) writes the servo targets,
+    then the physics runs its substeps.
 
     Action (``Box(-1, 1, float32)``; entries outside [-1, 1] are clipped, NaN / inf or a wrong
-    shape raise `QuadGaitError`):
+    shape raise `QuadGaitError`; the layout is `quadgait_env.envs.actions`):
 
     | mode | size | entries |
     |---|---|---|
@@ -84,6 +84,13 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     reward). Termination: a fall (`FALL_UPRIGHT`, `FALL_HEIGHT_M`; not with ``recover``) or the
     task accomplished; truncation: the registered ``max_episode_steps``.
 
+    Attributes:
+        model, data: the MuJoCo model and data (as Gymnasium's ``MujocoEnv`` names them).
+        walker: the `Walker` (None in the ``joints`` mode, which has none).
+        motion: the `MotionEngine` (with ``motion_requests`` / ``recover``), else None.
+        on_substep: called with the `RobotSim` after every physics step (a measurement such as
+            foot slip); None: off.
+
     Args:
         task: ``"speed"``, ``"track"``, ``"waypoints"`` or ``"kick"``.
         render_mode: None, ``"rgb_array"`` (headless: EGL, else OSMesa) or ``"human"``.
@@ -101,40 +108,32 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if render_mode is not None:
             check_choice("render_mode", render_mode, self.metadata["render_modes"])
         self.render_mode = render_mode
-        presets = load_gait_presets()
+        presets = load_gait_presets(cfg.robot)
         check_choice("preset", cfg.preset, presets)
         preset = presets[cfg.preset]
         self.base_params = preset.params
-        ball = cfg.task is TaskName.KICK
-        self.sim = RobotSim(
-            cfg.robot, SimOptions(mjcf=MjcfOptions(timestep_s=cfg.physics_dt_s, ball=ball))
+        robot = get_robot(cfg.robot).with_servo_speed_scale(cfg.servo_speed_scale)
+        mjcf = MjcfOptions(timestep_s=cfg.physics_dt_s, ball=cfg.task is TaskName.KICK)
+        self.sim = RobotSim(robot, SimOptions(mjcf=mjcf))
+        self.model, self.data = self.sim.model, self.sim.data
+        max_velocity = np.array(preset.walker.path.max_velocity)
+        self.actions = ActionLayout(cfg, preset.params, max_velocity)
+        walker = Walker(robot, preset.params, preset.walker)
+        self.walker: Walker | None = walker if cfg.uses_walker else None
+        self.motion: MotionEngine | None = MotionEngine(walker) if cfg.uses_motions else None
+        self.controller = self._controller(walker)
+        self.loop: ControlLoop[Any] = ControlLoop(
+            self.sim, self.controller, cfg.control_dt_s, cfg.settle_s
         )
-        stand = Walker(cfg.robot, preset.params, preset.walker)
-        #: The motion state machine around the walker (with ``motion_requests`` / ``recover``).
-        self.motion: MotionEngine | None = MotionEngine(stand) if cfg.uses_motions else None
-        if self.motion is not None:
-            self._q_stand = self.motion.reset(preset.params).joint_targets.copy()
-        else:
-            self._q_stand = stand.reset().joint_targets.copy()
-        #: The walker (None in the ``joints`` mode, which has none).
-        self.walker: Walker | None = stand if cfg.uses_walker else None
-        self._max_velocity = np.array(preset.walker.path.max_velocity)
-        self.task: Task = make_task(
-            cfg.task, cfg.command_ranges, dict(cfg.reward_weights), self._max_velocity
-        )
-        self.task.bind(self.sim)
-        self.n_substeps = round(cfg.control_dt_s / cfg.physics_dt_s)
-        self.layout = ObservationLayout(self._entries())
+        self.task: Task = make_task(cfg.task, cfg.command_ranges, cfg.reward_weights, max_velocity)
+        self.task.prepare(self.sim)
+        entries = [*_SENSORS, *self.controller.obs_entries, *self.task.obs_entries]
+        if cfg.privileged_obs:
+            entries.append(("trunk_velocity", 3))
+        self.layout = ObservationLayout(entries)
         #: ``{entry: [indices]}``: the observation's index table.
         self.observation_structure = self.layout.structure()
-        k = len(cfg.gait_fields)
-        n_action = {
-            ActionMode.GAIT: k,
-            ActionMode.COMMAND: 3,
-            ActionMode.FULL: k + 3,
-            ActionMode.JOINTS: 12,
-        }[cfg.action_mode] + int(bool(cfg.motion_requests))
-        self.action_space = spaces.Box(-1.0, 1.0, (n_action,), np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (self.actions.size,), np.float32)
         self.observation_space = spaces.Box(
             self.layout.low.astype(np.float32),
             self.layout.high.astype(np.float32),
@@ -142,40 +141,26 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         )
         self.metadata = {**self.metadata, "render_fps": 1.0 / cfg.agent_dt_s}
         self._renderer: Any = None
-        #: Called after every physics step (for measurements such as foot slip); None: off.
         self.on_substep: Callable[[RobotSim], None] | None = None
-        self._gait_origin = to_normalized(self.base_params, cfg.gait_fields)
-        #: The walker's gait parameters, normalised: updated when an action changes them.
-        self._gait_norm = self._gait_origin.copy()
-        self._lower = self.sim.robot.leg_joint_lower
-        self._upper = self.sim.robot.leg_joint_upper
         self._episode_t = 0.0
-        self._requested: FloatArray | None = None
-        self._last_gait_action: FloatArray | None = None
-        self._last_action: FloatArray | None = None
+        self._t0 = 0.0
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
-        self._t0 = 0.0
-        self._target_state = MotionState.WALK
         self._was_fallen = False
 
-    # ------------------------------------------------------------------ layout
-    def _entries(self) -> list[tuple[str, int]]:
+    def _controller(self, walker: Walker) -> Controller:
         cfg = self.config
-        entries = [("accelerometer", 3), ("gyro", 3), ("joint_angles", 12), ("paw_contacts", 4)]
-        if cfg.uses_walker:
-            entries += [("leg_phase", 8)]
-            if cfg.action_mode in (ActionMode.GAIT, ActionMode.FULL):
-                entries += [("gait_params", len(cfg.gait_fields))]
-            entries += [("planned_velocity", 3)]
-            if cfg.uses_motions:
-                entries += [("motion_state", len(_MOTION_STATES))]
-        else:
-            entries += [("clock", 2)]
-        entries += list(self.task.obs_entries)
-        if cfg.privileged_obs:
-            entries += [("trunk_velocity", 3)]
-        return entries
+        gait_norm = to_normalized(self.base_params, cfg.gait_fields)
+        gait_entry = cfg.action_mode in (ActionMode.GAIT, ActionMode.FULL)
+        if self.motion is not None:
+            return MotionController(self.motion, gait_norm, gait_entry)
+        if self.walker is not None:
+            return WalkerController(walker, gait_norm, gait_entry)
+        stance = walker.reset().joint_targets.copy()
+        robot = self.sim.robot
+        return JointsController(
+            stance, robot.leg_joint_lower, robot.leg_joint_upper, self.base_params.cycle_time_s
+        )
 
     # ------------------------------------------------------------------- reset
     def reset(
@@ -185,144 +170,55 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         super().reset(seed=seed)
         if options:
             raise ConfigError(f"reset takes no options, got {sorted(options)}")
-        p = self.base_params
-        if self.motion is not None:
-            self.motion.reset(p)
-            self.motion.request(MotionState.WALK, (0.0, 0.0, 0.0))
-        elif self.walker is not None:
-            self.walker.reset(p)
-        self._gait_norm = self._gait_origin.copy()
         noise = self.config.reset_noise_rad
-        start = self._q_stand + self.np_random.uniform(-noise, noise, self._q_stand.shape)
-        self.sim.reset(
-            np.clip(start, self._lower, self._upper),
-            p.body_height_m,
-            (0.0, 0.0, 0.0),
-            p.body_pitch_rad,
-        )
-        # The servos then bring the legs to the walker's stance while the robot settles.
-        self.sim.set_targets(self._q_stand)
-        self.sim.step(round(self.config.settle_s / self.sim.dt))
+        self.actions.reset()
+        self.loop.reset_to_stance(self.base_params, self.np_random.uniform(-noise, noise, 12))
         self._episode_t = 0.0
         self._t0 = self.sim.time
-        self._requested = None
-        self._last_gait_action = None
-        self._last_action = None
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
-        self._target_state = MotionState.WALK
         self._was_fallen = False
-        position, yaw = self.sim.torso_position()[:2], self.sim.torso_yaw()
-        self.task.reset(self.np_random, position, yaw)
-        command = self.task.command(0.0, position, yaw)
-        if self.walker is not None and self.config.action_mode is ActionMode.GAIT:
-            self._request(command)
-        obs = self._observe(command, position, yaw)
-        return obs, self._info(command, None, {})
+        self.task.reset(self.sim, self.np_random)
+        command = self.task.command(self.sim, 0.0)
+        if self.config.action_mode is ActionMode.GAIT:
+            self.controller.start(command)
+        return self._observe(), self._info(command, None, {})
 
     # -------------------------------------------------------------------- step
     def step(
         self, action: npt.ArrayLike
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """One agent step; out-of-range action entries are clipped to [-1, 1]."""
-        a = self._check_action(action)
-        change = 0.0 if self._last_action is None else float(np.sum((a - self._last_action) ** 2))
-        self._last_action = a.copy()
-        cfg, sim, walker = self.config, self.sim, self.walker
-        start_pos, start_yaw = sim.torso_position()[:2], sim.torso_yaw()
-        command = self.task.command(self._episode_t, start_pos, start_yaw)
-        mode = cfg.action_mode
-        k = len(cfg.gait_fields)
-        if cfg.motion_requests:
-            bins = len(MOTION_REQUESTS)
-            self._target_state = MOTION_REQUESTS[min(int((a[-1] + 1.0) * 0.5 * bins), bins - 1)]
-            a = a[:-1]
-        if walker is not None:
-            last = self._last_gait_action
-            if mode in (ActionMode.GAIT, ActionMode.FULL) and (
-                last is None or not np.array_equal(a[:k], last)
-            ):
-                x = a[:k] + self._gait_origin if cfg.gait_action == "residual" else a[:k]
-                params = from_normalized(np.clip(x, -1.0, 1.0), self.base_params, cfg.gait_fields)
-                if self.motion is not None:
-                    self.motion.set_params(params)
-                else:
-                    walker.set_params(params)
-                self._last_gait_action = a[:k].copy()
-                self._gait_norm = to_normalized(params, cfg.gait_fields)
-            if mode in (ActionMode.COMMAND, ActionMode.FULL):
-                self._request(command + a[-3:] * self._max_velocity, force=True)
-            else:
-                self._request(command)
-        else:
-            sim.set_targets(
-                np.clip(self._q_stand + a * cfg.joint_offset_rad, self._lower, self._upper)
-            )
-        power = 0.0
-        motion = self.motion
-        for _ in range(cfg.agent_step_ticks):
-            if motion is not None:
-                out = motion.tick(cfg.control_dt_s, sim.accelerometer())
-                sim.set_targets(out.joint_targets, out.neck_targets)
-            elif walker is not None:
-                sim.set_targets(walker.tick(cfg.control_dt_s).joint_targets)
-            sim.step(self.n_substeps, self.on_substep)
-            power += sim.leg_power()
+        cfg, sim, task = self.config, self.sim, self.task
+        a = self.actions.check(action)
+        start_w, start_yaw = sim.torso_position()[:2], sim.torso_yaw()
+        command = task.command(sim, self._episode_t)
+        decoded = self.actions.decode(a)
+        self.controller.apply(decoded, command)
+        power = self.loop.run_ticks(cfg.agent_step_ticks, self.on_substep)
         self._episode_t += cfg.agent_dt_s
-        state = self._measure(start_pos, start_yaw, power / cfg.agent_step_ticks, change)
-        self.task.update(state)
-        terms = weighted_terms(self.task.terms, self.task.weights, state, command)
+        state = self._measure(start_w, start_yaw, power, decoded.rate)
+        task.update(sim, state)
+        terms = weighted_terms(task.terms, task.weights, state, command)
         reward = 0.0
         for value in terms.values():
             reward += value
-        terminated = (state.fell and not cfg.recover) or self.task.success()
-        position, yaw = state.position_w, state.yaw
-        next_command = self.task.command(self._episode_t, position, yaw)
-        obs = self._observe(next_command, position, yaw)
-        return obs, float(reward), bool(terminated), False, self._info(command, state, terms)
-
-    def _check_action(self, action: npt.ArrayLike) -> FloatArray:
-        try:
-            a = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise QuadGaitError(
-                f"action must be numeric with shape {self.action_space.shape}, got {action!r}"
-            ) from None
-        if a.shape != self.action_space.shape:
-            raise QuadGaitError(
-                f"action must have shape {self.action_space.shape} for action_mode "
-                f"{self.config.action_mode.value!r}, got {a.shape}"
-            )
-        if not np.isfinite(a).all():
-            raise QuadGaitError(f"action must be finite, got {a.tolist()}")
-        return np.clip(a, -1.0, 1.0)
-
-    def _request(self, twist: FloatArray, force: bool = False) -> None:
-        assert self.walker is not None
-        if self.motion is not None:
-            motion = self.motion
-            if (
-                force
-                or self._target_state is not motion.target
-                or self._requested is None
-                or not np.array_equal(twist, self._requested)
-            ):
-                motion.request(self._target_state, twist)
-                self._requested = np.array(twist, dtype=np.float64)
-            return
-        if force or self._requested is None or not np.array_equal(twist, self._requested):
-            self.walker.request(velocity=twist)
-            self._requested = np.array(twist, dtype=np.float64)
+        terminated = (state.fell and not cfg.recover) or task.success(sim)
+        return (
+            self._observe(),
+            float(reward),
+            bool(terminated),
+            False,
+            self._info(command, state, terms),
+        )
 
     def _measure(
-        self, start_pos: FloatArray, start_yaw: float, power: float, action_rate: float = 0.0
+        self, start_w: FloatArray, start_yaw: float, power: float, action_rate: float
     ) -> StepState:
         sim, dt = self.sim, self.config.agent_dt_s
-        pos = sim.torso_position()
-        yaw = sim.torso_yaw()
-        c, s = math.cos(start_yaw), math.sin(start_yaw)
-        dx, dy = (pos[:2] - start_pos) / dt
-        velocity = np.array([c * dx + s * dy, -s * dx + c * dy, wrap_angle(yaw - start_yaw) / dt])
+        pos, yaw = sim.torso_position(), sim.torso_yaw()
+        moved = to_body((pos[:2] - start_w) / dt, start_yaw)
+        velocity = np.array([moved[0], moved[1], wrap_angle(yaw - start_yaw) / dt])
         upright = sim.torso_upright()
         fell = upright < FALL_UPRIGHT or not FALL_HEIGHT_M[0] < pos[2] < FALL_HEIGHT_M[1]
         if self.config.recover:
@@ -344,34 +240,16 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         )
 
     # ------------------------------------------------------------- observation
-    def _observe(
-        self, command: FloatArray, position: FloatArray, yaw: float
-    ) -> npt.NDArray[np.float32]:
-        cfg, sim, walker = self.config, self.sim, self.walker
+    def _observe(self) -> npt.NDArray[np.float32]:
+        cfg, sim, t = self.config, self.sim, self._episode_t
         values: dict[str, FloatArray] = {
             "accelerometer": sim.accelerometer() / 9.81,
             "gyro": sim.gyro(),
             "joint_angles": sim.joint_angles(),
             "paw_contacts": sim.paw_contacts().astype(np.float64),
+            **self.controller.observation(t),
+            **self.task.observation(sim, t),
         }
-        if self.motion is not None:
-            one_hot = np.zeros(len(_MOTION_STATES))
-            one_hot[_MOTION_STATES.index(self.motion.state)] = 1.0
-            values["motion_state"] = one_hot
-        if walker is not None:
-            phase = 2.0 * np.pi * walker.last.leg_phase
-            values["leg_phase"] = np.stack([np.sin(phase), np.cos(phase)], axis=1).reshape(-1)
-            if "gait_params" in self.layout.slices:
-                values["gait_params"] = self._gait_norm
-            values["planned_velocity"] = walker.body_path.state(walker.t).velocity_b
-        else:
-            angle = 2.0 * np.pi * self._episode_t / self.base_params.cycle_time_s
-            values["clock"] = np.array([math.sin(angle), math.cos(angle)])
-        task_obs = self.task.observation(self._episode_t, position, yaw)
-        start = 0
-        for name, size in self.task.obs_entries:
-            values[name] = task_obs[start : start + size]
-            start += size
         if cfg.privileged_obs:
             values["trunk_velocity"] = self._last_velocity
         obs = self.layout.assemble(values)
@@ -390,27 +268,9 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         info["trunk_velocity"] = self._last_velocity.copy()
         info["power_w"] = self._last_power
         info["fell"] = bool(state.fell) if state is not None else False
-        info["success"] = self.task.success()
-        if isinstance(self.task, TrackTask):
-            info["command_kind"] = self.task.current(self._episode_t).kind
-        if self.walker is not None:
-            info.update(self.walker.counters._asdict())
-            info["gait_params"] = self._gait_norm.copy()
-        if self.motion is not None:
-            m = self.motion
-            info["motion_state"] = m.state.value
-            info["motion_target"] = m.target.value
-            info["fall_detected"] = m.detector.fallen
-            counters = m.counters
-            info["falls"] = counters.falls
-            info["recoveries"] = counters.recoveries
-            info["kicks"] = counters.kicks
-        elif self.walker is not None:
-            info["motion_state"] = MotionState.WALK.value
-        if isinstance(self.task, KickTask):
-            along, angle = self.task.ball_moved()
-            info["ball_moved_m"] = along
-            info["ball_angle_deg"] = angle
+        info["success"] = self.task.success(self.sim)
+        info.update(self.task.info(self.sim, self._episode_t))
+        info.update(self.controller.info())
         return info
 
     # ------------------------------------------------------------------ render
@@ -422,14 +282,9 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if self._renderer is None:
             from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
 
-            camera = {**_RENDER_CAMERA, "trackbodyid": self.sim.model.body("torso").id}
+            camera = {**_RENDER_CAMERA, "trackbodyid": self.model.body("torso").id}
             self._renderer = MujocoRenderer(
-                self.sim.model,
-                self.sim.data,
-                camera,
-                self.config.width,
-                self.config.height,
-                camera_id=-1,
+                self.model, self.data, camera, self.config.width, self.config.height, camera_id=-1
             )
         frame = self._renderer.render(self.render_mode)
         return None if frame is None else np.asarray(frame, dtype=np.uint8)

@@ -1,7 +1,7 @@
 """The simulated robot: MuJoCo model and data with named accessors and rate-limited servos.
 
 The servos are position servos whose targets move toward the commanded angles no faster than
-the real servos' maximum speeds (times ``servo_speed_scale``, default 1.0), so the simulated
+the robot's servo speed limits (`RobotDescription.servo_speed_max`), so the simulated
 robot can move no faster than the real one could. In the model they are MuJoCo integrated-
 velocity actuators: `RobotSim.step` sets each one's target velocity so that it reaches the
 commanded angle at the end of the steps (clamped by MuJoCo to the speed limit), and the
@@ -19,7 +19,8 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import JOINT_NAMES, LEGS, N_LEG_JOINTS, NECK_JOINTS
-from quadgait_env.errors import QuadGaitError, as_vector, check_in_range
+from quadgait_env.errors import QuadGaitError, as_vector
+from quadgait_env.frames import to_body
 from quadgait_env.robots import RobotDescription, get_robot
 from quadgait_env.robots.mjcf import MjcfOptions, build_mjcf
 
@@ -34,22 +35,13 @@ CONTACT_FORCE_N = 0.05
 
 @dataclass(frozen=True)
 class SimOptions:
-    """Simulation settings.
+    """Simulation settings (the servo speed limits are the robot's: `servo_speed_max`).
 
     Attributes:
-        mjcf: settings baked into the model (physics step, servo gains and speed scale,
-            friction, ball).
+        mjcf: settings baked into the model (physics step, servo gains, friction, ball).
     """
 
     mjcf: MjcfOptions = field(default_factory=MjcfOptions)
-
-    def __post_init__(self) -> None:
-        check_in_range("servo_speed_scale", self.mjcf.servo_speed_scale, 1e-3, 10.0)
-
-    @property
-    def servo_speed_scale(self) -> float:
-        """Servo speed limits as a multiple of the robot's recommended maxima."""
-        return self.mjcf.servo_speed_scale
 
 
 class RobotSim:
@@ -158,6 +150,13 @@ class RobotSim:
             mujoco.mj_step(self.model, d)
             on_substep(self)
 
+    def push_trunk(self, force_w: tuple[float, float, float]) -> None:
+        """Applies a constant force (world frame, N) at the trunk's centre of mass from now on;
+        ``(0, 0, 0)`` ends the push."""
+        applied = self.data.xfrc_applied
+        applied[self._torso, :3] = force_w
+        applied[self._torso, 3:] = 0.0
+
     def place_ball(self, xy: npt.ArrayLike) -> None:
         """Puts the ball at rest on the floor at world ``(x, y)``."""
         if not self.has_ball:
@@ -216,10 +215,7 @@ class RobotSim:
         mujoco.mj_objectVelocity(
             self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self._torso, self._vel6, 0
         )
-        yaw = self.torso_yaw()
-        c, s = math.cos(yaw), math.sin(yaw)
-        vx, vy = self._vel6[3], self._vel6[4]
-        return np.array([c * vx + s * vy, -s * vx + c * vy, self._vel6[2]])
+        return to_body((self._vel6[3], self._vel6[4], self._vel6[2]), self.torso_yaw())
 
     def sensor(self, name: str) -> FloatArray:
         """Reading of a named sensor (``accelerometer``, ``gyro``, ``velocimeter``, ...)."""

@@ -1,35 +1,100 @@
-"""`WalkerSim`: the walk engine driving the simulated robot, one control tick at a time.
+"""The control loop: a controller driving the simulated robot, one control tick at a time.
 
 Three time bases, each an integer multiple of the one below: the physics step (default 2 ms),
-the control tick (8 ms, the AIBO's motion frame) and whatever the caller steps by.
+the control tick (8 ms, the AIBO's motion frame) and whatever the caller steps by (the env's
+agent step). `ControlLoop` is the one place that resets, settles and ticks a robot under a
+controller; the env runs it, and so do `WalkerSim` (the walker alone) and `MotionSim` (the
+motion state machine), the engine's test benches outside Gymnasium.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TypeVar
+from typing import Generic, TypeVar
 
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.envs.actions import DecodedAction
+from quadgait_env.envs.controllers import Controller, MotionController, WalkerController
 from quadgait_env.envs.robot import RobotSim, SimOptions
 from quadgait_env.errors import ConfigError, check_in_range
 from quadgait_env.gait.motion import MotionConfig, MotionEngine, MotionOutput
-from quadgait_env.gait.params import GaitParams
+from quadgait_env.gait.params import GaitParams, to_normalized
 from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerOutput
-from quadgait_env.robots import RobotDescription
+from quadgait_env.robots import RobotDescription, get_robot
 
-__all__ = ["MotionSim", "WalkerSim", "WalkerSimOptions"]
+__all__ = ["ControlLoop", "MotionSim", "WalkerSim", "WalkerSimOptions"]
 
+FloatArray = npt.NDArray[np.float64]
 _Out = TypeVar("_Out")
 
 
-def _run_ticks(
-    tick: Callable[[], _Out], ticks: int, on_tick: Callable[[_Out], None] | None
-) -> None:
-    """Calls ``tick`` ``ticks`` times, handing each output to ``on_tick``."""
-    for _ in range(ticks):
-        out = tick()
-        if on_tick is not None:
-            on_tick(out)
+class ControlLoop(Generic[_Out]):
+    """A `Controller` writing servo targets into a `RobotSim` every control tick.
+
+    Args:
+        sim: the simulated robot.
+        controller: the low-level controller.
+        control_dt_s: the control tick, a whole number of physics steps.
+        settle_s: seconds of physics after a reset with the stance held.
+    """
+
+    def __init__(
+        self, sim: RobotSim, controller: Controller, control_dt_s: float, settle_s: float
+    ) -> None:
+        n = control_dt_s / sim.dt
+        if abs(n - round(n)) > 1e-9 or round(n) < 1:
+            raise ConfigError(
+                f"control_dt_s ({control_dt_s}) must be a whole multiple of the physics step "
+                f"({sim.dt})"
+            )
+        self.sim = sim
+        self.controller = controller
+        self.n_substeps = round(n)
+        self.control_dt = self.n_substeps * sim.dt
+        self.settle_s = settle_s
+
+    def reset_to_stance(
+        self, params: GaitParams, start_offset: FloatArray | None = None
+    ) -> tuple[FloatArray, FloatArray | None]:
+        """The controller back to its stance; the robot placed on it at rest (legs offset by
+        ``start_offset``, clipped to the joint limits), then ``settle_s`` of physics with the
+        stance held. Returns the stance's leg and neck targets."""
+        legs, neck = self.controller.reset(params)
+        start = legs if start_offset is None else legs + start_offset
+        robot = self.sim.robot
+        start = np.clip(start, robot.leg_joint_lower, robot.leg_joint_upper)
+        self.sim.reset(start, params.body_height_m, (0.0, 0.0, 0.0), params.body_pitch_rad)
+        self.sim.set_targets(legs, neck)
+        self.sim.step(round(self.settle_s / self.sim.dt))
+        return legs, neck
+
+    def tick(self, on_substep: Callable[[RobotSim], None] | None = None) -> _Out:
+        """One control tick: the controller plans and writes its targets, the physics runs."""
+        out: _Out = self.controller.tick(self.control_dt, self.sim)
+        self.sim.step(self.n_substeps, on_substep)
+        return out
+
+    def run_ticks(
+        self,
+        ticks: int,
+        on_substep: Callable[[RobotSim], None] | None = None,
+        on_tick: Callable[[_Out], None] | None = None,
+    ) -> float:
+        """``ticks`` control ticks; returns the mean leg power over them, W."""
+        power = 0.0
+        for _ in range(ticks):
+            out = self.tick(on_substep)
+            power += self.sim.leg_power()
+            if on_tick is not None:
+                on_tick(out)
+        return power / max(ticks, 1)
+
+    def run(self, seconds: float, on_tick: Callable[[_Out], None] | None = None) -> None:
+        """Ticks for ``seconds`` of simulated time."""
+        self.run_ticks(round(seconds / self.control_dt), on_tick=on_tick)
 
 
 @dataclass(frozen=True)
@@ -59,13 +124,18 @@ class WalkerSimOptions:
             )
 
 
-class WalkerSim:
-    """A `Walker` writing servo targets into a `RobotSim`.
+def _robot(robot: str | RobotDescription) -> RobotDescription:
+    return get_robot(robot) if isinstance(robot, str) else robot
+
+
+class WalkerSim(ControlLoop[WalkerOutput]):
+    """The walker driving a `RobotSim` (a `WalkerController` on the control loop).
 
     Args:
         params: initial gait parameters.
         options: loop, simulation and walker settings.
-        robot: robot name or description.
+        robot: robot name or description (its servo speed scale is the walker's and the
+            simulated servos').
     """
 
     def __init__(
@@ -74,36 +144,26 @@ class WalkerSim:
         options: WalkerSimOptions | None = None,
         robot: str | RobotDescription = "ers210",
     ) -> None:
-        self.options = options or WalkerSimOptions()
-        self.walker = Walker(robot, params, self.options.walker)
-        self.sim = RobotSim(self.walker.robot, self.options.sim)
-        self.n_substeps = round(self.options.control_dt_s / self.sim.dt)
-        self.control_dt = self.n_substeps * self.sim.dt
+        self.options = o = options or WalkerSimOptions()
+        self.walker = Walker(_robot(robot), params, o.walker)
+        norm = to_normalized(self.walker.params)
+        controller = WalkerController(self.walker, norm, gait_entry=False)
+        super().__init__(RobotSim(self.walker.robot, o.sim), controller, o.control_dt_s, o.settle_s)
         self.last: WalkerOutput = self.reset()
 
     def reset(self, params: GaitParams | None = None) -> WalkerOutput:
         """Walker and robot standing on the neutral stance; physics settled for ``settle_s``."""
-        out = self.walker.reset(params)
-        p = self.walker.params
-        self.sim.reset(out.joint_targets, p.body_height_m, out.body_pose, p.body_pitch_rad)
-        self.sim.step(round(self.options.settle_s / self.sim.dt))
-        self.last = out
-        return out
+        self.reset_to_stance(params or self.walker.params)
+        self.last = self.walker.last
+        return self.last
 
     def tick(self, on_substep: Callable[[RobotSim], None] | None = None) -> WalkerOutput:
         """One control tick: the walker plans, the servos get its targets, physics runs."""
-        out = self.walker.tick(self.control_dt)
-        self.sim.set_targets(out.joint_targets)
-        self.sim.step(self.n_substeps, on_substep)
-        self.last = out
-        return out
-
-    def run(self, seconds: float, on_tick: Callable[[WalkerOutput], None] | None = None) -> None:
-        """Ticks for ``seconds`` of simulated time."""
-        _run_ticks(self.tick, round(seconds / self.control_dt), on_tick)
+        self.last = super().tick(on_substep)
+        return self.last
 
 
-class MotionSim:
+class MotionSim(ControlLoop[MotionOutput]):
     """The motion state machine (`MotionEngine`) driving a `RobotSim`.
 
     Each control tick the engine reads the simulated G-sensor (its fall detector), moves along
@@ -123,35 +183,25 @@ class MotionSim:
         motion: MotionConfig | None = None,
         robot: str | RobotDescription = "ers210",
     ) -> None:
-        self.options = options or WalkerSimOptions()
-        walker = Walker(robot, params, self.options.walker)
+        self.options = o = options or WalkerSimOptions()
+        walker = Walker(_robot(robot), params, o.walker)
         self.engine = MotionEngine(walker, motion)
-        self.sim = RobotSim(walker.robot, self.options.sim)
-        self.n_substeps = round(self.options.control_dt_s / self.sim.dt)
-        self.control_dt = self.n_substeps * self.sim.dt
+        self._controller = _StandingMotion(self.engine)
+        super().__init__(
+            RobotSim(walker.robot, o.sim), self._controller, o.control_dt_s, o.settle_s
+        )
         self.last: MotionOutput = self.reset()
 
     def reset(self, params: GaitParams | None = None) -> MotionOutput:
         """Standing on the stand pose; physics settled for ``settle_s``."""
-        out = self.engine.reset(params)
-        p = self.engine.params
-        self.sim.reset(out.joint_targets, p.body_height_m, (0.0, 0.0, 0.0), p.body_pitch_rad)
-        self.sim.set_targets(out.joint_targets, out.neck_targets)
-        self.sim.step(round(self.options.settle_s / self.sim.dt))
-        self.last = out
-        return out
+        self.reset_to_stance(params or self.engine.params)
+        self.last = self._controller.reset_output
+        return self.last
 
     def tick(self, on_substep: Callable[[RobotSim], None] | None = None) -> MotionOutput:
         """One control tick: G-sensor in, engine, servo targets out, physics."""
-        out = self.engine.tick(self.control_dt, self.sim.accelerometer())
-        self.sim.set_targets(out.joint_targets, out.neck_targets)
-        self.sim.step(self.n_substeps, on_substep)
-        self.last = out
-        return out
-
-    def run(self, seconds: float, on_tick: Callable[[MotionOutput], None] | None = None) -> None:
-        """Ticks for ``seconds`` of simulated time."""
-        _run_ticks(self.tick, round(seconds / self.control_dt), on_tick)
+        self.last = super().tick(on_substep)
+        return self.last
 
     def push(
         self,
@@ -160,13 +210,24 @@ class MotionSim:
         on_tick: Callable[[MotionOutput], None] | None = None,
     ) -> None:
         """Ticks for ``duration_s`` while a horizontal force (world x, y, N) pushes the trunk."""
-        torso = self.sim.model.body("torso").id
-        applied = self.sim.data.xfrc_applied
+        self.sim.push_trunk((float(force_xy[0]), float(force_xy[1]), 0.0))
         try:
-            for _ in range(max(1, round(duration_s / self.control_dt))):
-                applied[torso, :3] = (float(force_xy[0]), float(force_xy[1]), 0.0)
-                out = self.tick()
-                if on_tick is not None:
-                    on_tick(out)
+            self.run_ticks(max(1, round(duration_s / self.control_dt)), on_tick=on_tick)
         finally:
-            applied[torso, :] = 0.0
+            self.sim.push_trunk((0.0, 0.0, 0.0))
+
+
+class _StandingMotion(MotionController):
+    """The motion controller of `MotionSim`: the caller requests states on the engine itself,
+    so a reset leaves the engine standing, target stand, and actions are never applied."""
+
+    def __init__(self, engine: MotionEngine) -> None:
+        super().__init__(engine, to_normalized(engine.params), gait_entry=False)
+        self.reset_output = engine.reset()
+
+    def reset(self, params: GaitParams) -> tuple[FloatArray, FloatArray | None]:
+        self.reset_output = self.engine.reset(params)
+        return self.reset_output.joint_targets.copy(), self.reset_output.neck_targets.copy()
+
+    def apply(self, action: DecodedAction, command: FloatArray) -> None:
+        raise ConfigError("MotionSim takes requests on its engine (ms.engine.request), not actions")

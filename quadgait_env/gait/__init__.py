@@ -6,6 +6,7 @@ one, or a unit test alike.
 
 from __future__ import annotations
 
+from quadgait_env.frames import wrap_angle
 from quadgait_env.gait.air_path import AirPath, plan_air_path
 from quadgait_env.gait.body_path import (
     BodyPath,
@@ -14,11 +15,10 @@ from quadgait_env.gait.body_path import (
     PathOrder,
     StitchReport,
     arc_state,
-    wrap_angle,
 )
 from quadgait_env.gait.clock import GaitClock, Ramp
 from quadgait_env.gait.kinematics import IKResult, LegKinematics
-from quadgait_env.gait.legs import Legs, LegState
+from quadgait_env.gait.legs import Legs, LegsSnapshot, LegState
 from quadgait_env.gait.params import (
     GAIT_PATTERNS,
     PARAM_BOUNDS,
@@ -35,6 +35,7 @@ from quadgait_env.gait.program import (
     random_transition_program,
     scripted_tour,
 )
+from quadgait_env.gait.speed_limit import GaitSpeedLimit
 from quadgait_env.gait.spline import (
     HERMITE_CUBIC,
     HERMITE_QUINTIC,
@@ -42,7 +43,7 @@ from quadgait_env.gait.spline import (
     cubic_hermite,
     quintic_hermite,
 )
-from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerCounters, WalkerOutput
+from quadgait_env.gait.walker import StitchEvent, Walker, WalkerConfig, WalkerCounters, WalkerOutput
 
 __all__ = [
     "GAIT_PATTERNS",
@@ -58,15 +59,18 @@ __all__ = [
     "EventKind",
     "GaitClock",
     "GaitParams",
+    "GaitSpeedLimit",
     "IKResult",
     "LegKinematics",
     "LegState",
     "Legs",
+    "LegsSnapshot",
     "PathOrder",
     "Placement",
     "PolySegment",
     "ProgramPlayer",
     "Ramp",
+    "StitchEvent",
     "StitchReport",
     "Walker",
     "WalkerConfig",

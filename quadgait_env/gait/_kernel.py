@@ -10,16 +10,61 @@ to the servo speed, and pack the tick's outputs into one buffer. Compiled once p
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Final
 
 import numba
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["OUT_SIZE", "tick_kernel"]
+if TYPE_CHECKING:
+    from quadgait_env.gait.kinematics import LegKinematics
 
-#: Layout of the output buffer: q 0:12, pose 12:15, velocity 15:18, feet_b 18:30,
-#: trunk offset 30:32, leg phase 32:36, feet_w 36:48.
+__all__ = ["LC_SIZE", "OUT", "OUT_SIZE", "pack_leg_constants", "tick_kernel"]
+
+# ---------------------------------------------------------------- the buffers, named once
+# Output buffer (one per tick, float64): the start of each field. `OUT` gives them as slices.
+_Q, _POSE, _VEL, _FEET_B, _SHIFT, _PHASE, _FEET_W = 0, 12, 15, 18, 30, 32, 36
+#: Size of the output buffer.
 OUT_SIZE = 48
+#: The output buffer's fields as slices: joint targets (12,), planned pose (3,), planned
+#: odometry-frame velocity (3,), feet in the body frame (4 × 3), trunk offset (2,), leg phases
+#: (4,), feet in the odometry frame (4 × 3).
+OUT: Final[dict[str, slice]] = {
+    "joint_targets": slice(_Q, _Q + 12),
+    "body_pose": slice(_POSE, _POSE + 3),
+    "body_velocity": slice(_VEL, _VEL + 3),
+    "feet_b": slice(_FEET_B, _FEET_B + 12),
+    "trunk_offset_b": slice(_SHIFT, _SHIFT + 2),
+    "leg_phase": slice(_PHASE, _PHASE + 4),
+    "feet_w": slice(_FEET_W, _FEET_W + 12),
+}
+
+# Per-leg constants (one row per leg): the start of each group of columns.
+_LC_MIRROR = 0  # mirror x, y (2)
+_LC_SHOULDER = 2  # shoulder, canonical form (3)
+_LC_UPPER = 5  # upper leg (3)
+_LC_LOWER = 8  # lower leg (3)
+_LC_KC0, _LC_KH, _LC_KALIGN, _LC_COS_MIN, _LC_COS_MAX = 11, 12, 13, 14, 15  # knee equation
+_LC_Q_LOWER, _LC_Q_UPPER = 16, 19  # joint limits of the IK branch (3 each)
+#: Columns of the per-leg constants.
+LC_SIZE = 22
+
+
+def pack_leg_constants(kin: LegKinematics) -> npt.NDArray[np.float64]:
+    """(4, `LC_SIZE`) the per-leg constants the kernel's IK reads, from `LegKinematics`."""
+    out = np.empty((len(kin.mirror), LC_SIZE))
+    out[:, _LC_MIRROR : _LC_MIRROR + 2] = kin.mirror[:, :2]
+    out[:, _LC_SHOULDER : _LC_SHOULDER + 3] = kin.shoulder_c
+    out[:, _LC_UPPER : _LC_UPPER + 3] = kin.upper_c
+    out[:, _LC_LOWER : _LC_LOWER + 3] = kin.lower_c
+    out[:, _LC_KC0] = kin.knee_c0
+    out[:, _LC_KH] = kin.knee_h
+    out[:, _LC_KALIGN] = kin.knee_align
+    out[:, _LC_COS_MIN] = kin.knee_cos_min
+    out[:, _LC_COS_MAX] = kin.knee_cos_max
+    out[:, _LC_Q_LOWER : _LC_Q_LOWER + 3] = kin.q_lower
+    out[:, _LC_Q_UPPER : _LC_Q_UPPER + 3] = kin.q_upper
+    return out
 
 
 @numba.njit(cache=True, nogil=True)
@@ -37,7 +82,11 @@ def tick_kernel(
     limit_rate: bool,
     out: npt.NDArray[np.float64],
 ) -> tuple[int, int, bool]:
-    """Fills ``out`` (`OUT_SIZE`) and updates ``prev_q`` in place.
+    """Fills ``out`` (`OUT_SIZE`, fields `OUT`) and updates ``prev_q`` in place.
+
+    ``consts`` is `pack_leg_constants` of the robot's kinematics; ``step_max`` (12,) the most each
+    joint target may change this tick (`RobotDescription.servo_step_max`), applied when
+    ``limit_rate``.
 
     Returns:
         (legs whose IK target was clamped, joints whose change was rate-limited, all finite).
@@ -53,16 +102,19 @@ def tick_kernel(
         lx = c * dx + s * dy - shift_x
         lz = fz + lift
         bx, by, bz = cp * lx - sp * lz, -s * dx + c * dy - shift_y, sp * lx + cp * lz
-        out[18 + 3 * i] = bx
-        out[19 + 3 * i] = by
-        out[20 + 3 * i] = bz
-        out[36 + 3 * i] = fx
-        out[37 + 3 * i] = fy
-        out[38 + 3 * i] = fz
+        out[_FEET_B + 3 * i] = bx
+        out[_FEET_B + 1 + 3 * i] = by
+        out[_FEET_B + 2 + 3 * i] = bz
+        out[_FEET_W + 3 * i] = fx
+        out[_FEET_W + 1 + 3 * i] = fy
+        out[_FEET_W + 2 + 3 * i] = fz
         k_ = consts[i]
-        mx, my, sx, sy, sz = k_[0], k_[1], k_[2], k_[3], k_[4]
-        ux, uy, uz, lx_, ly_, lz_ = k_[5], k_[6], k_[7], k_[8], k_[9], k_[10]
-        kc0, kh, kal, cmin, cmax = k_[11], k_[12], k_[13], k_[14], k_[15]
+        mx, my = k_[_LC_MIRROR], k_[_LC_MIRROR + 1]
+        sx, sy, sz = k_[_LC_SHOULDER], k_[_LC_SHOULDER + 1], k_[_LC_SHOULDER + 2]
+        ux, uy, uz = k_[_LC_UPPER], k_[_LC_UPPER + 1], k_[_LC_UPPER + 2]
+        lx_, ly_, lz_ = k_[_LC_LOWER], k_[_LC_LOWER + 1], k_[_LC_LOWER + 2]
+        kc0, kh, kal = k_[_LC_KC0], k_[_LC_KH], k_[_LC_KALIGN]
+        cmin, cmax = k_[_LC_COS_MIN], k_[_LC_COS_MAX]
         # Knee from the shoulder-to-paw distance, clamped to the branch's reach.
         px, py, pz = bx * mx - sx, by * my - sy, bz - sz
         dist2 = px * px + py * py + pz * pz
@@ -96,7 +148,7 @@ def tick_kernel(
         r = math.atan2(wx * pz - uzr * px, wx * px + uzr * pz)
         angles = (r, e, k)
         for j in range(3):
-            lo, hi = k_[16 + j], k_[19 + j]
+            lo, hi = k_[_LC_Q_LOWER + j], k_[_LC_Q_UPPER + j]
             v = angles[j]
             if v < lo:
                 v, clamped = lo, True
@@ -112,16 +164,16 @@ def tick_kernel(
                 elif step < -lim:
                     v = prev_q[idx] - lim
                     n_limited += 1
-            out[idx] = v
+            out[_Q + idx] = v
         n_clamped += clamped
     finite = True
     for idx in range(12):
-        if not math.isfinite(out[idx]):
+        if not math.isfinite(out[_Q + idx]):
             finite = False
-        prev_q[idx] = out[idx]
-    out[12], out[13], out[14] = x, y, th
-    out[15], out[16], out[17] = vx, vy, w
-    out[30], out[31] = shift_x, shift_y
+        prev_q[idx] = out[_Q + idx]
+    out[_POSE], out[_POSE + 1], out[_POSE + 2] = x, y, th
+    out[_VEL], out[_VEL + 1], out[_VEL + 2] = vx, vy, w
+    out[_SHIFT], out[_SHIFT + 1] = shift_x, shift_y
     for i in range(4):
-        out[32 + i] = psi[i] - math.floor(psi[i])
+        out[_PHASE + i] = psi[i] - math.floor(psi[i])
     return n_clamped, n_limited, finite

@@ -22,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.errors import ConfigError, QuadGaitError, as_vector, check_finite
+from quadgait_env.frames import to_body_xy, to_world_xy, wrap_angle
 from quadgait_env.gait.spline import PolySegment, cubic_hermite, cubic_hermite_fast, quintic_hermite
 
 __all__ = [
@@ -31,7 +32,6 @@ __all__ = [
     "PathOrder",
     "StitchReport",
     "arc_state",
-    "wrap_angle",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -42,11 +42,6 @@ class PathOrder(StrEnum):
 
     CUBIC = "cubic"  # C¹: the seed's Hermite cubic
     QUINTIC = "quintic"  # C²: the "higher order smoothness" the seed names as future work
-
-
-def wrap_angle(angle: float) -> float:
-    """``angle`` wrapped into ``[-π, π)``."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)
@@ -97,7 +92,7 @@ class BodyState:
         """(3,) ``(vx, vy, ω)`` in the body frame."""
         c, s = math.cos(self.pose[2]), math.sin(self.pose[2])
         vx, vy, w = self.velocity
-        return np.array([c * vx + s * vy, -s * vx + c * vy, w])
+        return np.array([*to_body_xy(vx, vy, c, s), w])
 
 
 @dataclass(frozen=True)
@@ -129,11 +124,11 @@ def arc_state(pose: FloatArray, twist_b: FloatArray, tau: float, nu: int = 0) ->
         mid = pose[2] + half
         # tau * sin(half) / half, with its series near zero.
         k = tau * (math.sin(half) / half if abs(half) > 1e-6 else 1.0 - half * half / 6.0)
-        c, s = math.cos(mid), math.sin(mid)
-        return np.array([pose[0] + k * (c * vx - s * vy), pose[1] + k * (s * vx + c * vy), theta])
+        dx, dy = to_world_xy(vx, vy, math.cos(mid), math.sin(mid))
+        return np.array([pose[0] + k * dx, pose[1] + k * dy, theta])
     c, s = math.cos(theta), math.sin(theta)
     if nu == 1:
-        return np.array([c * vx - s * vy, s * vx + c * vy, w])
+        return np.array([*to_world_xy(vx, vy, c, s), w])
     return np.array([-w * (s * vx + c * vy), w * (c * vx - s * vy), 0.0])
 
 
@@ -211,17 +206,10 @@ class BodyPath:
         px, py, pth = tail.pose.tolist()
         half = 0.5 * bw * tau
         k = tau * (math.sin(half) / half if abs(half) > 1e-6 else 1.0 - half * half / 6.0)
-        cm, sm = math.cos(pth + half), math.sin(pth + half)
+        dx, dy = to_world_xy(bx, by, math.cos(pth + half), math.sin(pth + half))
         th = pth + bw * tau
-        c, s = math.cos(th), math.sin(th)
-        return (
-            px + k * (cm * bx - sm * by),
-            py + k * (sm * bx + cm * by),
-            th,
-            c * bx - s * by,
-            s * bx + c * by,
-            bw,
-        )
+        vx, vy = to_world_xy(bx, by, math.cos(th), math.sin(th))
+        return px + k * dx, py + k * dy, th, vx, vy, bw
 
     def state(self, t: float) -> BodyState:
         """Pose, velocity and acceleration at time ``t``."""
@@ -260,13 +248,11 @@ class BodyPath:
         self, heading: float, velocity: tuple[float, float, float], target: FloatArray
     ) -> float:
         """The shortest ramp from ``velocity`` (odometry frame) to the body twist ``target``."""
-        c, s = math.cos(heading), math.sin(heading)
         vx, vy, w = velocity
+        bx, by = to_body_xy(vx, vy, math.cos(heading), math.sin(heading))
         ax, ay, aw = self.limits.max_acceleration
         tx, ty, tw = target.tolist()
-        slowest = max(
-            abs(tx - (c * vx + s * vy)) / ax, abs(ty - (-s * vx + c * vy)) / ay, abs(tw - w) / aw
-        )
+        slowest = max(abs(tx - bx) / ax, abs(ty - by) / ay, abs(tw - w) / aw)
         return float(max(self.limits.min_duration_s, slowest))
 
     def _stitch_cubic(self, t: float, target: FloatArray) -> float:
@@ -276,8 +262,7 @@ class BodyPath:
         tx, ty, tw = target.tolist()
         # θ̇ ramps linearly; the end positions make the whole velocity ramp linear: no overshoot.
         th1 = th + T * (w + tw) / 2.0
-        c1, s1 = math.cos(th1), math.sin(th1)
-        v1 = [c1 * tx - s1 * ty, s1 * tx + c1 * ty, tw]
+        v1 = [*to_world_xy(tx, ty, math.cos(th1), math.sin(th1)), tw]
         p1 = [x + T * (vx + v1[0]) / 2.0, y + T * (vy + v1[1]) / 2.0, th1]
         seg = cubic_hermite_fast(t, T, [x, y, th], p1, [vx, vy, w], v1)
         self._commit(t, seg, np.array(p1), target)
@@ -321,14 +306,8 @@ class BodyPath:
         p1 = target.copy()
         p1[2] = p0[2] + wrap_angle(target[2] - p0[2])
         delta = np.abs(p1 - p0)
-        c, s = math.cos(p0[2]), math.sin(p0[2])
-        delta_b = np.array(
-            [
-                abs(c * (p1[0] - p0[0]) + s * (p1[1] - p0[1])),
-                abs(-s * (p1[0] - p0[0]) + c * (p1[1] - p0[1])),
-                delta[2],
-            ]
-        )
+        bx, by = to_body_xy(p1[0] - p0[0], p1[1] - p0[1], math.cos(p0[2]), math.sin(p0[2]))
+        delta_b = np.array([abs(bx), abs(by), delta[2]])
         # A rest-to-rest cubic peaks at 1.5 times its mean speed.
         needed = float(np.max(1.5 * delta_b / self._max_v))
         duration = max(duration_s, self.limits.min_duration_s)

@@ -87,26 +87,12 @@ class LegKinematics:
             2.0 * (self._kc0 + self._kh * np.cos(self.knee_branch_lower - self._k_align))
         )
         self._cos_max = np.cos(self.knee_branch_lower - self._k_align)
-        #: (4, 22) per-leg constants of the compiled per-tick solver (`gait._kernel`): mirror
-        #: (x, y), shoulder, upper, lower, knee equation terms, clamps, joint limits.
-        self.leg_constants = np.array(
-            [
-                [
-                    *self._D[i, :2],
-                    *self._S[i],
-                    *U[i],
-                    *L[i],
-                    self._kc0[i],
-                    self._kh[i],
-                    self._k_align[i],
-                    self._cos_min[i],
-                    self._cos_max[i],
-                    *self.q_lower[i],
-                    *self.q_upper[i],
-                ]
-                for i in range(N_LEGS)
-            ]
-        )
+        #: The knee equation's terms per leg (the compiled kernel's IK reads them too:
+        #: `gait._kernel.pack_leg_constants`).
+        self.knee_c0, self.knee_h, self.knee_align = self._kc0, self._kh, self._k_align
+        self.knee_cos_min, self.knee_cos_max = self._cos_min, self._cos_max
+        #: (4, 3) the canonical-form leg vectors and the mirror diagonal per leg.
+        self.shoulder_c, self.upper_c, self.lower_c, self.mirror = self._S, U, L, self._D
 
     # ------------------------------------------------------------------ forward
     def _lower_rotated(self, k: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:

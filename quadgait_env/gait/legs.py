@@ -1,13 +1,16 @@
-"""Per-leg down / air state machines (seed §2).
+"""Per-leg down / air state machines (seed §2): each leg decides its own lift-offs and touch-downs.
 
 A leg is DOWN or AIR. DOWN: its foot stays fixed in the odometry frame, so its body-frame
-position follows from the body path alone (the no-slip kinematic constraint). AIR: the foot
-follows the air path planned at lift-off to its target, on the time planned then; it lands when
-that time is up.
+position follows from the body path alone (the no-slip kinematic constraint); it lifts off when
+its phase crosses into a new cycle (if the gait lets feet lift at all). AIR: the foot follows the
+air path planned at lift-off to its target, on the time planned then; it lands when that time
+is up, so a β or cycle-time change in mid-air never rushes a foot.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
 
@@ -17,9 +20,12 @@ import numpy.typing as npt
 from quadgait_env.constants import N_LEGS
 from quadgait_env.gait.air_path import AirPath
 
-__all__ = ["LegState", "Legs", "LegsSnapshot"]
+__all__ = ["LegState", "Legs", "LegsSnapshot", "PlanSwing"]
 
 FloatArray = npt.NDArray[np.float64]
+
+#: Plans leg ``i``'s air path at lift-off, ``frac`` cycles into its new cycle already.
+PlanSwing = Callable[[int, float], AirPath]
 
 
 class LegState(IntEnum):
@@ -37,6 +43,7 @@ class LegsSnapshot:
     feet_w: FloatArray
     cycle: tuple[int, ...]
     swing: tuple[float, ...]
+    air: tuple[AirPath | None, ...]
 
 
 class Legs:
@@ -47,59 +54,81 @@ class Legs:
 
     def reset(self, feet_w: npt.ArrayLike, cycles: list[int]) -> None:
         """All legs DOWN at ``feet_w`` (4, 3), their cycle counters at ``cycles``."""
-        #: (4, 3) foot positions in the odometry frame, m.
+        #: (4, 3) foot positions in the odometry frame, m (read by the per-tick kernel).
         self.feet_w = np.array(feet_w, dtype=np.float64).reshape(N_LEGS, 3)
-        self.state = [LegState.DOWN] * N_LEGS
-        self.cycle = list(cycles)
-        self.air: list[AirPath | None] = [None] * N_LEGS
-        self.swing = [0.0] * N_LEGS
-        self.lift_t = [0.0] * N_LEGS
-        #: True for legs on the ground (a list: read for each leg every tick).
-        self.is_down = [True] * N_LEGS
+        # One flag per leg (a list: read for each leg every tick); AIR is `not down`.
+        self._down = [True] * N_LEGS
+        self._cycle = list(cycles)
+        self._air: list[AirPath | None] = [None] * N_LEGS
+        self._swing = [0.0] * N_LEGS
+        self._lift_t = [0.0] * N_LEGS
         self.lift_offs = 0
         self.touch_downs = 0
 
     @property
     def down(self) -> npt.NDArray[np.bool_]:
         """(4,) True for legs on the ground (a copy)."""
-        return np.array(self.is_down)
+        return np.array(self._down)
 
-    def lift_off(self, i: int, path: AirPath, t: float) -> None:
-        """Leg ``i`` leaves the ground along ``path`` at time ``t``."""
-        self.state[i] = LegState.AIR
-        self.is_down[i] = False
-        self.air[i] = path
-        self.swing[i] = 0.0
-        self.lift_t[i] = t
+    def all_down(self) -> bool:
+        """True when every foot is on the ground."""
+        return all(self._down)
+
+    def state(self, i: int) -> LegState:
+        """The state of leg ``i``."""
+        return LegState.DOWN if self._down[i] else LegState.AIR
+
+    def step(self, t: float, psi: Sequence[float], may_lift: bool, plan: PlanSwing) -> None:
+        """Runs each leg's state machine at time ``t``.
+
+        Args:
+            t: the time now, s.
+            psi: (4,) the unwrapped leg phases now, cycles (`GaitClock.leg_phases`).
+            may_lift: False while the gait keeps every foot down (β = 1).
+            plan: plans a leg's air path at lift-off.
+        """
+        down, cycle = self._down, self._cycle
+        for i in range(N_LEGS):
+            if down[i]:
+                n = math.floor(psi[i])
+                if n > cycle[i]:
+                    cycle[i] = n
+                    if may_lift:
+                        self._lift_off(i, plan(i, psi[i] - n), t)
+                continue
+            path = self._air[i]
+            assert path is not None
+            u = (t - self._lift_t[i]) / path.duration_s
+            if u >= 1.0:
+                self._touch_down(i, path)
+                # A cycle boundary crossed in the air is not a second lift-off.
+                cycle[i] = max(cycle[i], math.floor(psi[i]))
+            else:
+                # Never backward along the path.
+                u = max(self._swing[i], u)
+                self._swing[i] = u
+                self.feet_w[i] = path.values(u)
+
+    def _lift_off(self, i: int, path: AirPath, t: float) -> None:
+        self._down[i] = False
+        self._air[i] = path
+        self._swing[i] = 0.0
+        self._lift_t[i] = t
         self.lift_offs += 1
 
-    def swing_fraction(self, i: int, t: float) -> float:
-        """How far airborne leg ``i`` is along its air path at time ``t`` (>= 1: landed)."""
-        path = self.air[i]
-        assert path is not None, "swing_fraction() on a leg that is down"
-        return (t - self.lift_t[i]) / path.duration_s
-
-    def fly(self, i: int, u: float) -> None:
-        """Moves airborne leg ``i`` to swing fraction ``u`` (never backward along its path)."""
-        path = self.air[i]
-        assert path is not None, "fly() on a leg that is down"
-        u = max(self.swing[i], u)
-        self.swing[i] = u
-        self.feet_w[i] = path.values(u)
-
-    def touch_down(self, i: int) -> None:
-        """Leg ``i`` lands at its air target and stays there."""
-        path = self.air[i]
-        assert path is not None, "touch_down() on a leg that is down"
+    def _touch_down(self, i: int, path: AirPath) -> None:
         self.feet_w[i] = path.target_w
-        self.state[i] = LegState.DOWN
-        self.is_down[i] = True
-        self.air[i] = None
-        self.swing[i] = 0.0
+        self._down[i] = True
+        self._air[i] = None
+        self._swing[i] = 0.0
         self.touch_downs += 1
 
     def snapshot(self) -> LegsSnapshot:
         """A frozen copy of the state."""
         return LegsSnapshot(
-            tuple(self.state), self.feet_w.copy(), tuple(self.cycle), tuple(self.swing)
+            tuple(self.state(i) for i in range(N_LEGS)),
+            self.feet_w.copy(),
+            tuple(self._cycle),
+            tuple(self._swing),
+            tuple(self._air),
         )

@@ -23,12 +23,14 @@ import numpy.typing as npt
 
 from quadgait_env.constants import LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError, check_choice, check_finite
+from quadgait_env.schema import check_keys, from_mapping
 
 __all__ = [
     "GAIT_PATTERNS",
     "PARAM_BOUNDS",
     "TUNABLE_FIELDS",
     "GaitParams",
+    "check_params",
     "from_normalized",
     "to_normalized",
 ]
@@ -158,28 +160,17 @@ class GaitParams:
 
         ``pattern: crawl`` (a `GAIT_PATTERNS` name) may stand in for ``phase_offsets``.
         """
-        known = {f.name for f in dataclasses.fields(cls)}
+        if not isinstance(values, Mapping):
+            raise ConfigError(f"gait parameters must be a mapping, got {type(values).__name__}")
         data = dict(values)
         pattern = data.pop("pattern", None)
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ConfigError(
-                f"unknown gait parameter(s) {unknown}; allowed: {sorted(known | {'pattern'})}"
-            )
+        check_keys("gait parameter", data, [*(f.name for f in dataclasses.fields(cls)), "pattern"])
         if pattern is not None:
             if "phase_offsets" in data:
                 raise ConfigError("give either 'pattern' or 'phase_offsets', not both")
             check_choice("gait pattern", pattern, GAIT_PATTERNS)
             data["phase_offsets"] = GAIT_PATTERNS[pattern]
-        for name in PARAM_BOUNDS:
-            if name in data and isinstance(data[name], str):
-                try:
-                    data[name] = float(data[name])
-                except ValueError:
-                    raise ConfigError(f"{name} must be a number, got {data[name]!r}") from None
-        if "phase_offsets" in data:
-            data["phase_offsets"] = tuple(data["phase_offsets"])
-        return cls(**data)
+        return from_mapping(cls, data, "gait parameter")
 
     def to_dict(self) -> dict[str, Any]:
         """Plain mapping (phase offsets as a list), the inverse of `from_dict`."""
@@ -211,6 +202,12 @@ class GaitParams:
             y = (self.neutral_front_y_m if front else self.neutral_hind_y_m) + self.spread_m
             rows.append((x, y if leg.startswith("L") else -y))
         return np.array(rows)
+
+
+def check_params(params: object) -> None:
+    """Raises `ConfigError` unless ``params`` is a `GaitParams`."""
+    if not isinstance(params, GaitParams):
+        raise ConfigError(f"params must be a GaitParams, got {type(params).__name__}")
 
 
 def _check_fields(fields: Sequence[str]) -> None:

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from quadgait_env.frames import to_body_xy, to_world_xy
 from quadgait_env.gait.body_path import BodyPath
 
 __all__ = ["Placement", "place_foot", "spread_factor"]
@@ -56,17 +57,17 @@ def place_foot(
     """
     nx, ny = (float(v) for v in np.asarray(neutral_b, dtype=np.float64).reshape(2))
     x2, y2, th2 = path.pose_velocity(t2)[:3]
-    c2, s2 = math.cos(th2), math.sin(th2)
-    tx, ty = x2 + c2 * nx - s2 * ny, y2 + s2 * nx + c2 * ny
+    dx, dy = to_world_xy(nx, ny, math.cos(th2), math.sin(th2))
+    tx, ty = x2 + dx, y2 + dy
     x1, y1, th1 = path.pose_velocity(t1)[:3]
     c1, s1 = math.cos(th1), math.sin(th1)
-    dx, dy = tx - x1, ty - y1
-    bx, by = c1 * dx + s1 * dy, -s1 * dx + c1 * dy
+    bx, by = to_body_xy(tx - x1, ty - y1, c1, s1)
     ox, oy = bx - nx, by - ny
     dist = math.hypot(ox, oy)
     clamped = dist > max_reach_m
     if clamped:
         k = max_reach_m / dist
         bx, by = nx + ox * k, ny + oy * k
-        tx, ty = x1 + c1 * bx - s1 * by, y1 + s1 * bx + c1 * by
+        dx, dy = to_world_xy(bx, by, c1, s1)
+        tx, ty = x1 + dx, y1 + dy
     return Placement(np.array([tx, ty, 0.0]), np.array([bx, by]), clamped)

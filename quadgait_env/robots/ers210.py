@@ -15,6 +15,7 @@ every leg), so one solver serves all four legs.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -22,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import LEGS
+from quadgait_env.errors import check_in_range
 
 __all__ = ["ERS210", "RobotDescription"]
 
@@ -53,6 +55,10 @@ class RobotDescription:
         neck_lower, neck_upper, neck_speed_max: (3,) tilt / pan / roll limits.
         paw_radius: m.
         masses: kg per link kind.
+        servo_speed_scale: the servos' speed limits as a multiple of ``joint_speed_max`` and
+            ``neck_speed_max`` (1.0: the recommended maxima). The one setting of the servo speed:
+            the walker's and the motion engine's rate limits and the simulated servos all read
+            `servo_speed_max` (`with_servo_speed_scale` makes a faster or slower robot).
     """
 
     name: str
@@ -69,6 +75,27 @@ class RobotDescription:
     neck_speed_max: FloatArray
     paw_radius: float
     masses: dict[str, float] = field(default_factory=dict)
+    servo_speed_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_in_range("servo_speed_scale", self.servo_speed_scale, 1e-3, 10.0)
+
+    def with_servo_speed_scale(self, scale: float) -> RobotDescription:
+        """The same robot with servos ``scale`` times the recommended maximum speeds."""
+        return dataclasses.replace(self, servo_speed_scale=float(scale))
+
+    @property
+    def servo_speed_max(self) -> FloatArray:
+        """(15,) rad/s, the servo speed limits in force: the 12 leg joints (`JOINT_NAMES`), then
+        the neck (`NECK_JOINTS`), times ``servo_speed_scale``."""
+        speeds = np.concatenate([self.leg_joint_speed_max, self.neck_speed_max])
+        return np.asarray(speeds * self.servo_speed_scale)
+
+    def servo_step_max(self, dt: float) -> FloatArray:
+        """(15,) rad, the most a servo target may change in ``dt`` seconds: the one servo rate
+        limit, applied by the walker, the motion engine and (as the actuators' control range)
+        the simulated servos."""
+        return np.asarray(self.servo_speed_max * dt)
 
     @property
     def shoulder_b(self) -> FloatArray:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.constants import LEGS, NECK_JOINTS
+from quadgait_env.constants import JOINT_NAMES, LEGS, NECK_JOINTS
 from quadgait_env.robots.ers210 import RobotDescription
 
 __all__ = ["MjcfOptions", "build_mjcf"]
@@ -33,8 +33,6 @@ class MjcfOptions:
         servo_kp: position-servo stiffness, N·m/rad.
         servo_kv: position-servo damping, N·m·s/rad.
         servo_torque_max: servo torque limit, N·m.
-        servo_speed_scale: servo speed limits as a multiple of the robot's recommended maxima
-            (1.0: the simulated robot moves no faster than the real one could).
         joint_damping: passive joint damping, N·m·s/rad.
         joint_armature: reflected rotor inertia, kg·m².
         paw_friction: sliding friction of the paws (rubber on carpet).
@@ -46,7 +44,6 @@ class MjcfOptions:
     servo_kp: float = 8.0
     servo_kv: float = 0.1
     servo_torque_max: float = 1.8
-    servo_speed_scale: float = 1.0
     joint_damping: float = 0.02
     joint_armature: float = 0.002
     paw_friction: float = 1.0
@@ -123,12 +120,11 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
     # Integrated-velocity servos: the control is the target's velocity, limited to the servo
     # speed, integrated by MuJoCo into the position target (the actuator's activation) that a
     # PD servo tracks. The rate limit of the targets thus runs inside mj_step.
-    speeds = [*robot.joint_speed_max.tolist() * len(LEGS), *robot.neck_speed_max.tolist()]
-    names = [*(f"{leg}_{j}" for leg in LEGS for j in ("rotator", "elevator", "knee")), *NECK_JOINTS]
-    scale = o.servo_speed_scale
+    # The speed limits are the robot's (`RobotDescription.servo_speed_max`, its speed scale).
+    speeds = robot.servo_speed_max.tolist()
+    names = [*JOINT_NAMES, *NECK_JOINTS]
     actuators = "\n".join(
-        f'    <intvelocity name="{n}" joint="{n}" class="servo"'
-        f' ctrlrange="{-v * scale:.10g} {v * scale:.10g}"/>'
+        f'    <intvelocity name="{n}" joint="{n}" class="servo" ctrlrange="{-v:.10g} {v:.10g}"/>'
         for n, v in zip(names, speeds, strict=True)
     )
     touch = "\n".join(f'    <touch name="{leg}_paw_touch" site="{leg}_paw_site"/>' for leg in LEGS)

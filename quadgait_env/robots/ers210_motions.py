@@ -1,36 +1,46 @@
-"""The keyframe motions of the ERS-210-like robot: kicks and get-ups.
+"""The ERS-210-like robot's keyframe motions as data: its kicks and get-ups.
 
-Each table is a list of ``(duration_s, legs, neck)`` rows: ``legs`` a (4, 3) table in degrees
-(LF, RF, LH, RH; rotator, elevator, knee), ``neck`` (tilt, pan, roll) in degrees. A motion plays
-its rows from the pose the robot is in, then returns to the stand pose and holds it.
+Each table is a tuple of ``(duration_s, legs, neck)`` rows: ``legs`` a (4, 3) table in degrees
+(LF, RF, LH, RH; rotator, elevator, knee), ``neck`` (tilt, pan, roll) in degrees. The motion
+engine (`quadgait_env.gait.motion.library`) plays a table's rows from the pose the robot is in,
+then returns to the stand pose and holds it; it makes the right-hand motions by mirroring these
+left-hand ones (legs swapped left for right, neck pan and roll negated).
 
 The rows were found by black-box search in MuJoCo (CMA-ES over the keyframes of each motion:
 get-ups scored on simulated falls from the state the engine is in when a get-up starts, kicks
 on noisy ball placements played through the engine); ``benchmarks/motion_figures.py`` measures
-them. Right-hand motions are the left-hand ones mirrored (legs swapped left for right, neck pan
-and roll negated), so the robot's two sides behave alike.
+them.
 
-- Get-up from the left side (right: mirrored); from the front; from the back, which rolls the
-  robot onto its left side and goes on as the side get-up does (the two searched as one).
-- Head kick left (right: mirrored): dip down and forward, swing the head sideways through the
-  ball at `BALL_SPOTS` toward `KICK_DIRECTIONS_DEG`.
+- Get-up from the left side; from the front; from the back, which rolls the robot onto its left
+  side and goes on as the side get-up does (the two searched as one).
+- Head kick left: dip down and forward, swing the head sideways through the ball at
+  `BALL_SPOTS` toward `KICK_DIRECTIONS_DEG`.
 - Dive kick: the trunk thrown forward and down onto the front legs (measured: 17° nose down,
   3.6 cm lower), hitting the ball with the head.
+
+Plain tuples keyed by state names: nothing here imports the walk engine.
 """
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Final
 
-from quadgait_env.errors import ConfigError
-from quadgait_env.gait.motion import Keyframe, KeyframeMotion, MotionState
+__all__ = [
+    "BALL_SPOTS",
+    "DIVE_KICK",
+    "GETUP_BACK",
+    "GETUP_FRONT",
+    "GETUP_LEFT",
+    "HEAD_KICK_LEFT",
+    "KICK_DIRECTIONS_DEG",
+    "KeyframeTable",
+]
 
-__all__ = ["BALL_SPOTS", "KICK_DIRECTIONS_DEG", "default_motions", "mirror_keyframe"]
+#: One keyframe: duration (s), legs ((4, 3) degrees), neck ((3,) degrees).
+KeyframeRow = tuple[float, tuple[tuple[float, float, float], ...], tuple[float, float, float]]
+KeyframeTable = tuple[KeyframeRow, ...]
 
-_Row = tuple[float, tuple[tuple[float, float, float], ...], tuple[float, float, float]]
-_Table = tuple[_Row, ...]
-
-_GETUP_LEFT: _Table = (
+GETUP_LEFT: KeyframeTable = (
     (
         0.252,
         ((58.2, 5.9, 50.4), (11.5, 74.0, 72.1), (70.7, 12.7, 71.3), (-95.1, 72.9, 106.4)),
@@ -52,7 +62,7 @@ _GETUP_LEFT: _Table = (
         (15.4, 0.0, 0.0),
     ),
 )
-_GETUP_BACK: _Table = (
+GETUP_BACK: KeyframeTable = (
     (
         0.200,
         ((-20.3, 70.6, 114.8), (-32.1, 24.1, 135.7), (44.3, 61.5, 46.0), (40.1, -7.1, 49.0)),
@@ -94,7 +104,7 @@ _GETUP_BACK: _Table = (
         (18.5, 0.0, 0.0),
     ),
 )
-_GETUP_FRONT: _Table = (
+GETUP_FRONT: KeyframeTable = (
     (
         0.155,
         ((13.5, 62.9, 112.9), (-14.0, 39.9, 45.1), (-28.2, 1.3, 75.2), (0.2, 35.9, 107.3)),
@@ -116,7 +126,7 @@ _GETUP_FRONT: _Table = (
         (-31.9, 0.0, 0.0),
     ),
 )
-_HEAD_KICK_LEFT: _Table = (
+HEAD_KICK_LEFT: KeyframeTable = (
     (
         0.330,
         ((-40.6, 12.2, 59.8), (22.4, 64.7, 114.6), (-37.0, 36.1, 83.4), (-58.4, 41.7, 108.7)),
@@ -133,7 +143,7 @@ _HEAD_KICK_LEFT: _Table = (
         (-46.1, 23.8, 1.1),
     ),
 )
-_DIVE_KICK: _Table = (
+DIVE_KICK: KeyframeTable = (
     (
         0.374,
         ((29.3, 33.3, 69.0), (7.0, 52.2, 75.2), (-49.6, 59.8, 31.8), (18.6, 19.4, 38.8)),
@@ -151,63 +161,17 @@ _DIVE_KICK: _Table = (
     ),
 )
 
+
 #: Where each kick expects the ball: its centre in the trunk's heading frame, relative to the
 #: trunk origin of the robot standing, m.
-BALL_SPOTS: dict[MotionState, tuple[float, float]] = {
-    MotionState.HEAD_KICK_LEFT: (0.20, -0.02),
-    MotionState.HEAD_KICK_RIGHT: (0.20, 0.02),
-    MotionState.DIVE_KICK: (0.22, 0.0),
+BALL_SPOTS: Final[dict[str, tuple[float, float]]] = {
+    "head_kick_left": (0.20, -0.02),
+    "head_kick_right": (0.20, 0.02),
+    "dive_kick": (0.22, 0.0),
 }
 #: The direction each kick sends the ball, degrees from the robot's heading (left positive).
-KICK_DIRECTIONS_DEG: dict[MotionState, float] = {
-    MotionState.HEAD_KICK_LEFT: 90.0,
-    MotionState.HEAD_KICK_RIGHT: -90.0,
-    MotionState.DIVE_KICK: 0.0,
+KICK_DIRECTIONS_DEG: Final[dict[str, float]] = {
+    "head_kick_left": 90.0,
+    "head_kick_right": -90.0,
+    "dive_kick": 0.0,
 }
-
-#: The return to the stand pose at the end of a motion, and the hold there, s.
-_RETURN_S, _GETUP_HOLD_S, _KICK_HOLD_S = (0.4, 0.1, 0.3)
-
-
-def mirror_keyframe(frame: Keyframe) -> Keyframe:
-    """The same keyframe for the robot's other side: legs LF<->RF, LH<->RH; pan, roll negated."""
-    legs = None
-    if frame.legs is not None:
-        legs = frame.legs.reshape(4, 3)[[1, 0, 3, 2]].reshape(-1).copy()
-    neck = None
-    if frame.neck is not None:
-        neck = frame.neck * np.array([1.0, -1.0, -1.0])
-    return Keyframe(frame.duration_s, legs, neck)
-
-
-def _motion(
-    table: _Table, hold_s: float, max_tilt_deg: float = 0.0, ends_fallen: bool = False
-) -> KeyframeMotion:
-    frames = [Keyframe.degrees(d, legs, neck) for d, legs, neck in table]
-    frames += [Keyframe(_RETURN_S), Keyframe(hold_s)]
-    return KeyframeMotion(tuple(frames), max_tilt_deg=max_tilt_deg, ends_fallen=ends_fallen)
-
-
-def _mirrored(motion: KeyframeMotion) -> KeyframeMotion:
-    return KeyframeMotion(
-        tuple(mirror_keyframe(k) for k in motion.keyframes),
-        max_tilt_deg=motion.max_tilt_deg,
-        ends_fallen=motion.ends_fallen,
-    )
-
-
-def default_motions(robot: str = "ers210") -> dict[MotionState, KeyframeMotion]:
-    """The kicks and get-ups of ``robot`` (only ``"ers210"`` has them)."""
-    if robot != "ers210":
-        raise ConfigError(f"no keyframe motions for robot {robot!r}; allowed: ['ers210']")
-    getup_left = _motion(_GETUP_LEFT, _GETUP_HOLD_S, max_tilt_deg=180.0)
-    head_left = _motion(_HEAD_KICK_LEFT, _KICK_HOLD_S, max_tilt_deg=60.0)
-    return {
-        MotionState.GETUP_LEFT: getup_left,
-        MotionState.GETUP_RIGHT: _mirrored(getup_left),
-        MotionState.GETUP_FRONT: _motion(_GETUP_FRONT, _GETUP_HOLD_S, max_tilt_deg=180.0),
-        MotionState.GETUP_BACK: _motion(_GETUP_BACK, _GETUP_HOLD_S, max_tilt_deg=180.0),
-        MotionState.HEAD_KICK_LEFT: head_left,
-        MotionState.HEAD_KICK_RIGHT: _mirrored(head_left),
-        MotionState.DIVE_KICK: _motion(_DIVE_KICK, _KICK_HOLD_S, max_tilt_deg=80.0),
-    }

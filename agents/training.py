@@ -1,0 +1,161 @@
+"""Training runs: an SB3 agent or a black-box search, written into a `RunDir`.
+
+`train` resolves a method's config for an env id (``configs/``), applies overrides and runs it:
+an RL run checkpoints atomically and resumes from its last checkpoint; a search continues its
+study. Both write ``config.json`` and ``result.json`` through the run directory.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from agents.config import RLConfig, SearchConfig, load_method_config
+from agents.runs import RunDir
+from quadgait_env.errors import QuadGaitError
+
+__all__ = ["TrainRequest", "check_env_id", "train", "train_rl", "train_search"]
+
+
+@dataclass(frozen=True)
+class TrainRequest:
+    """What ``train.py`` asks for.
+
+    Attributes:
+        method: an `agents.config.METHODS` name.
+        env_id: the Gymnasium id.
+        out: the run directory.
+        config: a YAML config file (default ``configs/<algo>.yml`` or ``configs/search.yml``).
+        variant: use the config entry ``<env-id>-<variant>`` (e.g. ``joints``).
+        total_timesteps: RL: environment steps (overrides the config).
+        n_trials: search: total trials of the study (overrides the config).
+        seed: the run's seed.
+        resume: RL: continue from the run's last checkpoint.
+        storage: search: an Optuna RDB storage URL shared by many workers.
+        n_jobs: search: parallel trials in this process.
+    """
+
+    method: str
+    env_id: str
+    out: Path
+    config: Path | None = None
+    variant: str | None = None
+    total_timesteps: int | None = None
+    n_trials: int | None = None
+    seed: int = 0
+    resume: bool = False
+    storage: str | None = None
+    n_jobs: int = 1
+
+
+def check_env_id(env_id: str) -> None:
+    """Raises `QuadGaitError` unless ``env_id`` is a registered quadgait id."""
+    import gymnasium as gym
+
+    import quadgait_env
+
+    if env_id not in quadgait_env.ENV_IDS:
+        known = ", ".join(sorted(quadgait_env.ENV_IDS))
+        raise QuadGaitError(f"unknown env id {env_id!r}; allowed: {known}")
+    gym.spec(env_id)
+
+
+def train(request: TrainRequest) -> None:
+    """Resolves the config and runs the training or search."""
+    check_env_id(request.env_id)
+    key = f"{request.env_id}-{request.variant}" if request.variant else request.env_id
+    config = replace(load_method_config(request.method, key, request.config), env_id=request.env_id)
+    if isinstance(config, RLConfig):
+        if request.total_timesteps is not None:
+            config = replace(config, n_timesteps=request.total_timesteps)
+        train_rl(config, request)
+    else:
+        if request.n_trials is not None:
+            config = replace(config, n_trials=request.n_trials)
+        train_search(config, request)
+
+
+def train_rl(config: RLConfig, request: TrainRequest) -> None:
+    """Trains (or resumes) an SB3 agent; writes the model, checkpoints and result."""
+    from stable_baselines3.common.logger import configure
+
+    from agents.callbacks import CheckpointCallback, InfoLoggerCallback
+    from agents.factory import atomic_save_model, load_model, make_model, make_vec_env
+    from quadgait_env.gait.params import TUNABLE_FIELDS
+
+    run = RunDir(request.out)
+    checkpoint, normalize = run.checkpoint_path, run.normalize_path
+    if run.exists() and not request.resume:
+        raise QuadGaitError(
+            f"{run.path} holds a run already: pass --resume to continue it, or another --out"
+        )
+    if request.resume and not checkpoint.exists():
+        raise QuadGaitError(f"--resume: no checkpoint in {run.path}")
+    previous = run.result()
+    run.write_config({"method": request.method, "seed": request.seed, **config.to_dict()})
+    venv = make_vec_env(
+        config, request.seed, normalize if request.resume else None, monitor_dir=run.monitor_dir
+    )
+    if request.resume:
+        model = load_model(config, checkpoint, venv)
+        model.set_logger(configure(str(run.tensorboard_dir), ["tensorboard"]))
+    else:
+        model = make_model(config, venv, request.seed, run.tensorboard_dir)
+    fields = tuple(config.env_kwargs.get("gait_fields", ())) or TUNABLE_FIELDS
+    saver = CheckpointCallback(config.checkpoint_freq, checkpoint, normalize)
+    remaining = config.n_timesteps - int(model.num_timesteps)
+    started = time.perf_counter()
+    try:
+        if remaining > 0:
+            model.learn(
+                remaining,
+                callback=[InfoLoggerCallback(fields), saver],
+                progress_bar=sys.stderr.isatty(),
+                reset_num_timesteps=not request.resume,
+                tb_log_name="run",
+            )
+    except KeyboardInterrupt:
+        atomic_save_model(model, checkpoint, model.get_vec_normalize_env(), normalize)
+        print(f"interrupted at {model.num_timesteps} steps; resume with --resume", file=sys.stderr)
+        raise SystemExit(130) from None
+    atomic_save_model(model, checkpoint, model.get_vec_normalize_env(), normalize)
+    atomic_save_model(model, run.model_path, model.get_vec_normalize_env(), normalize)
+    wall = float(previous.get("wall_time_s", 0.0)) + time.perf_counter() - started
+    run.write_result(
+        {"env_steps": int(model.num_timesteps), "wall_time_s": wall, "model": "model.zip"}
+    )
+    print(f"trained {config.algo} for {model.num_timesteps} steps: {run.model_path}")
+
+
+def train_search(config: SearchConfig, request: TrainRequest) -> None:
+    """Runs (or continues) a black-box search; writes the best parameters and result."""
+    from agents.search import run_search
+
+    run = RunDir(request.out)
+    run.write_config({"method": request.method, "seed": request.seed, **config.to_dict()})
+    try:
+        study = run_search(
+            config, run.path, storage=request.storage, n_jobs=request.n_jobs, seed=request.seed
+        )
+    except KeyboardInterrupt:
+        print("interrupted; rerun the same command to continue the study", file=sys.stderr)
+        raise SystemExit(130) from None
+    complete = [t for t in study.trials if t.value is not None]
+    steps, best_so_far, curve = 0, -math.inf, []
+    for trial in sorted(complete, key=lambda t: t.number):
+        steps += int(trial.user_attrs.get("env_steps", 0))
+        best_so_far = max(best_so_far, float(trial.value or 0.0))
+        curve.append((steps, best_so_far))
+    wall = sum(float(t.user_attrs.get("wall_s", 0.0)) for t in complete)
+    run.write_result(
+        {"env_steps": steps, "wall_time_s": wall, "trials": len(complete), "curve": curve}
+    )
+    best = study.best_trial
+    speed = best.user_attrs.get("speed_cm_per_min", float("nan"))
+    print(
+        f"{config.method}: {len(study.trials)} trials, best #{best.number} score {best.value:.3f}, "
+        f"{speed:.0f} cm/min: {run.best_params_path}"
+    )

@@ -1,0 +1,136 @@
+"""`TrackTask` (``QuadGait-Track-v0``): follow a program of body-twist commands that change at
+random instants: straight, sideways, arcs, turns in place, slow and zero commands."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.envs.config import CommandRanges, TaskName
+from quadgait_env.envs.rewards import RewardTerm, StepState, tracking
+from quadgait_env.envs.robot import RobotSim
+from quadgait_env.envs.tasks.base import Task, alive, energy, fall
+
+__all__ = ["COMMAND_KINDS", "Command", "TrackTask", "draw_command"]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Command:
+    """One command of a program: from ``t`` on, ask for ``twist`` (a ``kind`` of command)."""
+
+    t: float
+    twist: tuple[float, float, float]
+    kind: str
+
+
+#: Kinds of command a tracking program draws, each once per block of six, in random order.
+COMMAND_KINDS = (
+    ("straight", 1),
+    ("sideways", 1),
+    ("arc", 1),
+    ("turn", 1),
+    ("slow", 1),
+    ("zero", 1),
+)
+
+
+def draw_command(
+    rng: np.random.Generator, ranges: CommandRanges, kind: str
+) -> tuple[float, float, float]:
+    """A random body twist of the given kind within ``ranges``."""
+    sign = float(rng.choice([-1.0, 1.0]))
+    if kind == "straight":
+        return (
+            float(rng.uniform(0.4, 1.0)) * ranges.vx_mps * (1.0 if rng.random() < 0.8 else -1.0),
+            0.0,
+            0.0,
+        )
+    if kind == "sideways":
+        return (0.0, sign * float(rng.uniform(0.4, 1.0)) * ranges.vy_mps, 0.0)
+    if kind == "arc":
+        return (
+            float(rng.uniform(0.4, 1.0)) * ranges.vx_mps,
+            0.0,
+            sign * float(rng.uniform(0.3, 0.8)) * ranges.omega_radps,
+        )
+    if kind == "turn":
+        return (0.0, 0.0, sign * float(rng.uniform(0.4, 1.0)) * ranges.omega_radps)
+    if kind == "slow":
+        angle = float(rng.uniform(-math.pi, math.pi))
+        speed = float(rng.uniform(0.3, 1.0)) * ranges.slow_mps
+        return (speed * math.cos(angle), 0.5 * speed * math.sin(angle), 0.0)
+    return (0.0, 0.0, 0.0)
+
+
+class TrackTask(Task):
+    """Follow a program of body-twist commands that change at random instants."""
+
+    name = TaskName.TRACK
+    obs_entries = (("command", 3),)
+    #: Spread of the tracking rewards: m/s for the linear and rad/s for the angular error.
+    sigma_lin = 0.02
+    sigma_ang = 0.15
+    #: Length of the command program drawn at each reset, s.
+    horizon_s = 600.0
+
+    @staticmethod
+    def default_weights() -> dict[str, float]:
+        return {
+            "track_lin": 1.0,
+            "track_ang": 0.5,
+            "energy": 0.02,
+            "alive": 0.0,
+            "fall": 5.0,
+        }
+
+    def reward_terms(self) -> dict[str, RewardTerm]:
+        return {
+            "track_lin": self.track_lin,
+            "track_ang": self.track_ang,
+            "energy": energy,
+            "alive": alive,
+            "fall": fall,
+        }
+
+    def track_lin(self, s: StepState, c: FloatArray) -> float:
+        """Gaussian score of the linear velocity error (`sigma_lin`)."""
+        return tracking(math.hypot(s.velocity_b[0] - c[0], s.velocity_b[1] - c[1]), self.sigma_lin)
+
+    def track_ang(self, s: StepState, c: FloatArray) -> float:
+        """Gaussian score of the turning-rate error (`sigma_ang`)."""
+        return tracking(float(s.velocity_b[2] - c[2]), self.sigma_ang)
+
+    def reset(self, sim: RobotSim, rng: np.random.Generator) -> None:
+        kinds = [k for k, _ in COMMAND_KINDS]
+        program: list[Command] = []
+        t = 0.0
+        block: list[str] = []
+        while t < self.horizon_s:
+            # Every kind once per block, in random order: each episode sees them all early on.
+            if not block:
+                block = [str(k) for k in rng.permutation(kinds)]
+            kind = block.pop()
+            program.append(Command(t, draw_command(rng, self.ranges, kind), kind))
+            t += float(rng.uniform(*self.ranges.hold_s))
+        self.program = program
+        self._starts = [c.t for c in program]
+
+    def current(self, t: float) -> Command:
+        """The command in force at time ``t`` (from the episode's start)."""
+        i = int(np.searchsorted(self._starts, t, side="right")) - 1
+        return self.program[max(i, 0)]
+
+    def command(self, sim: RobotSim, t: float) -> FloatArray:
+        return np.array(self.current(t).twist)
+
+    def observation(self, sim: RobotSim, t: float) -> dict[str, FloatArray]:
+        return {"command": self.command(sim, t)}
+
+    def info(self, sim: RobotSim, t: float) -> dict[str, Any]:
+        return {"command_kind": self.current(t).kind}

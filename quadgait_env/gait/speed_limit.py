@@ -1,0 +1,134 @@
+"""The gait speed limit: how fast the current gait can walk a body twist, from the servo speeds.
+
+Each foot's stance velocity relative to the body is ``-(v + ω × n_i)`` at its neutral point
+``n_i``. The air path must undo a stance of ``β T`` in ``(1 - β) T``; with the seed's
+two-segment Hermite path (feet at rest relative to the ground at both ends, apex velocity the
+mean velocity) its peak relative speed is ``|u| (4 / (3 (1 - β)) - 1)``, which must stay within
+``swing_speed_margin`` of what the servos allow in that direction at the neutral stance; and
+half a stance must stay within ``max_reach_m`` of neutral. The joint rates per unit foot velocity
+come from the analytic leg Jacobian at the neutral stance (`LegKinematics.jacobian`), in the
+trunk frame of the gait's body height and pitch, divided by the servo speed limits in force
+(`RobotDescription.servo_speed_max`). Where a neutral point is out of reach (a trunk pitched or
+lowered so far that the IK clamps), the rates are those of the clamped IK, by central
+differences (the projection onto the workspace has no simple closed-form derivative).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.constants import N_LEGS
+from quadgait_env.gait.kinematics import LegKinematics
+from quadgait_env.gait.params import GaitParams
+
+__all__ = ["GaitSpeedLimit"]
+
+FloatArray = npt.NDArray[np.float64]
+
+#: A leg Jacobian this ill-conditioned (a straight or folded leg) is treated as at its reach.
+_MAX_CONDITION = 1e8
+
+
+class GaitSpeedLimit:
+    """The stance model of one robot, refreshed when the neutral stance or trunk pose changes.
+
+    Args:
+        kinematics: the robot's legs.
+    """
+
+    def __init__(self, kinematics: LegKinematics) -> None:
+        self._kin = kinematics
+        self._speed_max = kinematics.robot.servo_speed_max[: 3 * N_LEGS]
+        self._key: tuple[tuple[float, ...], float, float] | None = None
+        #: The neutral (x, y) of each leg, body frame, m (no spread with turning).
+        self.neutral: list[tuple[float, float]] = []
+        # Per leg, the joint rates (over each servo's limit) per m/s of foot velocity along the
+        # trunk-level x and y axes.
+        self._rates_x: list[tuple[float, ...]] = []
+        self._rates_y: list[tuple[float, ...]] = []
+
+    def update(self, params: GaitParams) -> None:
+        """Re-derives the joint rates at the neutral stance of ``params`` if it changed."""
+        neutral_b = params.neutral_b()
+        key = (tuple(neutral_b.reshape(-1).tolist()), params.body_height_m, params.body_pitch_rad)
+        if key == self._key:
+            return
+        self._key = key
+        self.neutral = [(float(a), float(b)) for a, b in neutral_b]
+        # The feet at neutral on the ground, in the trunk frame (the tick's transform of height
+        # and pitch): level (x, y, paw radius - height) pitched nose down by the body pitch.
+        cp, sp = math.cos(params.body_pitch_rad), math.sin(params.body_pitch_rad)
+        lz = self._kin.robot.paw_radius - params.body_height_m
+        feet_b = np.empty((N_LEGS, 3))
+        feet_b[:, 0] = cp * neutral_b[:, 0] - sp * lz
+        feet_b[:, 1] = neutral_b[:, 1]
+        feet_b[:, 2] = sp * neutral_b[:, 0] + cp * lz
+        ik = self._kin.inverse(feet_b)
+        jacobians = self._kin.jacobian(ik.q)
+        # A foot velocity along the level x axis is (cos p, 0, sin p) in the trunk frame.
+        directions = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0]]).T
+        speed = self._speed_max.reshape(N_LEGS, 3)
+        self._rates_x, self._rates_y = [], []
+        clamped_rates = self._clamped_rates(feet_b, directions) if ik.clamped.any() else None
+        for i in range(N_LEGS):
+            J = jacobians[i]
+            if clamped_rates is not None and (ik.clamped[i] or np.linalg.cond(J) > _MAX_CONDITION):
+                rates = clamped_rates[i]
+            else:
+                rates = np.linalg.solve(J, directions)
+            rates = rates / speed[i][:, None]
+            self._rates_x.append(tuple(rates[:, 0].tolist()))
+            self._rates_y.append(tuple(rates[:, 1].tolist()))
+
+    def _clamped_rates(self, feet_b: FloatArray, directions: FloatArray) -> FloatArray:
+        """(4, 3, 2) joint rates of the *clamped* IK (a neutral point out of reach: the IK
+        projects it onto the workspace, a map with no simple closed-form derivative), by central
+        differences of `LegKinematics.inverse` along each direction."""
+        h = 1e-6
+        out = np.empty((N_LEGS, 3, 2))
+        for j in range(2):
+            step = h * directions[:, j]
+            plus = self._kin.inverse(feet_b + step).q
+            minus = self._kin.inverse(feet_b - step).q
+            out[:, :, j] = (plus - minus) / (2.0 * h)
+        return out
+
+    def scale(
+        self,
+        twist: npt.ArrayLike,
+        params: GaitParams,
+        swing_speed_margin: float,
+        max_reach_m: float,
+        min_swing_fraction: float,
+    ) -> float:
+        """The factor (<= 1) by which a body twist must shrink for the gait to walk it.
+
+        Scaling the whole twist keeps the requested arc. β near 1 (standing) gives 0: a robot
+        whose feet do not lift cannot move. Call `update` with ``params`` first.
+        """
+        vx, vy, w = (float(v) for v in np.asarray(twist, dtype=np.float64).reshape(3))
+        if vx == 0.0 and vy == 0.0 and w == 0.0:
+            return 1.0
+        swing = 1.0 - params.beta
+        if swing < min_swing_fraction:
+            return 0.0
+        peak = 4.0 / (3.0 * swing) - 1.0
+        stance_s = params.beta * params.cycle_time_s
+        scale = 1.0
+        for (nx, ny), rates_x, rates_y in zip(
+            self.neutral, self._rates_x, self._rates_y, strict=True
+        ):
+            ux, uy = vx - w * ny, vy + w * nx
+            speed = math.hypot(ux, uy)
+            if speed < 1e-12:
+                continue
+            dx, dy = ux / speed, uy / speed
+            # Joint rates per m/s of foot speed in this direction, over each servo's limit.
+            load = max(abs(a * dx + b * dy) for a, b in zip(rates_x, rates_y, strict=True))
+            if load > 1e-9:  # zero only where the neutral point is out of reach
+                scale = min(scale, swing_speed_margin / (load * speed * peak))
+            scale = min(scale, 2.0 * max_reach_m / (speed * stance_s))
+        return scale

@@ -1,0 +1,135 @@
+"""The walker's settings, counters, per-tick output and stitch records."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.errors import check_in_range
+from quadgait_env.gait.body_path import BodyPathLimits
+from quadgait_env.schema import from_mapping
+
+__all__ = ["StitchEvent", "WalkerConfig", "WalkerCounters", "WalkerOutput"]
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class WalkerConfig:
+    """Settings of the walk engine that are not gait parameters.
+
+    Attributes:
+        path: limits and order of the body path.
+        param_transition_s: duration of the linear interpolation of β, cycle time, body height,
+            pitch and sway after `Walker.set_params`.
+        pattern_transition_cycles: a change of phase offsets (gait pattern) is interpolated over
+            this many cycles (>= 1 keeps every leg's phase moving forward).
+        max_reach_m: the farthest a placement may put a foot from its neutral point (body frame
+            at touchdown).
+        min_swing_fraction: when ``1 - β`` is below this, legs stay down (β = 1 is standing).
+        swing_speed_margin: the gait speed limit (`Walker.gait_speed_scale`) keeps the air
+            path's peak foot speed at this fraction of what the servos allow at the neutral
+            stance (the rest is headroom for the lift and for poses away from neutral).
+    """
+
+    path: BodyPathLimits = field(default_factory=BodyPathLimits)
+    param_transition_s: float = 0.4
+    pattern_transition_cycles: float = 1.0
+    max_reach_m: float = 0.065
+    min_swing_fraction: float = 0.02
+    swing_speed_margin: float = 0.8
+
+    def __post_init__(self) -> None:
+        check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
+        check_in_range("pattern_transition_cycles", self.pattern_transition_cycles, 0.0, 10.0)
+        check_in_range("max_reach_m", self.max_reach_m, 1e-3, 1.0)
+        check_in_range("min_swing_fraction", self.min_swing_fraction, 0.0, 0.5)
+        check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> WalkerConfig:
+        """Strict constructor from a mapping (`quadgait_env.schema.from_mapping`): unknown keys
+        are rejected by name; ``path`` may be a mapping of `BodyPathLimits` fields."""
+        return from_mapping(cls, values, "walker setting")
+
+
+class WalkerCounters(NamedTuple):
+    """Running totals since `Walker.reset`.
+
+    Attributes:
+        stitches: requests stitched into the body path.
+        clamped_requests: requests clamped to the velocity limits.
+        clamped_ik: leg-ticks whose IK target was outside the workspace or limits.
+        rate_limited: joint-ticks whose target change was limited to the servo speed.
+        clamped_placements: air targets pulled back by the reach limit.
+        lift_offs, touch_downs: leg events.
+    """
+
+    stitches: int = 0
+    clamped_requests: int = 0
+    clamped_ik: int = 0
+    rate_limited: int = 0
+    clamped_placements: int = 0
+    lift_offs: int = 0
+    touch_downs: int = 0
+
+
+class WalkerOutput(NamedTuple):
+    """What one tick produces (immutable; arrays are fresh copies).
+
+    Attributes:
+        t: time, s.
+        joint_targets: (12,) rad, leg order LF, RF, LH, RH; rotator, elevator, knee.
+        body_pose: (3,) planned (x, y, θ), odometry frame.
+        body_velocity: (3,) planned (ẋ, ẏ, θ̇), odometry frame.
+        feet_b: (4, 3) paw-centre targets in the body frame, m.
+        feet_w: (4, 3) paw contact points in the odometry frame (z = 0 on the ground), m.
+        down: (4,) True for legs on the ground.
+        leg_phase: (4,) each leg's phase in its cycle, [0, 1) (air first, then stance).
+        trunk_offset_b: (2,) the trunk's shift from the body path toward the support polygon
+            (body frame, m): the trunk is at ``body_pose ⊕ trunk_offset_b``.
+        body_height: shoulder-axis height above the ground now, m.
+        body_pitch: trunk pitch now, rad (nose down positive).
+        counters: running totals.
+    """
+
+    t: float
+    joint_targets: FloatArray
+    body_pose: FloatArray
+    body_velocity: FloatArray
+    feet_b: FloatArray
+    feet_w: FloatArray
+    down: BoolArray
+    leg_phase: FloatArray
+    trunk_offset_b: FloatArray
+    body_height: float
+    body_pitch: float
+    counters: WalkerCounters
+
+
+class StitchEvent(NamedTuple):
+    """One request stitched into the body path (what `Walker.on_stitch` receives).
+
+    Attributes:
+        t: the stitch time, s.
+        pose: (3,) the planned (x, y, θ) there, odometry frame.
+        velocity_before: (3,) the planned odometry-frame velocity just before the stitch.
+        velocity_after: (3,) ... and just after it (equal, the body path being C¹).
+        replan: True when the walker re-planned an earlier request for a new gait.
+    """
+
+    t: float
+    pose: FloatArray
+    velocity_before: FloatArray
+    velocity_after: FloatArray
+    replan: bool
+
+    @property
+    def velocity_jump(self) -> float:
+        """The largest change of a planned velocity component at the stitch (0 for C¹)."""
+        return float(np.max(np.abs(self.velocity_after - self.velocity_before)))
