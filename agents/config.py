@@ -249,7 +249,7 @@ def load_method_config(
     entry = _entry(source, env_id)
     try:
         check_keys(
-            "search setting",
+            "key",
             entry,
             [
                 f.name

@@ -79,21 +79,24 @@ def env_rate(
 def record_controls(env: gym.Env, steps: int, policy: str) -> tuple[Any, list[np.ndarray]]:
     """The state after a reset, and the controls of each control tick of a run."""
     unwrapped: Any = env.unwrapped
-    sim = unwrapped.sim
     env.reset(seed=0)
-    start = copy.copy(sim.data)
+    start = copy.copy(unwrapped.data)
     controls: list[np.ndarray] = []
-    original = sim.step
+    substeps = unwrapped.loop.n_substeps
+    count = 0
 
-    def step(n: int = 1) -> None:
-        original(n)
-        controls.append(sim.data.ctrl.copy())
+    def after_physics_step(sim: Any) -> None:
+        # The controls are held over a tick's substeps: keep them once per tick.
+        nonlocal count
+        if count % substeps == 0:
+            controls.append(sim.data.ctrl.copy())
+        count += 1
 
-    sim.step = step
+    unwrapped.on_substep = after_physics_step
     try:
         env_rate(env, steps, policy, 1)
     finally:
-        sim.step = original
+        unwrapped.on_substep = None
     return start, controls
 
 
@@ -138,19 +141,19 @@ def main() -> None:
         unwrapped: Any = env.unwrapped
         ours = env_id.startswith("QuadGait")
         per_step = (
-            unwrapped.config.agent_step_ticks * unwrapped.n_substeps
+            unwrapped.config.agent_step_ticks * unwrapped.loop.n_substeps
             if ours
             else unwrapped.frame_skip
         )
-        model = unwrapped.sim.model if ours else unwrapped.model
+        model = unwrapped.model
         env.reset(seed=0)
-        standing = copy.copy(unwrapped.sim.data if ours else unwrapped.data)
+        standing = copy.copy(unwrapped.data)
         start, controls = record_controls(env, args.steps, policy) if ours else (None, [])
         rows = []
         for _ in range(args.repeats):
             inside = env_rate(env, args.steps, policy, per_step)
             raw = raw_rate(model, standing, args.steps * per_step // 4)
-            replay = replay_rate(model, start, controls, unwrapped.n_substeps) if ours else raw
+            replay = replay_rate(model, start, controls, unwrapped.loop.n_substeps) if ours else raw
             rows.append((raw, replay, inside))
         raw, replay, inside = (statistics.median(col) for col in zip(*rows, strict=True))
         results[label] = {

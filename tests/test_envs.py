@@ -199,7 +199,7 @@ def test_gait_actions_reach_the_walker_and_joint_actions_bypass_it() -> None:
     joints.reset(seed=0)
     assert joints.unwrapped.walker is None
     joints.step(np.full(12, 0.2))
-    assert not np.allclose(joints.unwrapped.sim.servo_targets(), joints.unwrapped._q_stand)
+    assert not np.allclose(joints.unwrapped.sim.servo_targets(), joints.unwrapped.controller.stance)
 
 
 def test_the_tuned_crawl_walks_forward_in_the_speed_task() -> None:

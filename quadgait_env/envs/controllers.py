@@ -82,6 +82,11 @@ class JointsController:
         self._cycle_time_s = cycle_time_s
         self._targets = stance.copy()
 
+    @property
+    def stance(self) -> FloatArray:
+        """(12,) the neutral stance the joint offsets are taken from, rad."""
+        return self._stance.copy()
+
     def reset(self, params: GaitParams) -> tuple[FloatArray, FloatArray | None]:
         self._targets = self._stance.copy()
         return self._stance.copy(), None

@@ -108,11 +108,11 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if render_mode is not None:
             check_choice("render_mode", render_mode, self.metadata["render_modes"])
         self.render_mode = render_mode
+        robot = get_robot(cfg.robot).with_servo_speed_scale(cfg.servo_speed_scale)
         presets = load_gait_presets(cfg.robot)
         check_choice("preset", cfg.preset, presets)
         preset = presets[cfg.preset]
         self.base_params = preset.params
-        robot = get_robot(cfg.robot).with_servo_speed_scale(cfg.servo_speed_scale)
         mjcf = MjcfOptions(timestep_s=cfg.physics_dt_s, ball=cfg.task is TaskName.KICK)
         self.sim = RobotSim(robot, SimOptions(mjcf=mjcf))
         self.model, self.data = self.sim.model, self.sim.data

@@ -1,0 +1,58 @@
+"""The built wheel works outside the repository: everything read at run time is package data."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+_SCRIPT = """
+import sys, gymnasium as gym, numpy as np, quadgait_env
+from quadgait_env.presets import load_gait_presets
+assert quadgait_env.__file__.startswith(sys.argv[1]), quadgait_env.__file__
+assert "crawl" in load_gait_presets()
+for env_id in sorted(quadgait_env.ENV_IDS):
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    for _ in range(3):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    assert np.isfinite(obs).all() and np.isfinite(reward)
+    env.close()
+    print(env_id, "ok")
+"""
+
+
+def test_the_wheel_installs_outside_the_repository_and_makes_every_id(tmp_path: Path) -> None:
+    wheels, site, work = tmp_path / "wheels", tmp_path / "site", tmp_path / "work"
+    work.mkdir()
+    pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
+    subprocess.run(
+        [*pip, "wheel", "--no-deps", "--no-build-isolation", "-w", str(wheels), str(ROOT)],
+        check=True,
+        cwd=work,
+        capture_output=True,
+    )
+    (wheel,) = wheels.glob("quadgait-*.whl")
+    subprocess.run([*pip, "install", "--no-deps", "--target", str(site), str(wheel)], check=True)
+    # -S: no site-packages hooks, so the repository's editable install cannot answer the
+    # import; the dependencies come from this interpreter's site-packages, after the wheel.
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(site), sysconfig.get_paths()["purelib"]]),
+        "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"),
+    }
+    out = subprocess.run(
+        [sys.executable, "-S", "-c", _SCRIPT, str(site)],
+        cwd=work,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr[-3000:]
+    import quadgait_env
+
+    assert out.stdout.split() == [w for i in sorted(quadgait_env.ENV_IDS) for w in (i, "ok")]
