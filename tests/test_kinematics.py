@@ -107,7 +107,7 @@ def test_bad_shapes_and_values_raise() -> None:
 
 
 def test_compiled_tick_kernel_ik_equals_the_array_ik() -> None:
-    from quadgait_env.gait._kernel import OUT_SIZE, pack_leg_constants, tick_kernel
+    from quadgait_env.gait._kernel import OUT, OUT_SIZE, pack_leg_constants, tick_kernel
 
     rng = np.random.default_rng(9)
     reachable = KIN.forward(_branch_angles(rng, 300))
@@ -122,6 +122,37 @@ def test_compiled_tick_kernel_ik_equals_the_array_ik() -> None:
                 pack_leg_constants(KIN), prev, np.zeros(12), False, out,
             )  # fmt: skip
             assert finite and limited == 0
-            np.testing.assert_allclose(out[18:30], targets[n].reshape(-1), rtol=0, atol=1e-15)
-            np.testing.assert_allclose(out[:12], res.q[n].reshape(-1), rtol=0, atol=1e-12)
+            np.testing.assert_allclose(
+                out[OUT['feet_b']], targets[n].reshape(-1), rtol=0, atol=1e-15
+            )
+            np.testing.assert_allclose(
+                out[OUT['joint_targets']], res.q[n].reshape(-1), rtol=0, atol=1e-12
+            )
             assert clamped == int(res.clamped[n].sum())
+
+
+def test_compiled_stance_rates_are_the_inverse_jacobian_or_the_clamped_ik_derivative() -> None:
+    from quadgait_env.gait._kernel import pack_leg_constants, stance_rates_kernel
+
+    rng = np.random.default_rng(11)
+    consts = pack_leg_constants(KIN)
+    directions = np.array([[0.9, 0.0], [0.0, 1.0], [0.2, 0.0]])
+    out = np.empty((4, 3, 2))
+    reachable = KIN.forward(_branch_angles(rng, 200))
+    for targets in reachable:
+        res = KIN.inverse(targets)
+        if res.clamped.any() or np.linalg.cond(KIN.jacobian(res.q)).max() > 1e6:
+            continue
+        assert stance_rates_kernel(targets, directions, consts, out) == 0
+        expected = np.linalg.solve(KIN.jacobian(res.q), np.broadcast_to(directions, (4, 3, 2)))
+        np.testing.assert_allclose(out, expected, rtol=1e-9, atol=1e-9)
+    # Out of reach: the derivative of the clamped IK, as central differences of the array IK.
+    far = KIN.forward(_branch_angles(rng, 50)) * 1.6
+    h = 1e-6
+    for targets in far:
+        clamped = KIN.inverse(targets).clamped
+        assert stance_rates_kernel(targets, directions, consts, out) == int(clamped.sum())
+        for j in range(2):
+            step = h * directions[:, j]
+            fd = (KIN.inverse(targets + step).q - KIN.inverse(targets - step).q) / (2 * h)
+            np.testing.assert_allclose(out[clamped, :, j], fd[clamped], rtol=1e-6, atol=1e-6)

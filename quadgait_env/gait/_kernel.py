@@ -19,7 +19,14 @@ import numpy.typing as npt
 if TYPE_CHECKING:
     from quadgait_env.gait.kinematics import LegKinematics
 
-__all__ = ["LC_SIZE", "OUT", "OUT_SIZE", "pack_leg_constants", "tick_kernel"]
+__all__ = [
+    "LC_SIZE",
+    "OUT",
+    "OUT_SIZE",
+    "pack_leg_constants",
+    "stance_rates_kernel",
+    "tick_kernel",
+]
 
 # ---------------------------------------------------------------- the buffers, named once
 # Output buffer (one per tick, float64): the start of each field. `OUT` gives them as slices.
@@ -68,6 +75,149 @@ def pack_leg_constants(kin: LegKinematics) -> npt.NDArray[np.float64]:
 
 
 @numba.njit(cache=True, nogil=True)
+def _leg_ik(
+    bx: float, by: float, bz: float, k_: npt.NDArray[np.float64]
+) -> tuple[float, float, float, bool]:
+    """The closed-form IK of one leg (the solution and clamping of `LegKinematics.inverse`):
+    (rotator, elevator, knee) for the body-frame paw target, and whether it was clamped."""
+    mx, my = k_[_LC_MIRROR], k_[_LC_MIRROR + 1]
+    sx, sy, sz = k_[_LC_SHOULDER], k_[_LC_SHOULDER + 1], k_[_LC_SHOULDER + 2]
+    ux, uy, uz = k_[_LC_UPPER], k_[_LC_UPPER + 1], k_[_LC_UPPER + 2]
+    lx_, ly_, lz_ = k_[_LC_LOWER], k_[_LC_LOWER + 1], k_[_LC_LOWER + 2]
+    kc0, kh, kal = k_[_LC_KC0], k_[_LC_KH], k_[_LC_KALIGN]
+    cmin, cmax = k_[_LC_COS_MIN], k_[_LC_COS_MAX]
+    # Knee from the shoulder-to-paw distance, clamped to the branch's reach.
+    px, py, pz = bx * mx - sx, by * my - sy, bz - sz
+    dist2 = px * px + py * py + pz * pz
+    cr = (dist2 * 0.5 - kc0) / kh
+    clamped = False
+    if cr < cmin:
+        cr, clamped = cmin, True
+    elif cr > cmax:
+        cr, clamped = cmax, True
+    k = kal + math.acos(cr)
+    ck, sk = math.cos(k), math.sin(k)
+    wx = ux + ck * lx_ - sk * lz_
+    wy = uy + ly_
+    wz = uz + sk * lx_ + ck * lz_
+    reach = math.sqrt(wx * wx + wy * wy + wz * wz)
+    dist = math.sqrt(dist2)
+    if dist < 1e-12:
+        px, py, pz = 0.0, 0.0, -reach
+    else:
+        scale = reach / dist
+        px, py, pz = px * scale, py * scale, pz * scale
+    # Elevator from the lateral component, then the rotator from the sagittal ones.
+    eh = math.sqrt(wz * wz + wy * wy)
+    ratio = py / (eh if eh > 1e-12 else 1e-12)
+    if ratio > 1.0:
+        ratio, clamped = 1.0, True
+    elif ratio < -1.0:
+        ratio, clamped = -1.0, True
+    e = math.atan2(-wz, wy) - math.acos(ratio)
+    uzr = math.sin(e) * wy + math.cos(e) * wz
+    r = math.atan2(wx * pz - uzr * px, wx * px + uzr * pz)
+    lo, hi = k_[_LC_Q_LOWER], k_[_LC_Q_UPPER]
+    if r < lo:
+        r, clamped = lo, True
+    elif r > hi:
+        r, clamped = hi, True
+    lo, hi = k_[_LC_Q_LOWER + 1], k_[_LC_Q_UPPER + 1]
+    if e < lo:
+        e, clamped = lo, True
+    elif e > hi:
+        e, clamped = hi, True
+    lo, hi = k_[_LC_Q_LOWER + 2], k_[_LC_Q_UPPER + 2]
+    if k < lo:
+        k, clamped = lo, True
+    elif k > hi:
+        k, clamped = hi, True
+    return r, e, k, clamped
+
+
+@numba.njit(cache=True, nogil=True)
+def _leg_jacobian(
+    r: float, e: float, k: float, k_: npt.NDArray[np.float64], J: npt.NDArray[np.float64]
+) -> None:
+    """Fills ``J`` (3, 3) with d paw / d (rotator, elevator, knee) of one leg, body frame (the
+    formula of `LegKinematics.jacobian`, its test oracle)."""
+    ux, uy, uz = k_[_LC_UPPER], k_[_LC_UPPER + 1], k_[_LC_UPPER + 2]
+    lx_, ly_, lz_ = k_[_LC_LOWER], k_[_LC_LOWER + 1], k_[_LC_LOWER + 2]
+    ck, sk = math.cos(k), math.sin(k)
+    ce, se = math.cos(e), math.sin(e)
+    cr, sr = math.cos(r), math.sin(r)
+    wx = ux + ck * lx_ - sk * lz_
+    wy = uy + ly_
+    wz = uz + sk * lx_ + ck * lz_
+    uz_ = se * wy + ce * wz
+    duy_e, duz_e = -se * wy - ce * wz, ce * wy - se * wz
+    dwx, dwz = -sk * lx_ - ck * lz_, ck * lx_ - sk * lz_
+    duy_k, duz_k = -se * dwz, ce * dwz
+    mx, my = k_[_LC_MIRROR], k_[_LC_MIRROR + 1]
+    J[0, 0], J[1, 0], J[2, 0] = mx * (-sr * wx - cr * uz_), 0.0, cr * wx - sr * uz_
+    J[0, 1], J[1, 1], J[2, 1] = mx * (-sr * duz_e), my * duy_e, cr * duz_e
+    J[0, 2], J[1, 2], J[2, 2] = mx * (cr * dwx - sr * duz_k), my * duy_k, sr * dwx + cr * duz_k
+
+
+@numba.njit(cache=True, nogil=True)
+def stance_rates_kernel(
+    feet_b: npt.NDArray[np.float64],
+    directions: npt.NDArray[np.float64],
+    consts: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+) -> int:
+    """Fills ``out`` (4, 3, 2) with the joint rates per unit paw velocity along each of the two
+    body-frame ``directions`` (3, 2) at the paw targets ``feet_b`` (4, 3): ``J⁻¹ d`` from the
+    analytic Jacobian where the IK reaches the target; where it clamps (the map then projects
+    onto the workspace), central differences of the clamped IK. Returns the clamped legs."""
+    J = np.empty((3, 3))
+    n_clamped = 0
+    h = 1e-6
+    for i in range(4):
+        k_ = consts[i]
+        bx, by, bz = feet_b[i, 0], feet_b[i, 1], feet_b[i, 2]
+        r, e, k, clamped = _leg_ik(bx, by, bz, k_)
+        _leg_jacobian(r, e, k, k_, J)
+        det = (
+            J[0, 0] * (J[1, 1] * J[2, 2] - J[1, 2] * J[2, 1])
+            - J[0, 1] * (J[1, 0] * J[2, 2] - J[1, 2] * J[2, 0])
+            + J[0, 2] * (J[1, 0] * J[2, 1] - J[1, 1] * J[2, 0])
+        )
+        scale = 0.0
+        for a in range(3):
+            for b in range(3):
+                scale = max(scale, abs(J[a, b]))
+        singular = abs(det) < 1e-9 * scale * scale * scale
+        n_clamped += clamped
+        for j in range(2):
+            dx, dy, dz = directions[0, j], directions[1, j], directions[2, j]
+            if clamped or singular:
+                rp, ep, kp, _ = _leg_ik(bx + h * dx, by + h * dy, bz + h * dz, k_)
+                rm, em, km, _ = _leg_ik(bx - h * dx, by - h * dy, bz - h * dz, k_)
+                out[i, 0, j] = (rp - rm) / (2.0 * h)
+                out[i, 1, j] = (ep - em) / (2.0 * h)
+                out[i, 2, j] = (kp - km) / (2.0 * h)
+                continue
+            # Cramer's rule for J x = d.
+            for c in range(3):
+                m00, m01, m02 = J[0, 0], J[0, 1], J[0, 2]
+                m10, m11, m12 = J[1, 0], J[1, 1], J[1, 2]
+                m20, m21, m22 = J[2, 0], J[2, 1], J[2, 2]
+                if c == 0:
+                    m00, m10, m20 = dx, dy, dz
+                elif c == 1:
+                    m01, m11, m21 = dx, dy, dz
+                else:
+                    m02, m12, m22 = dx, dy, dz
+                out[i, c, j] = (
+                    m00 * (m11 * m22 - m12 * m21)
+                    - m01 * (m10 * m22 - m12 * m20)
+                    + m02 * (m10 * m21 - m11 * m20)
+                ) / det
+    return n_clamped
+
+
+@numba.njit(cache=True, nogil=True)
 def tick_kernel(
     feet_w: npt.NDArray[np.float64],
     pose_velocity: tuple[float, float, float, float, float, float],
@@ -109,51 +259,10 @@ def tick_kernel(
         out[_FEET_W + 1 + 3 * i] = fy
         out[_FEET_W + 2 + 3 * i] = fz
         k_ = consts[i]
-        mx, my = k_[_LC_MIRROR], k_[_LC_MIRROR + 1]
-        sx, sy, sz = k_[_LC_SHOULDER], k_[_LC_SHOULDER + 1], k_[_LC_SHOULDER + 2]
-        ux, uy, uz = k_[_LC_UPPER], k_[_LC_UPPER + 1], k_[_LC_UPPER + 2]
-        lx_, ly_, lz_ = k_[_LC_LOWER], k_[_LC_LOWER + 1], k_[_LC_LOWER + 2]
-        kc0, kh, kal = k_[_LC_KC0], k_[_LC_KH], k_[_LC_KALIGN]
-        cmin, cmax = k_[_LC_COS_MIN], k_[_LC_COS_MAX]
-        # Knee from the shoulder-to-paw distance, clamped to the branch's reach.
-        px, py, pz = bx * mx - sx, by * my - sy, bz - sz
-        dist2 = px * px + py * py + pz * pz
-        cr = (dist2 * 0.5 - kc0) / kh
-        clamped = False
-        if cr < cmin:
-            cr, clamped = cmin, True
-        elif cr > cmax:
-            cr, clamped = cmax, True
-        k = kal + math.acos(cr)
-        ck, sk = math.cos(k), math.sin(k)
-        wx = ux + ck * lx_ - sk * lz_
-        wy = uy + ly_
-        wz = uz + sk * lx_ + ck * lz_
-        reach = math.sqrt(wx * wx + wy * wy + wz * wz)
-        dist = math.sqrt(dist2)
-        if dist < 1e-12:
-            px, py, pz = 0.0, 0.0, -reach
-        else:
-            scale = reach / dist
-            px, py, pz = px * scale, py * scale, pz * scale
-        # Elevator from the lateral component, then the rotator from the sagittal ones.
-        eh = math.sqrt(wz * wz + wy * wy)
-        ratio = py / (eh if eh > 1e-12 else 1e-12)
-        if ratio > 1.0:
-            ratio, clamped = 1.0, True
-        elif ratio < -1.0:
-            ratio, clamped = -1.0, True
-        e = math.atan2(-wz, wy) - math.acos(ratio)
-        uzr = math.sin(e) * wy + math.cos(e) * wz
-        r = math.atan2(wx * pz - uzr * px, wx * px + uzr * pz)
+        r, e, k, clamped = _leg_ik(bx, by, bz, k_)
         angles = (r, e, k)
         for j in range(3):
-            lo, hi = k_[_LC_Q_LOWER + j], k_[_LC_Q_UPPER + j]
             v = angles[j]
-            if v < lo:
-                v, clamped = lo, True
-            elif v > hi:
-                v, clamped = hi, True
             idx = 3 * i + j
             if limit_rate:
                 step = v - prev_q[idx]

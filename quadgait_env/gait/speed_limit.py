@@ -10,7 +10,8 @@ come from the analytic leg Jacobian at the neutral stance (`LegKinematics.jacobi
 trunk frame of the gait's body height and pitch, divided by the servo speed limits in force
 (`RobotDescription.servo_speed_max`). Where a neutral point is out of reach (a trunk pitched or
 lowered so far that the IK clamps), the rates are those of the clamped IK, by central
-differences (the projection onto the workspace has no simple closed-form derivative).
+differences (the projection onto the workspace has no simple closed-form derivative). Both are
+compiled (`gait._kernel.stance_rates_kernel`): a gait action may change the stance every step.
 """
 
 from __future__ import annotations
@@ -21,16 +22,13 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
+from quadgait_env.gait._kernel import pack_leg_constants, stance_rates_kernel
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.params import GaitParams
 
 __all__ = ["GaitSpeedLimit"]
 
 FloatArray = npt.NDArray[np.float64]
-
-#: A leg Jacobian this ill-conditioned (a straight or folded leg) is treated as at its reach.
-_MAX_CONDITION = 1e8
-
 
 class GaitSpeedLimit:
     """The stance model of one robot, refreshed when the neutral stance or trunk pose changes.
@@ -41,6 +39,7 @@ class GaitSpeedLimit:
 
     def __init__(self, kinematics: LegKinematics) -> None:
         self._kin = kinematics
+        self._consts = pack_leg_constants(kinematics)
         self._speed_max = kinematics.robot.servo_speed_max[: 3 * N_LEGS]
         self._key: tuple[tuple[float, ...], float, float] | None = None
         #: The neutral (x, y) of each leg, body frame, m (no spread with turning).
@@ -66,35 +65,13 @@ class GaitSpeedLimit:
         feet_b[:, 0] = cp * neutral_b[:, 0] - sp * lz
         feet_b[:, 1] = neutral_b[:, 1]
         feet_b[:, 2] = sp * neutral_b[:, 0] + cp * lz
-        ik = self._kin.inverse(feet_b)
-        jacobians = self._kin.jacobian(ik.q)
         # A foot velocity along the level x axis is (cos p, 0, sin p) in the trunk frame.
-        directions = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0]]).T
-        speed = self._speed_max.reshape(N_LEGS, 3)
-        self._rates_x, self._rates_y = [], []
-        clamped_rates = self._clamped_rates(feet_b, directions) if ik.clamped.any() else None
-        for i in range(N_LEGS):
-            J = jacobians[i]
-            if clamped_rates is not None and (ik.clamped[i] or np.linalg.cond(J) > _MAX_CONDITION):
-                rates = clamped_rates[i]
-            else:
-                rates = np.linalg.solve(J, directions)
-            rates = rates / speed[i][:, None]
-            self._rates_x.append(tuple(rates[:, 0].tolist()))
-            self._rates_y.append(tuple(rates[:, 1].tolist()))
-
-    def _clamped_rates(self, feet_b: FloatArray, directions: FloatArray) -> FloatArray:
-        """(4, 3, 2) joint rates of the *clamped* IK (a neutral point out of reach: the IK
-        projects it onto the workspace, a map with no simple closed-form derivative), by central
-        differences of `LegKinematics.inverse` along each direction."""
-        h = 1e-6
-        out = np.empty((N_LEGS, 3, 2))
-        for j in range(2):
-            step = h * directions[:, j]
-            plus = self._kin.inverse(feet_b + step).q
-            minus = self._kin.inverse(feet_b - step).q
-            out[:, :, j] = (plus - minus) / (2.0 * h)
-        return out
+        directions = np.array([[cp, 0.0], [0.0, 1.0], [sp, 0.0]])
+        rates = np.empty((N_LEGS, 3, 2))
+        stance_rates_kernel(feet_b, directions, self._consts, rates)
+        rates /= self._speed_max.reshape(N_LEGS, 3, 1)
+        self._rates_x = [tuple(rates[i, :, 0].tolist()) for i in range(N_LEGS)]
+        self._rates_y = [tuple(rates[i, :, 1].tolist()) for i in range(N_LEGS)]
 
     def scale(
         self,

@@ -8,6 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.envs.runner import WalkerSim
+from quadgait_env.frames import to_body
 from quadgait_env.gait.walker import WalkerOutput
 
 __all__ = ["Recorder", "WalkLog"]
@@ -61,9 +62,7 @@ class Recorder:
         log, sim = self.log, ws.sim
         log.t.append(out.t)
         log.planned_pose.append(out.body_pose)
-        c, s = np.cos(out.body_pose[2]), np.sin(out.body_pose[2])
-        vx, vy, w = out.body_velocity
-        log.planned_velocity_b.append(np.array([c * vx + s * vy, -s * vx + c * vy, w]))
+        log.planned_velocity_b.append(to_body(out.body_velocity, float(out.body_pose[2])))
         pos = sim.torso_position()
         log.measured_pose.append(np.array([pos[0], pos[1], sim.torso_yaw()]))
         log.measured_velocity_b.append(sim.planar_velocity_b())

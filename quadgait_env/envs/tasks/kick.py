@@ -81,7 +81,7 @@ class KickTask(Task):
 
     def goal_reached(self, s: StepState, c: FloatArray) -> float:
         """1 once the ball has gone far enough in the goal's cone."""
-        return 1.0 if self._scored() else 0.0
+        return 1.0 if self._scored(self._ball_now) else 0.0
 
     def prepare(self, sim: RobotSim) -> None:
         if not sim.has_ball:
@@ -161,13 +161,12 @@ class KickTask(Task):
         self._approach = (self._distance - distance) / state.dt
         self._distance = distance
 
-    def _scored(self) -> bool:
-        along, angle = self._moved(self._ball_now)
+    def _scored(self, ball_w: FloatArray) -> bool:
+        along, angle = self._moved(ball_w)
         return along >= self.goal_distance_m and angle <= self.goal_cone_deg
 
     def success(self, sim: RobotSim) -> bool:
-        along, angle = self.ball_moved(sim)
-        return along >= self.goal_distance_m and angle <= self.goal_cone_deg
+        return self._scored(sim.ball_position()[:2])
 
     def info(self, sim: RobotSim, t: float) -> dict[str, Any]:
         along, angle = self.ball_moved(sim)
