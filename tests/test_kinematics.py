@@ -123,10 +123,10 @@ def test_compiled_tick_kernel_ik_equals_the_array_ik() -> None:
             )  # fmt: skip
             assert finite and limited == 0
             np.testing.assert_allclose(
-                out[OUT['feet_b']], targets[n].reshape(-1), rtol=0, atol=1e-15
+                out[OUT["feet_b"]], targets[n].reshape(-1), rtol=0, atol=1e-15
             )
             np.testing.assert_allclose(
-                out[OUT['joint_targets']], res.q[n].reshape(-1), rtol=0, atol=1e-12
+                out[OUT["joint_targets"]], res.q[n].reshape(-1), rtol=0, atol=1e-12
             )
             assert clamped == int(res.clamped[n].sum())
 

@@ -30,6 +30,7 @@ __all__ = ["GaitSpeedLimit"]
 
 FloatArray = npt.NDArray[np.float64]
 
+
 class GaitSpeedLimit:
     """The stance model of one robot, refreshed when the neutral stance or trunk pose changes.
 
