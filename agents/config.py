@@ -4,11 +4,14 @@ One file per algorithm (``configs/ppo.yml``, ``sac.yml``, ``td3.yml``) and one f
 search (``configs/search.yml``), each keyed by env id. The loader is strict: an unknown key is
 rejected by name with the allowed ones, numbers written as strings (YAML reads ``1e6`` as a
 string) are coerced by the type of the field's default, and nothing is evaluated: an activation
-function is named (``tanh``), never imported from a string.
+function is named (``tanh``), never imported from a string. ``policy_kwargs`` may be a mapping or
+rl-baselines3-zoo's own string form (``"dict(net_arch=[64, 64], activation_fn=nn.Tanh)"``, read
+through a whitelist of its syntax by `parse_policy_kwargs`), so rl-zoo3 reads the same files.
 """
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import inspect
 from collections.abc import Mapping
@@ -28,14 +31,17 @@ __all__ = [
     "SEARCH_METHODS",
     "SEARCH_OBJECTIVES",
     "TRAINING_SEED_BASE",
+    "ZOO_ACTIVATIONS",
     "RLConfig",
     "SearchConfig",
     "algorithm_class",
     "load_method_config",
+    "parse_policy_kwargs",
 ]
 
-#: The repository's ``configs/`` folder: agent and search settings by env id.
-CONFIG_DIR: Final = Path(__file__).resolve().parents[1] / "configs"
+#: Agent and search settings by env id: package data (the repository's ``configs/`` links here,
+#: so ``--conf-file configs/ppo.yml`` works for rl-zoo3 too).
+CONFIG_DIR: Final = Path(__file__).resolve().parent / "configs"
 
 RL_METHODS: Final = ("ppo", "sac", "td3")
 SEARCH_METHODS: Final = ("cmaes", "tpe", "random")
@@ -107,7 +113,61 @@ def _coerce_hyperparams(algo: str, values: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def _policy_kwargs(values: Mapping[str, Any]) -> dict[str, Any]:
+#: rl-baselines3-zoo's activation classes (``nn.Tanh`` in a ``policy_kwargs`` string) by name.
+ZOO_ACTIVATIONS: Final = {"Tanh": "tanh", "ReLU": "relu", "ELU": "elu", "LeakyReLU": "leaky_relu"}
+
+
+def parse_policy_kwargs(text: str) -> dict[str, Any]:
+    """rl-baselines3-zoo's ``policy_kwargs`` string, e.g.
+    ``"dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-3.0)"``, read without
+    ``eval``: the syntax tree may hold only ``dict(...)`` calls and literals (numbers, strings,
+    booleans, lists, mappings) and the activations of `ZOO_ACTIVATIONS` (``nn.<name>``, given
+    back by their names in `ACTIVATIONS`); anything else is a `ConfigError` naming it."""
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError as exc:
+        raise ConfigError(f"policy_kwargs {text!r} is not valid: {exc.msg}") from None
+    value = _zoo_value(tree.body, text)
+    if not isinstance(value, dict):
+        raise ConfigError(f"policy_kwargs must be dict(...) or a mapping, got {text!r}")
+    return value
+
+
+def _zoo_value(node: ast.expr, text: str) -> Any:
+    if isinstance(node, ast.Constant) and isinstance(node.value, int | float | str | bool):
+        return node.value
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        inner = _zoo_value(node.operand, text)
+        if isinstance(inner, int | float) and not isinstance(inner, bool):
+            return -inner
+    if isinstance(node, ast.List | ast.Tuple):
+        return [_zoo_value(e, text) for e in node.elts]
+    if isinstance(node, ast.Dict) and all(isinstance(k, ast.Constant) for k in node.keys):
+        return {k.value: _zoo_value(v, text) for k, v in zip(node.keys, node.values, strict=True)}  # type: ignore[union-attr]
+    if (
+        isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Name)
+        and node.func.id == "dict"
+        and not node.args
+        and all(k.arg is not None for k in node.keywords)
+    ):
+        return {k.arg: _zoo_value(k.value, text) for k in node.keywords}
+    if (
+        isinstance(node, ast.Attribute)
+        and isinstance(node.value, ast.Name)
+        and node.value.id == "nn"
+        and node.attr in ZOO_ACTIVATIONS
+    ):
+        return ZOO_ACTIVATIONS[node.attr]
+    raise ConfigError(
+        f"policy_kwargs {text!r}: {ast.unparse(node)!r} is not allowed; allowed: dict(...), "
+        f"numbers, strings, lists and nn.{{{', '.join(ZOO_ACTIVATIONS)}}}"
+    )
+
+
+def _policy_kwargs(values: Mapping[str, Any] | str) -> dict[str, Any]:
+    if isinstance(values, str):
+        values = parse_policy_kwargs(values)
     check_keys(
         "policy_kwargs key", values, ("net_arch", "activation_fn", "log_std_init", "ortho_init")
     )

@@ -11,7 +11,9 @@ import ctypes.util
 import os
 import sys
 
-__all__ = ["select_gl_backend"]
+from quadgait_env.errors import QuadGaitError
+
+__all__ = ["check_window_display", "select_gl_backend"]
 
 
 def select_gl_backend() -> str | None:
@@ -28,3 +30,20 @@ def select_gl_backend() -> str | None:
             os.environ["MUJOCO_GL"] = backend
             return backend
     return None
+
+
+def check_window_display() -> None:
+    """Raises `QuadGaitError` where a window (``render_mode="human"``) cannot open: no display,
+    or a headless ``MUJOCO_GL``. GLFW would otherwise abort the whole process."""
+    backend = os.environ.get("MUJOCO_GL", "")
+    display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    if not display:
+        raise QuadGaitError(
+            'render_mode="human" needs a display (DISPLAY is not set); for frames without '
+            'one use render_mode="rgb_array" with MUJOCO_GL=egl (or osmesa)'
+        )
+    if backend.lower() in ("egl", "osmesa"):
+        raise QuadGaitError(
+            f'render_mode="human" opens a window, which MUJOCO_GL={backend} cannot; unset '
+            'MUJOCO_GL (or set MUJOCO_GL=glfw) for a window, or use render_mode="rgb_array"'
+        )

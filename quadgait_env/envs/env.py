@@ -34,6 +34,7 @@ from quadgait_env.frames import to_body, wrap_angle
 from quadgait_env.gait.motion import MotionEngine
 from quadgait_env.gait.params import to_normalized
 from quadgait_env.gait.walker import Walker
+from quadgait_env.gl import check_window_display
 from quadgait_env.presets import load_gait_presets
 from quadgait_env.robots import get_robot
 from quadgait_env.robots.mjcf import MjcfOptions
@@ -107,6 +108,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self.config = cfg = EnvConfig.from_kwargs(task=task, **kwargs)
         if render_mode is not None:
             check_choice("render_mode", render_mode, self.metadata["render_modes"])
+        if render_mode == "human":
+            check_window_display()
         self.render_mode = render_mode
         robot = get_robot(cfg.robot).with_servo_speed_scale(cfg.servo_speed_scale)
         presets = load_gait_presets(cfg.robot)

@@ -18,9 +18,10 @@ QuadGait-Speed-v0:
   # enough to be scored.
   use_sde: true
   sde_sample_freq: -1
-  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -3.0}
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-3.0)"
 
 QuadGait-Track-v0:
+  policy: MlpPolicy
   n_timesteps: 5.0e4
   n_envs: 2
   normalize: true
@@ -34,9 +35,10 @@ QuadGait-Track-v0:
   # gSDE as on Speed: with per-step noise (log std -1) ω RMSE was 0.22, with gSDE 0.18.
   use_sde: true
   sde_sample_freq: -1
-  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -3.0}
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-3.0)"
 
 QuadGait-Waypoints-v0:
+  policy: MlpPolicy
   n_timesteps: 5.0e4
   n_envs: 2
   normalize: true
@@ -45,10 +47,11 @@ QuadGait-Waypoints-v0:
   batch_size: 128
   learning_rate: 3.0e-4
   gamma: 0.99
-  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -1.0}
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)"
 
 # The end-to-end baseline: PPO on raw joint targets of the same robot (as Gymnasium's Ant).
 QuadGait-Speed-v0-joints:
+  policy: MlpPolicy
   n_timesteps: 2.0e5
   n_envs: 2
   normalize: true
@@ -57,4 +60,17 @@ QuadGait-Speed-v0-joints:
   batch_size: 256
   learning_rate: 3.0e-4
   gamma: 0.995
-  policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -0.5}
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-0.5)"
+
+# Walk to the ball and kick it: the task's approach twist plus a learned residual, and the
+# motion-request channel (kicks, walk, turn, stand).
+QuadGait-Kick-v0:
+  policy: MlpPolicy
+  n_timesteps: 5.0e4
+  n_envs: 2
+  normalize: true
+  n_steps: 512
+  batch_size: 128
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)"

@@ -1,4 +1,5 @@
 QuadGait-Speed-v0:
+  policy: MlpPolicy
   n_timesteps: 2.0e4
   normalize: false
   env_kwargs: {action_mode: gait}
@@ -7,9 +8,10 @@ QuadGait-Speed-v0:
   learning_starts: 500
   batch_size: 128
   gamma: 0.98
-  policy_kwargs: {net_arch: [64, 64], activation_fn: relu}
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
 QuadGait-Track-v0:
+  policy: MlpPolicy
   n_timesteps: 5.0e4
   normalize: false
   env_kwargs: {action_mode: full}
@@ -18,4 +20,4 @@ QuadGait-Track-v0:
   learning_starts: 500
   batch_size: 128
   gamma: 0.98
-  policy_kwargs: {net_arch: [64, 64], activation_fn: relu}
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
