@@ -64,6 +64,11 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
     parser.add_argument(
         "--n-jobs", type=int, default=1, help="search: parallel trials in this process"
     )
+    parser.add_argument(
+        "--population",
+        type=int,
+        help="search: CMA-ES population size (at least the number of workers on one study)",
+    )
     ns = parser.parse_args(argv)
     for name in ("total_timesteps", "n_trials"):
         value = getattr(ns, name)
@@ -83,6 +88,7 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         resume=ns.resume,
         storage=ns.storage,
         n_jobs=ns.n_jobs,
+        population=ns.population,
     )
 
 
@@ -94,6 +100,9 @@ def train_main(argv: list[str] | None = None) -> int:
     except QuadGaitError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # a full disk, a lost mount: the files written so far are intact
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -150,5 +159,8 @@ def evaluate_main(argv: list[str] | None = None) -> int:
     except QuadGaitError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     print(f"report: {md_path} ({md_path.with_suffix('.json')})")
     return 0

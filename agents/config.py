@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final
 
-from quadgait_env.errors import ConfigError, check_choice
+from quadgait_env.errors import ConfigError, check_choice, check_in_range
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
 from quadgait_env.schema import check_keys, from_mapping, load_yaml, to_number
 
@@ -233,6 +233,9 @@ class SearchConfig:
         episode_steps: agent steps per episode.
         fields: the gait parameters searched (normalised to [-1, 1], like the gait action).
         sigma0: CMA-ES initial step size in the normalised space.
+        population: the CMA-ES population size (None: CMA-ES's own, 4 + 3 ln n); with many
+            workers on one study, at least the number of workers, so that a generation keeps
+            them all busy.
         preset: the hand-tuned set-up the search starts from.
         objective: what a trial maximises: ``return`` (the task's mean episode return, what the
             RL agents maximise) or ``speed`` (the mean forward speed in cm/min, an episode that
@@ -248,6 +251,7 @@ class SearchConfig:
     episode_steps: int = 250
     fields: tuple[str, ...] = TUNABLE_FIELDS
     sigma0: float = 0.3
+    population: int | None = None
     preset: str = "crawl"
     objective: str = "return"
     env_kwargs: dict[str, Any] = field(default_factory=dict)
@@ -256,6 +260,10 @@ class SearchConfig:
         check_choice("search objective", self.objective, SEARCH_OBJECTIVES)
         for name in self.fields:
             check_choice("search field", name, PARAM_BOUNDS)
+        if self.population is not None:
+            if isinstance(self.population, bool) or not isinstance(self.population, int):
+                raise ConfigError(f"population must be a whole number, got {self.population!r}")
+            check_in_range("population", self.population, 2, 10_000)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain mapping, the resolved config saved beside a run."""

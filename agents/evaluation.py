@@ -19,7 +19,8 @@ import numpy as np
 import numpy.typing as npt
 
 import quadgait_env  # noqa: F401  (registers the ids)
-from agents.config import SEARCH_METHODS, algorithm_class
+from agents.config import SEARCH_METHODS
+from agents.factory import load_model
 from agents.runs import RunDir
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.errors import QuadGaitError
@@ -144,11 +145,16 @@ def load_run(run_dir: Path) -> Policy:
 
 
 def _load_rl(run: RunDir, config: dict[str, Any], result: dict[str, Any]) -> Policy:
-    model = algorithm_class(config["algo"]).load(str(run.trained_model()), device="cpu")
+    model = load_model(str(config["algo"]), run.trained_model())
     normalizer = None
     if run.normalize_path.exists():
-        with run.normalize_path.open("rb") as f:
-            normalizer = pickle.load(f)
+        try:
+            with run.normalize_path.open("rb") as f:
+                normalizer = pickle.load(f)
+        except Exception as exc:  # a truncated or foreign pickle
+            raise QuadGaitError(
+                f"{run.normalize_path} cannot be loaded ({type(exc).__name__}: {exc})"
+            ) from None
         normalizer.training = False
 
     def act(obs: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:

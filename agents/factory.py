@@ -8,6 +8,7 @@ from typing import Any
 import gymnasium as gym
 
 from agents.config import TRAINING_SEED_BASE, RLConfig, algorithm_class
+from quadgait_env.errors import QuadGaitError
 from quadgait_env.io import atomic_path
 
 __all__ = ["atomic_save_model", "load_model", "make_env", "make_model", "make_vec_env"]
@@ -30,10 +31,11 @@ def make_vec_env(
     normalize_path: Path | None = None,
     training: bool = True,
     monitor_dir: Path | None = None,
+    append_monitor: bool = False,
 ) -> Any:
     """The vectorised (and, per config, normalised) training environments of a run, seeded from
     ``TRAINING_SEED_BASE + seed`` (apart from the evaluation seeds); episode statistics go to
-    ``monitor_dir`` (the learning curves)."""
+    ``monitor_dir`` (the learning curves; ``append_monitor``: a resumed run adds to them)."""
     from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -45,10 +47,17 @@ def make_vec_env(
         seed=TRAINING_SEED_BASE + seed,
         env_kwargs=config.env_kwargs,
         monitor_dir=str(monitor_dir) if monitor_dir is not None else None,
+        monitor_kwargs={"override_existing": not append_monitor},
     )
     if config.normalize:
         if normalize_path is not None and normalize_path.exists():
-            venv = VecNormalize.load(str(normalize_path), venv)
+            try:
+                venv = VecNormalize.load(str(normalize_path), venv)
+            except Exception as exc:  # a truncated or foreign pickle
+                raise QuadGaitError(
+                    f"{normalize_path} cannot be loaded ({type(exc).__name__}: {exc}); "
+                    "remove the run directory to start over"
+                ) from None
             venv.training = training
             venv.norm_reward = training
         else:
@@ -98,10 +107,20 @@ def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | N
     )
 
 
-def load_model(config: RLConfig, path: Path, venv: Any) -> Any:
-    """A saved model attached to ``venv``."""
+def load_model(algo: str, path: Path, venv: Any = None) -> Any:
+    """A saved model of algorithm ``algo`` (attached to ``venv`` if given).
+
+    Raises:
+        QuadGaitError: the file is truncated, or holds a model of another algorithm or env.
+    """
     _single_thread_torch()
-    return algorithm_class(config.algo).load(str(path), env=venv, device="cpu")
+    try:
+        return algorithm_class(algo).load(str(path), env=venv, device="cpu")
+    except Exception as exc:
+        raise QuadGaitError(
+            f"{path} cannot be loaded as a {algo} model ({type(exc).__name__}: {exc}); "
+            "remove it to start the run over"
+        ) from None
 
 
 def atomic_save_model(

@@ -13,6 +13,7 @@ same points again.
 from __future__ import annotations
 
 import json
+import os
 import time
 import warnings
 from dataclasses import dataclass
@@ -30,7 +31,15 @@ from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.gait.params import GaitParams, from_normalized, to_normalized
 from quadgait_env.presets import load_gait_presets
 
-__all__ = ["TrialResult", "evaluate_params", "run_search", "study_name"]
+__all__ = [
+    "GRACE_PERIOD_S",
+    "HEARTBEAT_S",
+    "TrialResult",
+    "evaluate_params",
+    "prepare_study",
+    "run_search",
+    "study_name",
+]
 
 
 @dataclass(frozen=True)
@@ -99,9 +108,15 @@ def study_name(config: SearchConfig) -> str:
     return f"{config.env_id}-{config.method}"
 
 
+#: A running trial sends a heartbeat this often (s); one silent for `GRACE_PERIOD_S` belongs to a
+#: worker that died (``kill -9``, a lost machine): it is failed and its point tried again.
+HEARTBEAT_S = 2
+GRACE_PERIOD_S = 10
+
+
 def _storage(url: str, attempts: int = 8) -> optuna.storages.BaseStorage:
-    """The RDB storage at ``url``. Workers started together may race to create a new database's
-    schema; the loser sees an integrity or locking error and simply connects again."""
+    """The RDB storage at ``url``, with heartbeats. Workers started together may race to create a
+    new database's schema; the loser sees an integrity or locking error and connects again."""
     from sqlalchemy.exc import IntegrityError, OperationalError
 
     engine: dict[str, Any] = {}
@@ -109,7 +124,17 @@ def _storage(url: str, attempts: int = 8) -> optuna.storages.BaseStorage:
         engine = {"connect_args": {"timeout": 120}}
     for attempt in range(attempts):
         try:
-            return optuna.storages.RDBStorage(url, engine_kwargs=engine)
+            with warnings.catch_warnings():  # heartbeats are "experimental" since Optuna 2.9
+                warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+                return optuna.storages.RDBStorage(
+                    url,
+                    engine_kwargs=engine,
+                    heartbeat_interval=HEARTBEAT_S,
+                    grace_period=GRACE_PERIOD_S,
+                    heartbeat_stale_trial_callback=optuna.storages.RetryHeartbeatStaleTrialCallback(
+                        max_retry=3
+                    ),
+                )
         except (IntegrityError, OperationalError):
             if attempt == attempts - 1:
                 raise
@@ -161,42 +186,103 @@ def _sampler(config: SearchConfig, x0: dict[str, float], seed: int) -> optuna.sa
         # them to OptunaHub) but keeps them working until v6.
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FutureWarning)
-            return optuna.samplers.CmaEsSampler(x0=x0, sigma0=config.sigma0, seed=seed)
+            return optuna.samplers.CmaEsSampler(
+                x0=x0, sigma0=config.sigma0, seed=seed, popsize=config.population
+            )
     if config.method == "tpe":
         return optuna.samplers.TPESampler(seed=seed)
     return optuna.samplers.RandomSampler(seed=seed)
 
 
+def prepare_study(config: SearchConfig, storage: str | optuna.storages.BaseStorage) -> optuna.Study:
+    """Creates (or opens) the study in ``storage`` (a URL or a storage): records how its trials
+    are scored, refuses one scored differently, and enqueues the hand-tuned preset as the first
+    point of a new study. A cluster prepares its study once, before its workers start, so the
+    preset is queued once."""
+    store = _storage(storage) if isinstance(storage, str) else storage
+    study = optuna.create_study(
+        study_name=study_name(config), storage=store, direction="maximize", load_if_exists=True
+    )
+    _check_scoring(study, config)
+    if not study.trials:
+        # The hand-tuned preset first: the search can only improve on it.
+        study.enqueue_trial(_x0(config))
+    return study
+
+
+def _x0(config: SearchConfig) -> dict[str, float]:
+    base = load_gait_presets()[config.preset].params
+    return dict(zip(config.fields, to_normalized(base, config.fields).tolist(), strict=True))
+
+
+_COUNTED = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.RUNNING)
+
+
+def _fail_stale_trials(study: optuna.Study) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        optuna.storages.fail_stale_trials(study)
+
+
+def _within_budget(study: optuna.Study, trial: optuna.Trial, n_trials: int) -> bool:
+    """Whether ``trial`` is one of the study's ``n_trials``: fewer than that many trials before
+    it (by number) are complete or running. While running ones could still fail (and free a
+    place), it waits for them; a dead worker's trial is failed by the heartbeat check."""
+    while True:
+        earlier = [
+            t for t in study.get_trials(deepcopy=False, states=_COUNTED) if t.number < trial.number
+        ]
+        if len(earlier) < n_trials:
+            return True
+        if not any(t.state is optuna.trial.TrialState.RUNNING for t in earlier):
+            return False
+        time.sleep(0.5)
+        _fail_stale_trials(study)
+
+
+def _wait_for_running(study: optuna.Study, timeout_s: float = 3600.0) -> None:
+    """Waits until no trial of the study runs (other workers finishing theirs), so that every
+    worker reports the same best trial."""
+    deadline = time.monotonic() + timeout_s
+    running = (optuna.trial.TrialState.RUNNING,)
+    while study.get_trials(deepcopy=False, states=running) and time.monotonic() < deadline:
+        time.sleep(0.5)
+        _fail_stale_trials(study)
+
+
 def run_search(
     config: SearchConfig, out_dir: Path, storage: str | None = None, n_jobs: int = 1, seed: int = 0
 ) -> optuna.Study:
-    """Runs (or continues) the study up to ``config.n_trials`` completed trials; writes
-    ``best_params.json`` in ``out_dir``."""
+    """Runs (or continues) the study up to ``config.n_trials`` completed trials, shared with any
+    other worker on the same storage; writes ``best_params.json`` in ``out_dir``.
+
+    Every worker gets its own sampler seed (``seed`` plus the trials already stored), the study
+    never completes more than ``n_trials`` (a worker's surplus trial is pruned, not run), and a
+    worker waits for the others' running trials before it reports the best.
+    """
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     out_dir.mkdir(parents=True, exist_ok=True)
     run = RunDir(out_dir)
     url = storage or run.study_url
     base = load_gait_presets()[config.preset].params
-    x0 = dict(zip(config.fields, to_normalized(base, config.fields).tolist(), strict=True))
     store = _storage(url)
-    name = study_name(config)
-    existing = optuna.create_study(
-        study_name=name, storage=store, direction="maximize", load_if_exists=True
-    )
-    _check_scoring(existing, config)
-    done_before = len(existing.trials)
+    done_before = len(prepare_study(config, store).trials)
+    # A worker on a shared storage mixes its process id into its seed, so that two workers
+    # started alike never propose the same points; a run on its own file stays reproducible.
+    worker = os.getpid() if storage is not None else 0
     study = optuna.create_study(
-        study_name=name,
+        study_name=study_name(config),
         storage=store,
-        sampler=_sampler(config, x0, seed + done_before),
+        sampler=_sampler(config, _x0(config), seed + done_before + 7919 * worker),
         direction="maximize",
         load_if_exists=True,
     )
-    if done_before == 0:
-        study.enqueue_trial(x0)  # the hand-tuned preset first: the search can only improve on it
+    name = study.study_name
 
     def objective(trial: optuna.Trial) -> float:
         x = [trial.suggest_float(f, -1.0, 1.0) for f in config.fields]
+        if not _within_budget(study, trial, config.n_trials):
+            raise optuna.TrialPruned("the study has its trials")
         params = from_normalized(x, base, config.fields)
         start = time.perf_counter()
         seeds = range(TRAINING_SEED_BASE, TRAINING_SEED_BASE + config.episodes)
@@ -217,14 +303,13 @@ def run_search(
         return result.score(config.objective)
 
     complete = optuna.trial.TrialState.COMPLETE
-    remaining = config.n_trials - len(study.get_trials(states=(complete,)))
-    if remaining > 0:
+    if len(study.get_trials(states=(complete,))) < config.n_trials:
         study.optimize(
             objective,
-            n_trials=remaining,
             n_jobs=n_jobs,
             callbacks=[optuna.study.MaxTrialsCallback(config.n_trials, states=(complete,))],
         )
+    _wait_for_running(study)
     best = study.best_trial
     params = from_normalized([best.params[f] for f in config.fields], base, config.fields)
     run.write_best_params(

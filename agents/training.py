@@ -7,11 +7,13 @@ study. Both write ``config.json`` and ``result.json`` through the run directory.
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 from agents.config import RLConfig, SearchConfig, load_method_config
 from agents.runs import RunDir
@@ -36,6 +38,7 @@ class TrainRequest:
         resume: RL: continue from the run's last checkpoint.
         storage: search: an Optuna RDB storage URL shared by many workers.
         n_jobs: search: parallel trials in this process.
+        population: search: the CMA-ES population size (overrides the config).
     """
 
     method: str
@@ -49,6 +52,7 @@ class TrainRequest:
     resume: bool = False
     storage: str | None = None
     n_jobs: int = 1
+    population: int | None = None
 
 
 def check_env_id(env_id: str) -> None:
@@ -75,6 +79,8 @@ def train(request: TrainRequest) -> None:
     else:
         if request.n_trials is not None:
             config = replace(config, n_trials=request.n_trials)
+        if request.population is not None:
+            config = replace(config, population=request.population)
         train_search(config, request)
 
 
@@ -88,20 +94,21 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
 
     run = RunDir(request.out)
     checkpoint, normalize = run.checkpoint_path, run.normalize_path
-    if run.exists() and not request.resume:
-        raise QuadGaitError(
-            f"{run.path} holds a run already: pass --resume to continue it, or another --out"
-        )
-    if request.resume and not checkpoint.exists():
-        raise QuadGaitError(f"--resume: no checkpoint in {run.path}")
-    previous = run.result()
-    run.write_config({"method": request.method, "seed": request.seed, **config.to_dict()})
+    resolved = {"method": request.method, "seed": request.seed, **config.to_dict()}
+    resume = _continues(run, resolved, request.resume)
+    previous = run.result() if resume else {}
+    run.write_config(resolved)
     venv = make_vec_env(
-        config, request.seed, normalize if request.resume else None, monitor_dir=run.monitor_dir
+        config,
+        request.seed,
+        normalize if resume else None,
+        monitor_dir=run.monitor_dir,
+        append_monitor=resume,
     )
-    if request.resume:
-        model = load_model(config, checkpoint, venv)
+    if resume:
+        model = load_model(config.algo, checkpoint, venv)
         model.set_logger(configure(str(run.tensorboard_dir), ["tensorboard"]))
+        print(f"continuing {run.path} from its checkpoint at {model.num_timesteps} steps")
     else:
         model = make_model(config, venv, request.seed, run.tensorboard_dir)
     fields = tuple(config.env_kwargs.get("gait_fields", ())) or TUNABLE_FIELDS
@@ -114,7 +121,7 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
                 remaining,
                 callback=[InfoLoggerCallback(fields), saver],
                 progress_bar=sys.stderr.isatty(),
-                reset_num_timesteps=not request.resume,
+                reset_num_timesteps=not resume,
                 tb_log_name="run",
             )
     except KeyboardInterrupt:
@@ -128,6 +135,32 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
         {"env_steps": int(model.num_timesteps), "wall_time_s": wall, "model": "model.zip"}
     )
     print(f"trained {config.algo} for {model.num_timesteps} steps: {run.model_path}")
+
+
+def _continues(run: RunDir, resolved: dict[str, Any], resume: bool) -> bool:
+    """Whether an RL run continues from its checkpoint: rerunning the command that made it
+    does (a ``kill -9`` loses at most one checkpoint interval); a different config is refused;
+    a run killed before its first checkpoint starts again."""
+    if not run.exists():
+        if resume:
+            raise QuadGaitError(f"--resume: no run in {run.path}")
+        return False
+    stored = run.config()
+    now = json.loads(json.dumps(resolved, default=str))
+    # The budget may grow (train longer); anything else would mix two experiments in one run.
+    keys = (stored.keys() | now.keys()) - {"n_timesteps"}
+    changed = sorted(k for k in keys if stored.get(k) != now.get(k))
+    if changed:
+        diff = ", ".join(f"{k}: {stored.get(k)!r} -> {now.get(k)!r}" for k in changed)
+        raise QuadGaitError(
+            f"{run.path} holds a run with other settings ({diff}); continue it with its own "
+            "settings or choose another --out"
+        )
+    if run.checkpoint_path.exists():
+        return True
+    if resume:
+        raise QuadGaitError(f"--resume: no checkpoint in {run.path}")
+    return False
 
 
 def train_search(config: SearchConfig, request: TrainRequest) -> None:

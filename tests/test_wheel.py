@@ -23,10 +23,21 @@ for env_id in sorted(quadgait_env.ENV_IDS):
     assert np.isfinite(obs).all() and np.isfinite(reward)
     env.close()
     print(env_id, "ok")
+# The console scripts, as the installed metadata declares them, on package data alone.
+from importlib.metadata import entry_points
+scripts = {e.name: e for e in entry_points(group="console_scripts") if "quadgait" in e.name}
+train = scripts["quadgait-train"].load()
+assert train(["--method", "random", "--n-trials", "2", "--out", "run"]) == 0
+evaluate = scripts["quadgait-evaluate"].load()
+args = ["--runs", "run", "--presets", "crawl", "--seeds", "1", "--episode-steps", "20"]
+assert evaluate([*args, "--no-video", "--out", "report"]) == 0
+print("scripts ok")
 """
 
 
-def test_the_wheel_installs_outside_the_repository_and_makes_every_id(tmp_path: Path) -> None:
+def test_the_wheel_installs_outside_the_repository_and_makes_every_id_and_runs_its_scripts(
+    tmp_path: Path,
+) -> None:
     wheels, site, work = tmp_path / "wheels", tmp_path / "site", tmp_path / "work"
     work.mkdir()
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
@@ -55,4 +66,6 @@ def test_the_wheel_installs_outside_the_repository_and_makes_every_id(tmp_path: 
     assert out.returncode == 0, out.stderr[-3000:]
     import quadgait_env
 
-    assert out.stdout.split() == [w for i in sorted(quadgait_env.ENV_IDS) for w in (i, "ok")]
+    lines = [line for line in out.stdout.splitlines() if line.endswith(" ok")]
+    assert lines == [f"{i} ok" for i in sorted(quadgait_env.ENV_IDS)] + ["scripts ok"]
+    assert (work / "report" / "report.json").exists()
