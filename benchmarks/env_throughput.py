@@ -107,7 +107,12 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=3000, help="agent steps per measurement")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/env_throughput.json"))
+    parser.add_argument("--smoke", action="store_true", help="seconds: 50 steps, one repeat")
     args = parser.parse_args()
+    if args.smoke:
+        args.steps, args.repeats = 50, 1
+    if args.steps < 4 or args.repeats < 1:
+        parser.error("--steps must be >= 4 and --repeats >= 1")
     results: dict[str, Any] = {}
     cases = [
         (

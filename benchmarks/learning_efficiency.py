@@ -161,7 +161,13 @@ def main() -> None:
     parser.add_argument(
         "--out", type=Path, default=Path("runs/benchmarks/learning_efficiency.json")
     )
+    parser.add_argument(
+        "--smoke", action="store_true", help="seconds: one target, tiny budgets (tests)"
+    )
     args = parser.parse_args()
+    if args.smoke:
+        args.targets, args.gait_budget, args.joints_budget = [100.0], 512, 512
+        args.chunk, args.seeds, args.episode_steps, args.search_trials = 512, 1, 20, 2
     if any(t <= 0.0 for t in args.targets) or min(args.gait_budget, args.joints_budget) < 1:
         parser.error("--targets must be > 0 cm/min and the budgets >= 1 step")
     presets = load_gait_presets()

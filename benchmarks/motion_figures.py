@@ -166,7 +166,14 @@ def main() -> None:
     parser.add_argument("--kick-trials", type=int, default=10, help="trials per kick")
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/motion_figures.json"))
+    parser.add_argument(
+        "--smoke", action="store_true", help="seconds: 2 knock-overs, 1 kick each, 1 program"
+    )
     args = parser.parse_args()
+    if args.smoke:
+        args.trials, args.kick_trials = 2, 1
+    if args.trials < 1 or args.kick_trials < 1:
+        parser.error("--trials and --kick-trials must be >= 1")
     wall = time.perf_counter()
     rng = np.random.default_rng(args.seed)
     ms = MotionSim()
@@ -210,7 +217,7 @@ def main() -> None:
             f" median {100 * k['median_distance_m']:.0f} cm, worst {k['max_off_direction_deg']:.1f}"
             f" deg off; falls detected {k['falls_detected']}"
         )
-    programs = [false_falls(seed) for seed in (0, 1, 2)]
+    programs = [false_falls(0, 4.0)] if args.smoke else [false_falls(s) for s in (0, 1, 2)]
     for p in programs:
         print(
             f"program seed {p['seed']}: {p['transitions']} transitions, falls detected"

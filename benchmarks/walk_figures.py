@@ -126,14 +126,19 @@ def main() -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--quick", action="store_true", help="fewer seeds and shorter runs")
+    parser.add_argument(
+        "--smoke", action="store_true", help="seconds: one preset, one seed, short runs (tests)"
+    )
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/walk_figures.json"))
     args = parser.parse_args()
     presets = load_gait_presets()
-    seeds = range(2) if args.quick else range(10)
+    seeds = range(1) if args.smoke else range(2) if args.quick else range(10)
+    seconds, program_s, ticks = (1.0, 2.0, 200) if args.smoke else (20.0, 60.0, 3000)
     results: dict[str, Any] = {}
     wall = time.perf_counter()
 
-    straight = {name: straight_speed(p) for name, p in presets.items()}
+    chosen = {"crawl": presets["crawl"]} if args.smoke else presets
+    straight = {name: straight_speed(p, seconds) for name, p in chosen.items()}
     results["straight"] = straight
     for name, r in straight.items():
         planned, speed = r["planned_cm_per_min"], r["speed_cm_per_min"]
@@ -143,7 +148,7 @@ def main() -> None:
             f" fell={r['fell']}, slip {slip:.2f} mm/stance"
         )
 
-    programs = [transition_program(presets["crawl"], s) for s in seeds]
+    programs = [transition_program(presets["crawl"], s, program_s) for s in seeds]
     results["program"] = programs
     for r in programs:
         jump, slip = r["max_planned_velocity_jump"], r["foot_slip_mm_per_stance"]
@@ -152,10 +157,11 @@ def main() -> None:
             f" max |dv| at a stitch {jump:.1e}, slip {slip:.2f} mm"
         )
 
+    turn_s = 2.0 if args.smoke else 8.0
     turns = {
-        "in_place_left": turning(presets["crawl"], (0.0, 0.0, 1.0)),
-        "in_place_right": turning(presets["crawl"], (0.0, 0.0, -1.0)),
-        "arc": turning(presets["crawl"], (0.05, 0.0, 0.25)),
+        "in_place_left": turning(presets["crawl"], (0.0, 0.0, 1.0), turn_s),
+        "in_place_right": turning(presets["crawl"], (0.0, 0.0, -1.0), turn_s),
+        "arc": turning(presets["crawl"], (0.05, 0.0, 0.25), turn_s),
     }
     results["turning"] = turns
     for name, r in turns.items():
@@ -168,7 +174,7 @@ def main() -> None:
             f"turn {name:<15} accepted {accepted:.3f}, measured {measured:.3f} rad/s ({err:.1f} %)"
         )
 
-    tc = tick_cost(presets["crawl"])
+    tc = tick_cost(presets["crawl"], ticks)
     results["tick_cost"] = tc
     tick_us, physics_us = tc["walker_tick_us"], tc["physics_period_us"]
     print(

@@ -1,0 +1,36 @@
+"""Every benchmark's figure command runs (``--smoke``: seconds, tiny budgets), so none rots."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BENCHMARKS = sorted(p.name for p in (ROOT / "benchmarks").glob("*.py"))
+
+#: What each benchmark's result file must hold.
+KEYS = {
+    "env_throughput.py": {"QuadGait-Speed-v0 gait, held action"},
+    "learning_efficiency.py": {"targets_cm_per_min", "gait", "joints", "search"},
+    "motion_figures.py": {"knock_overs", "kicks", "false_falls"},
+    "walk_figures.py": {"straight", "program", "turning", "tick_cost"},
+}
+
+
+def test_every_benchmark_is_covered() -> None:
+    assert set(BENCHMARKS) == set(KEYS)
+
+
+@pytest.mark.parametrize("name", BENCHMARKS)
+def test_benchmark_smoke_run_writes_its_results(name: str, tmp_path: Path) -> None:
+    out = tmp_path / "result.json"
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+    command = [sys.executable, str(ROOT / "benchmarks" / name), "--smoke", "--out", str(out)]
+    done = subprocess.run(command, capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
+    assert KEYS[name] <= set(json.loads(out.read_text()))
