@@ -22,7 +22,7 @@ import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError
-from quadgait_env.frames import to_world_xy
+from quadgait_env.frames import to_body_xy, to_world_xy
 from quadgait_env.gait._kernel import OUT, OUT_SIZE, pack_leg_constants, tick_kernel
 from quadgait_env.gait.air_path import AirPath, plan_air_path
 from quadgait_env.gait.body_path import BodyPath, StitchReport
@@ -139,7 +139,8 @@ class Walker:
 
     def planned_velocity(self) -> FloatArray:
         """(3,) the body path's planned (vx, vy, ω) now, in the body frame, m/s and rad/s."""
-        return self._path.state(self._t).velocity_b
+        _, _, th, vx, vy, w = self._path.pose_velocity(self._t)
+        return np.array([*to_body_xy(vx, vy, math.cos(th), math.sin(th)), w])
 
     def planned_state(self, nu: int = 0) -> FloatArray:
         """(3,) the body path now: pose (``nu=0``), odometry-frame velocity (1) or acceleration."""
