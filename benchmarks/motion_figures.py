@@ -36,23 +36,42 @@ from quadgait_env.robots.mjcf import MjcfOptions
 ONSET_UPRIGHT = 0.5
 
 
-def knock_over(ms: MotionSim, rng: np.random.Generator, horizon_s: float = 8.0) -> dict[str, Any]:
+#: The pushes: (force range as multiples of the robot's weight, duration s, upward elevation
+#: range in degrees). ``standard``: 25-50 N (1.6-3.1 × weight) for 0.1 s, horizontal; ``hard``:
+#: 4-7 × weight for 0.25 s, 10-40° upward, any direction (the real-world issue's shove).
+PUSHES: dict[str, tuple[tuple[float, float], float, tuple[float, float]]] = {
+    "standard": ((25.0 / 16.0, 50.0 / 16.0), 0.1, (0.0, 0.0)),
+    "hard": ((4.0, 7.0), 0.25, (10.0, 40.0)),
+}
+
+
+def knock_over(
+    ms: MotionSim, rng: np.random.Generator, horizon_s: float = 8.0, push: str = "standard"
+) -> dict[str, Any]:
     """One randomised knock-over; returns its times (s, from the push) and outcome."""
     for redraws in range(20):
-        trial = _push_once(ms, rng, horizon_s)
+        trial = _push_once(ms, rng, horizon_s, push)
         if trial is not None:
             return {**trial, "redraws": redraws}
     raise RuntimeError("20 pushes in a row did not topple the robot")
 
 
-def _push_once(ms: MotionSim, rng: np.random.Generator, horizon_s: float) -> dict[str, Any] | None:
+def _push_once(
+    ms: MotionSim, rng: np.random.Generator, horizon_s: float, push: str = "standard"
+) -> dict[str, Any] | None:
     ms.reset()
     walking = bool(rng.random() < 0.5)
     if walking:
         ms.engine.request("walk", (float(rng.uniform(0.0, 0.06)), 0.0, 0.0))
     ms.run(float(rng.uniform(0.8, 1.6)))
     angle = float(rng.uniform(0.0, 2.0 * math.pi))
-    force = float(rng.uniform(25.0, 50.0))
+    (low, high), duration, (up_low, up_high) = PUSHES[push]
+    weight = float(ms.sim.model.body_subtreemass[ms.sim.model.body("torso").id]) * 9.81
+    if push == "standard":
+        force = float(rng.uniform(25.0, 50.0))  # the historical draw, in N
+    else:
+        force = weight * float(rng.uniform(low, high))
+    elevation = math.radians(float(rng.uniform(up_low, up_high)))
     t_push = ms.sim.time
     onset = detected = walking_again = None
     states: list[str] = []
@@ -73,7 +92,13 @@ def _push_once(ms: MotionSim, rng: np.random.Generator, horizon_s: float) -> dic
         if not states or states[-1] != out.state.value:
             states.append(out.state.value)
 
-    ms.push((force * math.cos(angle), force * math.sin(angle)), 0.1, watch)
+    horizontal = force * math.cos(elevation)
+    vector = (
+        horizontal * math.cos(angle),
+        horizontal * math.sin(angle),
+        force * math.sin(elevation),
+    )
+    ms.push(vector, duration, watch)
     while ms.sim.time - t_push < horizon_s:
         watch(ms.tick())
         if walking_again is not None and ms.sim.time - t_push - walking_again > 1.0:
@@ -87,6 +112,8 @@ def _push_once(ms: MotionSim, rng: np.random.Generator, horizon_s: float) -> dic
     return {
         "walking_before": walking,
         "force_n": force,
+        "force_body_weights": force / weight,
+        "elevation_deg": math.degrees(elevation),
         "direction_deg": math.degrees(angle),
         "onset_s": onset,
         "detected_s": detected,
@@ -167,6 +194,12 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/motion_figures.json"))
     parser.add_argument(
+        "--push",
+        choices=sorted(PUSHES),
+        default="standard",
+        help="knock-over pushes: standard (25-50 N, 0.1 s) or hard (4-7 x weight, 0.25 s, upward)",
+    )
+    parser.add_argument(
         "--smoke", action="store_true", help="seconds: 2 knock-overs, 1 kick each, 1 program"
     )
     args = parser.parse_args()
@@ -177,10 +210,11 @@ def main() -> None:
     wall = time.perf_counter()
     rng = np.random.default_rng(args.seed)
     ms = MotionSim()
-    trials = [knock_over(ms, rng) for _ in range(args.trials)]
+    trials = [knock_over(ms, rng, push=args.push) for _ in range(args.trials)]
     delays = [t["detection_delay_s"] for t in trials if t["detection_delay_s"] is not None]
     recoveries = [t["recovery_s"] for t in trials if t["recovery_s"] is not None]
     knock = {
+        "push": args.push,
         "trials": len(trials),
         "success_rate": float(np.mean([t["success"] for t in trials])),
         "detected_within_0_3_s": float(np.mean([t["detected_in_time"] for t in trials])),

@@ -205,12 +205,13 @@ class MotionSim(ControlLoop[MotionOutput]):
 
     def push(
         self,
-        force_xy: tuple[float, float],
+        force: tuple[float, float] | tuple[float, float, float],
         duration_s: float,
         on_tick: Callable[[MotionOutput], None] | None = None,
     ) -> None:
-        """Ticks for ``duration_s`` while a horizontal force (world x, y, N) pushes the trunk."""
-        self.sim.push_trunk((float(force_xy[0]), float(force_xy[1]), 0.0))
+        """Ticks for ``duration_s`` while a force (world x, y[, z], N) pushes the trunk."""
+        fz = float(force[2]) if len(force) > 2 else 0.0  # type: ignore[misc]
+        self.sim.push_trunk((float(force[0]), float(force[1]), fz))
         try:
             self.run_ticks(max(1, round(duration_s / self.control_dt)), on_tick=on_tick)
         finally:
