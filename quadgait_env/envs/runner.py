@@ -210,7 +210,7 @@ class MotionSim(ControlLoop[MotionOutput]):
         on_tick: Callable[[MotionOutput], None] | None = None,
     ) -> None:
         """Ticks for ``duration_s`` while a force (world x, y[, z], N) pushes the trunk."""
-        fz = float(force[2]) if len(force) > 2 else 0.0  # type: ignore[misc]
+        fz = float(force[2]) if len(force) > 2 else 0.0
         self.sim.push_trunk((float(force[0]), float(force[1]), fz))
         try:
             self.run_ticks(max(1, round(duration_s / self.control_dt)), on_tick=on_tick)
