@@ -100,6 +100,55 @@ def record_controls(env: gym.Env, steps: int, policy: str) -> tuple[Any, list[np
     return start, controls
 
 
+def _vec_rate(venv: Any, steps: int) -> float:
+    venv.reset()
+    action = np.zeros((venv.num_envs, *venv.action_space.shape), dtype=np.float32)
+    for _ in range(min(50, steps)):
+        venv.step(action)
+    start = time.perf_counter()
+    for _ in range(steps):
+        venv.step(action)
+    return steps * venv.num_envs / (time.perf_counter() - start)
+
+
+def _echo(conn: Any) -> None:
+    while (message := conn.recv()) is not None:
+        conn.send(message)
+
+
+def vec_env_scaling(steps: int) -> dict[str, float]:
+    """Agent steps per second of one env (DummyVecEnv) and of SubprocVecEnv with two workers,
+    held gait action; and the machine's pipe round trip, which SubprocVecEnv pays every step."""
+    import multiprocessing
+
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    one = make_vec_env("quadgait_env:QuadGait-Speed-v0", n_envs=1, vec_env_cls=DummyVecEnv)
+    one_rate = _vec_rate(one, steps)
+    one.close()
+    two = make_vec_env("quadgait_env:QuadGait-Speed-v0", n_envs=2, vec_env_cls=SubprocVecEnv)
+    two_rate = _vec_rate(two, steps)
+    two.close()
+    parent, child = multiprocessing.Pipe()
+    echo = multiprocessing.Process(target=_echo, args=(child,))
+    echo.start()
+    payload = (np.zeros(60, dtype=np.float32), 0.0, False, {f"k{i}": 0.0 for i in range(30)})
+    start = time.perf_counter()
+    for _ in range(500):
+        parent.send(payload)
+        parent.recv()
+    round_trip = (time.perf_counter() - start) / 500
+    parent.send(None)
+    echo.join()
+    return {
+        "one_env_steps_per_s": one_rate,
+        "subproc_2_steps_per_s": two_rate,
+        "speedup": two_rate / one_rate,
+        "pipe_round_trip_us": 1e6 * round_trip,
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -173,6 +222,13 @@ def main() -> None:
             f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}"
         )
         env.close()
+    results["vec_env"] = vec_env_scaling(args.steps)
+    v = results["vec_env"]
+    print(
+        f"SubprocVecEnv x2 {v['subproc_2_steps_per_s']:.0f} agent steps/s vs one env "
+        f"{v['one_env_steps_per_s']:.0f}/s: {v['speedup']:.2f}x (pipe round trip "
+        f"{v['pipe_round_trip_us']:.0f} us)"
+    )
     write_json_atomic(args.out, results)
     print(f"written {args.out}")
 

@@ -15,7 +15,7 @@ BENCHMARKS = sorted(p.name for p in (ROOT / "benchmarks").glob("*.py"))
 
 #: What each benchmark's result file must hold.
 KEYS = {
-    "env_throughput.py": {"QuadGait-Speed-v0 gait, held action"},
+    "env_throughput.py": {"QuadGait-Speed-v0 gait, held action", "vec_env"},
     "learning_efficiency.py": {"targets_cm_per_min", "gait", "joints", "search"},
     "motion_figures.py": {"knock_overs", "kicks", "false_falls"},
     "walk_figures.py": {"straight", "program", "turning", "tick_cost"},
