@@ -1,13 +1,15 @@
-"""The walker issue's figures, measured in MuJoCo (run outside CI; about 2-4 minutes).
+"""The walker issue's figures, measured in MuJoCo (about half a minute; ``--smoke`` in CI).
 
-    python benchmarks/walk_figures.py [--quick] [--out runs/benchmarks/walk_figures.json]
+    python benchmarks/walk_figures.py [--quick | --smoke] [--out runs/benchmarks/walk_figures.json]
 
 1. Straight-line speed of each hand-tuned preset (``quadgait_env/presets/ers210.yaml``; 20 s
    after a 2 s start, cm/min, fall, foot slip).
 2. The transition program (scripted tour + 60 s of random transitions) over several seeds: falls,
    transitions, the largest jump of the planned body velocity at a stitch, foot slip.
 3. Turning in place and on an arc: measured ω against the accepted request at steady state.
-4. The walker's ``tick`` cost against the physics of one control period (four 2 ms steps),
+4. The stance spread at each preset's fastest accepted turn in place: the mean |y| of the paws
+   in contact over that of the robot standing (the seed's spread: up to +20 % in fast turns).
+5. The walker's ``tick`` cost against the physics of one control period (four 2 ms steps),
    measured side by side in one run.
 """
 
@@ -22,6 +24,7 @@ import numpy as np
 
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
+from quadgait_env.frames import to_body
 from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import GaitPreset, load_gait_presets
@@ -94,6 +97,38 @@ def turning(
         "accepted_omega": float(accepted[2]),
         "measured_omega": measured,
         "relative_error": abs(measured - float(accepted[2])) / abs(float(accepted[2])),
+    }
+
+
+def spread(preset: GaitPreset, seconds: float = 6.0) -> dict[str, float]:
+    """The stance width turning in place at the gait's fastest accepted turn, over the width
+    standing: the mean |y| of the paws in contact, in the trunk's heading frame (seed §2.3:
+    "the maximum spread was 20 %, occurring during fast turning")."""
+
+    def width(ws: WalkerSim, ticks: int) -> float:
+        samples = []
+        for _ in range(ticks):
+            ws.tick()
+            yaw = ws.sim.torso_yaw()
+            trunk = ws.sim.torso_position()
+            for paw, down in zip(ws.sim.paw_positions(), ws.sim.paw_contacts(), strict=True):
+                if down:
+                    samples.append(abs(float(to_body(paw[:2] - trunk[:2], yaw)[1])))
+        return float(np.mean(samples))
+
+    standing = _sim(preset)
+    still = width(standing, round(1.0 / standing.control_dt))
+    ws = _sim(preset)
+    fastest = float(ws.walker.max_velocity()[2])
+    ws.walker.request(velocity=(0.0, 0.0, fastest))
+    ws.run(3.0)
+    turning = width(ws, round(seconds / ws.control_dt))
+    return {
+        "fastest_turn_radps": fastest,
+        "turn_spread": preset.params.turn_spread,
+        "width_standing_m": still,
+        "width_turning_m": turning,
+        "spread_factor": turning / still,
     }
 
 
@@ -172,6 +207,14 @@ def main() -> None:
         )
         print(
             f"turn {name:<15} accepted {accepted:.3f}, measured {measured:.3f} rad/s ({err:.1f} %)"
+        )
+
+    spreads = {name: spread(p, 2.0 if args.smoke else 6.0) for name, p in chosen.items()}
+    results["spread"] = spreads
+    for name, r in spreads.items():
+        print(
+            f"spread {name:<11} at {r['fastest_turn_radps']:.3f} rad/s: stance x"
+            f"{r['spread_factor']:.3f} (turn_spread {r['turn_spread']:.2f})"
         )
 
     tc = tick_cost(presets["crawl"], ticks)

@@ -18,7 +18,7 @@ KEYS = {
     "env_throughput.py": {"QuadGait-Speed-v0 gait, held action", "vec_env"},
     "learning_efficiency.py": {"targets_cm_per_min", "gait", "joints", "search"},
     "motion_figures.py": {"knock_overs", "kicks", "false_falls"},
-    "walk_figures.py": {"straight", "program", "turning", "tick_cost"},
+    "walk_figures.py": {"straight", "program", "turning", "spread", "tick_cost"},
 }
 
 
