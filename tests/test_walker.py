@@ -183,3 +183,63 @@ def test_bad_config_raises() -> None:
         WalkerConfig.from_dict({"servo_speed_scale": 1.0})
     with pytest.raises(ConfigError, match="allowed"):
         Walker("aibo-ers7000")
+
+
+def _seed_walker() -> Walker:
+    return Walker(params=GaitParams(), config=WalkerConfig(schedule="seed"))
+
+
+def test_seed_schedule_stands_on_all_feet_for_a_zero_request() -> None:
+    walker = _seed_walker()
+    assert walker.params.beta == 1.0 and walker.params.cycle_time_s == 1.5
+    walker.request(velocity=(0.0, 0.0, 0.0))
+    for _ in range(round(5.0 / DT)):
+        out = walker.tick(DT)
+    assert walker.counters.lift_offs == 0 and out.down.all()
+    # Walking, then stopping again: β goes back to 1 and the legs stop lifting off.
+    walker.request(velocity=(0.03, 0.0, 0.0))
+    for _ in range(round(3.0 / DT)):
+        walker.tick(DT)
+    assert walker.params.beta == GaitParams().beta and walker.counters.lift_offs > 0
+    walker.request(velocity=(0.0, 0.0, 0.0))
+    for _ in range(round(2.0 / DT)):
+        walker.tick(DT)
+    lifted = walker.counters.lift_offs
+    for _ in range(round(3.0 / DT)):
+        out = walker.tick(DT)
+    assert walker.params.beta == 1.0 and walker.counters.lift_offs == lifted and out.down.all()
+
+
+def test_seed_schedule_lengthens_the_cycle_for_slow_requests() -> None:
+    fastest = _seed_walker().max_velocity()
+    cycles = []
+    for fraction in (0.05, 0.3, 0.6, 1.0, 2.0):
+        walker = _seed_walker()
+        walker.request(velocity=(fraction * fastest[0], 0.0, 0.0))
+        cycles.append(walker.params.cycle_time_s)
+    assert cycles[0] == pytest.approx(1.5 - 0.3 * 0.05)
+    assert cycles == sorted(cycles, reverse=True)  # faster requests, shorter cycles
+    assert cycles[3] == pytest.approx(1.2) and cycles[4] == pytest.approx(1.2)
+    # A turn counts by its turning rate, as the seed's "curvature".
+    turning = _seed_walker()
+    turning.request(velocity=(0.0, 0.0, 0.5 * fastest[2]))
+    assert turning.params.cycle_time_s == pytest.approx(1.35)
+    # The cycle changes by interpolation, as any set_params: no phase jump.
+    walker = _seed_walker()
+    walker.request(velocity=(fastest[0], 0.0, 0.0))
+    assert walker.cycle_time_now() == pytest.approx(1.5)
+    for _ in range(round(walker.config.param_transition_s / DT) + 1):
+        walker.tick(DT)
+    assert walker.cycle_time_now() == pytest.approx(1.2)
+
+
+def test_seed_schedule_keeps_the_gait_parameters_set_by_set_params() -> None:
+    walker = _seed_walker()
+    walker.set_params(GaitParams(beta=0.8, step_height_m=0.02))
+    assert walker.params.beta == 1.0 and walker.params.step_height_m == 0.02  # standing
+    walker.request(velocity=(0.02, 0.0, 0.0))
+    assert walker.params.beta == 0.8 and 1.2 < walker.params.cycle_time_s < 1.5
+    with pytest.raises(ConfigError, match="walker schedule"):
+        WalkerConfig(schedule="sometimes")
+    with pytest.raises(ConfigError, match="schedule_cycle_time_s"):
+        WalkerConfig(schedule_cycle_time_s=(1.5, 1.2))

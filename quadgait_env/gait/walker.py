@@ -31,7 +31,9 @@ from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.legs import Legs, LegsSnapshot
 from quadgait_env.gait.params import GaitParams, check_params
 from quadgait_env.gait.placement import place_foot, spread_factor
+from quadgait_env.gait.schedule import scheduled_params
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
+from quadgait_env.gait.sway import support_shift, unit_neutrals
 from quadgait_env.gait.walker_types import StitchEvent, WalkerConfig, WalkerCounters, WalkerOutput
 from quadgait_env.robots import RobotDescription, get_robot
 
@@ -39,7 +41,6 @@ __all__ = ["StitchEvent", "Walker", "WalkerConfig", "WalkerCounters", "WalkerOut
 
 FloatArray = npt.NDArray[np.float64]
 
-_TWO_PI = 2.0 * math.pi
 _Q, _POSE, _VEL = OUT["joint_targets"], OUT["body_pose"], OUT["body_velocity"]
 _FEET_B, _FEET_W = OUT["feet_b"], OUT["feet_w"]
 _SHIFT, _PHASE = OUT["trunk_offset_b"], OUT["leg_phase"]
@@ -74,7 +75,9 @@ class Walker:
         self._leg_constants = pack_leg_constants(self.kinematics)
         self._speed_limit = GaitSpeedLimit(self.kinematics)
         self._step_dt, self._step_max = 0.0, self.robot.servo_step_max(0.0)[: 3 * N_LEGS]
-        self.reset(params or GaitParams())
+        #: The gait parameters as set; `params` are those in force (the schedule's β and cycle).
+        self._base = params or GaitParams()
+        self.reset(self._base)
 
     # ---------------------------------------------------------------- state
     def reset(
@@ -86,17 +89,18 @@ class Walker:
         """Standing still on the neutral stance at ``pose``; returns the standing output."""
         if params is not None:
             check_params(params)
-            self.params = params
-        p = self.params
+            self._base = params
+        self._speed_limit.update(self._base)
+        # With the seed's schedule a robot with no request stands on all four feet (β = 1).
+        self.params = p = scheduled_params(np.zeros(3), self._base, self._speed_limit, self.config)
         self._path.reset(t, pose)
         self._t = float(t)
         self._clock = GaitClock(p.beta, p.cycle_time_s, p.phase_offsets, t)
         self._height = Ramp(p.body_height_m, t)
         self._pitch = Ramp(p.body_pitch_rad, t)
         self._sway = Ramp(p.sway_m, t)
-        self._neutral_dirs = self._unit_neutrals(p)
+        self._neutral_dirs = unit_neutrals(p)
         self._requested: FloatArray | None = None
-        self._speed_limit.update(p)
         x, y, th = self._path.evaluate(t)
         c, s = math.cos(th), math.sin(th)
         feet_w = np.zeros((N_LEGS, 3))
@@ -208,6 +212,10 @@ class Walker:
         """Stitches a twist scaled to the gait; ``replan``: the walker re-plans an earlier
         request for a new gait (a stitch, but not a new clamped request)."""
         twist, clamped = self._path.clamp_velocity(velocity)
+        if not replan and self.config.schedule != "fixed":
+            timed = scheduled_params(twist, self._base, self._speed_limit, self.config)
+            if timed != self.params:
+                self._retime(timed)
         if scale is None:
             scale = self.gait_speed_scale(twist)
         scaled = twist * scale
@@ -239,11 +247,24 @@ class Walker:
         )
 
     def max_velocity(self) -> FloatArray:
-        """(3,) the largest ``(vx, vy, ω)`` the current gait walks, each on its own, m/s, rad/s."""
-        limits = np.array(self.config.path.max_velocity)
-        return np.array(
-            [limits[i] * self.gait_speed_scale(np.eye(3)[i] * limits[i]) for i in range(3)]
-        )
+        """(3,) the largest ``(vx, vy, ω)`` the current gait walks, each on its own, m/s, rad/s
+        (with the seed's schedule: at its fastest cycle)."""
+        cfg = self.config
+        params = self.params
+        if cfg.schedule != "fixed":
+            params = self._base.replace(cycle_time_s=cfg.schedule_cycle_time_s[0])
+        limits = np.array(cfg.path.max_velocity)
+        scales = [
+            self._speed_limit.scale(
+                np.eye(3)[i] * limits[i],
+                params,
+                cfg.swing_speed_margin,
+                cfg.max_reach_m,
+                cfg.min_swing_fraction,
+            )
+            for i in range(3)
+        ]
+        return np.asarray(limits * np.array(scales))
 
     def set_params(self, params: GaitParams) -> None:
         """New gait parameters from now.
@@ -253,19 +274,13 @@ class Walker:
         cycles; the rest replace at once and take effect at each leg's next lift-off.
         """
         check_params(params)
-        if params == self.params:
-            return
-        cfg = self.config
-        t = self._t
-        span = cfg.param_transition_s
-        cycles = cfg.pattern_transition_cycles * max(params.cycle_time_s, self._clock.cycle_time(t))
-        self._clock.set_timing(params.beta, params.cycle_time_s, params.phase_offsets, span, cycles)
-        self._height.retarget(t, params.body_height_m, span)
-        self._pitch.retarget(t, params.body_pitch_rad, span)
-        self._sway.retarget(t, params.sway_m, span)
-        self._neutral_dirs = self._unit_neutrals(params)
-        self.params = params
+        self._base = params
         self._speed_limit.update(params)
+        request = np.zeros(3) if self._requested is None else self._requested
+        timed = scheduled_params(request, params, self._speed_limit, self.config)
+        if timed == self.params:
+            return
+        self._retime(timed)
         if self._requested is not None:
             # The new gait may walk the last request faster or slower: re-plan toward it.
             scale = self.gait_speed_scale(self._requested)
@@ -274,13 +289,18 @@ class Walker:
             if any(abs(a - b) > 1e-12 for a, b in zip(target, now, strict=True)):
                 self._request_twist(self._requested, scale, replan=True)
 
-    @staticmethod
-    def _unit_neutrals(params: GaitParams) -> list[tuple[float, float]]:
-        out = []
-        for x, y in params.neutral_b().tolist():
-            norm = math.hypot(x, y)
-            out.append((x / norm, y / norm))
-        return out
+    def _retime(self, params: GaitParams) -> None:
+        """Gait parameters in force from now, interpolated (`set_params`), no re-plan."""
+        cfg = self.config
+        t = self._t
+        span = cfg.param_transition_s
+        cycles = cfg.pattern_transition_cycles * max(params.cycle_time_s, self._clock.cycle_time(t))
+        self._clock.set_timing(params.beta, params.cycle_time_s, params.phase_offsets, span, cycles)
+        self._height.retarget(t, params.body_height_m, span)
+        self._pitch.retarget(t, params.body_pitch_rad, span)
+        self._sway.retarget(t, params.sway_m, span)
+        self._neutral_dirs = unit_neutrals(params)
+        self.params = params
 
     # ------------------------------------------------------------------ tick
     def tick(self, dt: float) -> WalkerOutput:
@@ -326,7 +346,9 @@ class Walker:
         # which each output field is a view (a fresh buffer per tick: outputs never alias).
         t = self._t
         pose_velocity = self._path.pose_velocity(t)
-        shift_x, shift_y = self._support_shift(t, psi)
+        shift_x, shift_y = support_shift(
+            self._sway(t), self._clock.beta(t), self._neutral_dirs, psi
+        )
         height = self._height(t)
         pitch = self._pitch(t)
         limit = dt is not None and self._has_q
@@ -368,24 +390,3 @@ class Walker:
             self.counters,
         )
         return self._last
-
-    def _support_shift(self, t: float, psi: list[float]) -> tuple[float, float]:
-        """Body-frame (x, y) shift of the trunk toward the support polygon, m.
-
-        Each leg pushes the trunk away from its neutral point with a smooth bump centred on the
-        middle of its swing (leg phases ``psi``), so the centre of mass moves into the triangle
-        of the feet that stay down; for symmetric gaits (trot) the bumps of the paired legs
-        cancel.
-        """
-        amp = self._sway(t)
-        if amp == 0.0:
-            return 0.0, 0.0
-        centre = (1.0 - self._clock.beta(t)) / 2.0
-        cos = math.cos
-        sx = sy = 0.0
-        for (nx, ny), phase in zip(self._neutral_dirs, psi, strict=True):
-            bump = 0.5 + 0.5 * cos(_TWO_PI * (phase - centre))
-            bump *= bump
-            sx -= bump * nx
-            sy -= bump * ny
-        return amp * sx, amp * sy

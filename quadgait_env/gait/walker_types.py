@@ -9,7 +9,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.errors import check_in_range
+from quadgait_env.errors import check_choice, check_in_range
 from quadgait_env.gait.body_path import BodyPathLimits
 from quadgait_env.schema import from_mapping
 
@@ -32,6 +32,12 @@ class WalkerConfig:
         max_reach_m: the farthest a placement may put a foot from its neutral point (body frame
             at touchdown).
         min_swing_fraction: when ``1 - β`` is below this, legs stay down (β = 1 is standing).
+        schedule: ``"fixed"`` (default): β and cycle time are the gait parameters' own;
+            ``"seed"``: the seed's schedule (§2.3, `quadgait_env.gait.schedule`) sets them by
+            the request: the cycle time from ``schedule_cycle_time_s[1]`` for the slowest walk
+            to ``schedule_cycle_time_s[0]`` for the fastest, β the gait's while walking and 1
+            when stopped.
+        schedule_cycle_time_s: (fastest, slowest) cycle time of the seed's schedule, s.
         swing_speed_margin: the gait speed limit (`Walker.gait_speed_scale`) keeps the air
             path's peak foot speed at this fraction of what the servos allow at the neutral
             stance (the rest is headroom for the lift and for poses away from neutral).
@@ -43,6 +49,8 @@ class WalkerConfig:
     max_reach_m: float = 0.065
     min_swing_fraction: float = 0.02
     swing_speed_margin: float = 0.8
+    schedule: str = "fixed"
+    schedule_cycle_time_s: tuple[float, float] = (1.2, 1.5)
 
     def __post_init__(self) -> None:
         check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
@@ -50,6 +58,11 @@ class WalkerConfig:
         check_in_range("max_reach_m", self.max_reach_m, 1e-3, 1.0)
         check_in_range("min_swing_fraction", self.min_swing_fraction, 0.0, 0.5)
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
+        check_choice("walker schedule", self.schedule, ("fixed", "seed"))
+        fastest, slowest = (float(v) for v in self.schedule_cycle_time_s)
+        check_in_range("schedule_cycle_time_s (fastest)", fastest, 0.3, 2.5)
+        check_in_range("schedule_cycle_time_s (slowest)", slowest, fastest, 2.5)
+        object.__setattr__(self, "schedule_cycle_time_s", (fastest, slowest))
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> WalkerConfig:

@@ -27,3 +27,11 @@ trot_fast:
   description: The fastest trot found by hand (β 0.5, cycle 0.4 s, lower trunk).
   params: {pattern: trot, beta: 0.5, cycle_time_s: 0.4, body_height_m: 0.105, sway_m: 0.0}
   walker: {swing_speed_margin: 1.0}
+
+crawl_seed:
+  description: >-
+    The seed's own schedule on its crawl (§2.3): the cycle time from 1.5 s at the slowest walk to
+    1.2 s at the fastest, by the request's speed and turning rate; β 0.75 walking, 1 (all feet
+    down) when stopped. The hand-designed baseline for learned parameter schedules.
+  params: {pattern: crawl, beta: 0.75, cycle_time_s: 1.2}
+  walker: {swing_speed_margin: 0.8, schedule: seed}
