@@ -19,6 +19,7 @@ KEYS = {
     "learning_efficiency.py": {"targets_cm_per_min", "gait", "joints", "search"},
     "motion_figures.py": {"knock_overs", "kicks", "false_falls"},
     "walk_figures.py": {"straight", "program", "turning", "spread", "tick_cost"},
+    "seed_schedule.py": {"crawl", "crawl_seed"},
 }
 
 
