@@ -373,3 +373,47 @@ def test_motion_keywords_are_validated() -> None:
         gym.make("QuadGait-Speed-v0", action_mode="joints", recover=True)
     with pytest.raises(ConfigError, match="recover must be True or False"):
         gym.make("QuadGait-Speed-v0", recover="yes")
+
+
+@pytest.mark.parametrize(("preset", "fraction"), [("crawl", 1.0), ("trot", 0.5)])
+def test_a_cycle_decision_lasts_one_gait_cycle(preset: str, fraction: float) -> None:
+    env = gym.make("QuadGait-Speed-v0", decision="cycle", preset=preset, max_episode_steps=20)
+    u = env.unwrapped
+    env.reset(seed=0)
+    cycle = u.walker.cycle_time_now()
+    t0 = u.sim.time
+    _, reward, terminated, _, info = env.step(np.zeros(6, dtype=np.float32))
+    # One cycle of the gait in force (half for the trot, whose legs move in pairs), in ticks.
+    expected = round(fraction * cycle / 0.008) * 0.008
+    assert not terminated
+    assert u.sim.time - t0 == pytest.approx(expected, abs=1e-9)
+    assert info["t"] == pytest.approx(expected, abs=1e-9)
+    assert sum(v for k, v in info.items() if k.startswith("reward_")) == pytest.approx(reward)
+
+
+def test_a_cycle_decision_sums_the_rewards_of_its_sub_steps() -> None:
+    # The trot's half cycle (0.2 s) is five sub-steps of five ticks: the same physics, the same
+    # requests and the same rewards as five fixed steps of five ticks.
+    kwargs = {"preset": "trot", "agent_step_ticks": 5}
+    cycle = gym.make("QuadGait-Track-v0", decision="cycle", **kwargs)
+    fixed = gym.make("QuadGait-Track-v0", **kwargs)
+    cycle.reset(seed=3)
+    fixed.reset(seed=3)
+    action = np.zeros(6, dtype=np.float32)  # the preset's gait: its cycle stays 0.4 s
+    for _ in range(3):
+        _, reward, *_, info = cycle.step(action)
+        total = sum(float(fixed.step(action)[1]) for _ in range(5))
+        assert reward == pytest.approx(total, rel=1e-9, abs=1e-12)
+    assert info["t"] == pytest.approx(0.6)
+    np.testing.assert_allclose(cycle.unwrapped.sim.data.qpos, fixed.unwrapped.sim.data.qpos)
+
+
+def test_check_env_passes_for_cycle_decisions() -> None:
+    from gymnasium.utils.env_checker import check_env as gym_check
+    from stable_baselines3.common.env_checker import check_env as sb3_check
+
+    env = gym.make("QuadGait-Track-v0", decision="cycle", max_episode_steps=5)
+    gym_check(env.unwrapped, skip_render_check=True)
+    sb3_check(gym.make("QuadGait-Track-v0", decision="cycle", max_episode_steps=5))
+    with pytest.raises(ConfigError, match="decision"):
+        gym.make("QuadGait-Speed-v0", decision="sometimes")

@@ -98,6 +98,11 @@ class EnvConfig:
         agent_step_ticks: control ticks per agent step (1 tick = ``control_dt_s``; default 4 =
             32 ms, the AIBO's output buffer and sensor period: ~37 decisions per crawl cycle,
             many more than the seed's four transitions per cycle).
+        decision: ``"fixed"`` (default): an agent step lasts ``agent_step_ticks``; ``"cycle"``:
+            one gait cycle in force when the step starts (half a cycle for gaits that move their
+            legs in pairs: trot, pace, bound), run as sub-steps of about ``agent_step_ticks``
+            whose rewards are summed (a gait parameter acts over a cycle, so that is where a
+            policy choosing gaits gets its signal).
         control_dt_s: the control tick, the walker's period (the AIBO's 8 ms motion frame).
         physics_dt_s: the physics step; ``control_dt_s`` must be a whole multiple of it.
         gait_fields: the gait parameters a ``gait`` / ``full`` action sets, in action order.
@@ -128,6 +133,7 @@ class EnvConfig:
     preset: str = "crawl"
     servo_speed_scale: float = 1.0
     agent_step_ticks: int = 4
+    decision: str = "fixed"
     control_dt_s: float = 0.008
     physics_dt_s: float = 0.002
     gait_fields: tuple[str, ...] = TUNABLE_FIELDS
@@ -154,6 +160,7 @@ class EnvConfig:
                 f"agent_step_ticks must be a whole number of ticks, got {self.agent_step_ticks!r}"
             )
         check_in_range("agent_step_ticks", self.agent_step_ticks, 1, 1000)
+        check_choice("decision", self.decision, ("fixed", "cycle"))
         check_in_range("control_dt_s", self.control_dt_s, 1e-4, 0.1)
         check_in_range("physics_dt_s", self.physics_dt_s, 1e-4, 0.02)
         ratio = self.control_dt_s / self.physics_dt_s

@@ -8,6 +8,7 @@ tick loop (`runner.ControlLoop`), the task (`tasks/`), observations and reward t
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from typing import Any
 
@@ -191,34 +192,60 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     def step(
         self, action: npt.ArrayLike
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        """One agent step; out-of-range action entries are clipped to [-1, 1]."""
+        """One agent step (with ``decision="cycle"`` one gait cycle, its reward summed over
+        its sub-steps); out-of-range action entries are clipped to [-1, 1]."""
         cfg, sim, task = self.config, self.sim, self.task
-        a = self.actions.check(action)
-        start_w, start_yaw = sim.torso_position()[:2], sim.torso_yaw()
+        decoded = self.actions.decode(self.actions.check(action))
         command = task.command(sim, self._episode_t)
-        decoded = self.actions.decode(a)
         self.controller.apply(decoded, command)
-        power = self.loop.run_ticks(cfg.agent_step_ticks, self.on_substep)
-        self._episode_t += cfg.agent_dt_s
-        state = self._measure(start_w, start_yaw, power, decoded.rate)
-        task.update(sim, state)
-        terms = weighted_terms(task.terms, task.weights, state, command)
+        terms: dict[str, float] = {}
+        for k, ticks in enumerate(self._tick_plan()):
+            if k > 0:  # the same action, the task's command of the moment
+                command = task.command(sim, self._episode_t)
+                self.controller.apply(dataclasses.replace(decoded, gait=None), command)
+            state = self._run(ticks, decoded.rate if k == 0 else 0.0)
+            for name, value in weighted_terms(task.terms, task.weights, state, command).items():
+                terms[name] = terms.get(name, 0.0) + value
+            terminated = (state.fell and not cfg.recover) or task.success(sim)
+            if terminated:
+                break
         reward = 0.0
         for value in terms.values():
             reward += value
-        terminated = (state.fell and not cfg.recover) or task.success(sim)
-        return (
-            self._observe(),
-            float(reward),
-            bool(terminated),
-            False,
-            self._info(command, state, terms),
-        )
+        info = self._info(command, state, terms)
+        return self._observe(), float(reward), bool(terminated), False, info
+
+    def _tick_plan(self) -> list[int]:
+        """Control ticks of each sub-step of this agent step: ``agent_step_ticks`` once, or
+        (``decision="cycle"``) the gait cycle in force (half of it for a gait that moves its
+        legs in pairs) cut into sub-steps of about ``agent_step_ticks``."""
+        cfg = self.config
+        if cfg.decision == "fixed":
+            return [cfg.agent_step_ticks]
+        walker = self.walker
+        cycle = walker.cycle_time_now() if walker is not None else self.base_params.cycle_time_s
+        params = walker.params if walker is not None else self.base_params
+        if len({round(o, 6) for o in params.phase_offsets}) <= 2:
+            cycle /= 2.0
+        total = max(1, round(cycle / cfg.control_dt_s))
+        parts = max(1, round(total / cfg.agent_step_ticks))
+        return [total // parts + (1 if k < total % parts else 0) for k in range(parts)]
+
+    def _run(self, ticks: int, action_rate: float) -> StepState:
+        """Runs ``ticks`` control ticks; measures them and advances the task."""
+        sim = self.sim
+        start_w, start_yaw = sim.torso_position()[:2], sim.torso_yaw()
+        power = self.loop.run_ticks(ticks, self.on_substep)
+        dt = ticks * self.config.control_dt_s
+        self._episode_t += dt
+        state = self._measure(start_w, start_yaw, power, action_rate, dt)
+        self.task.update(sim, state)
+        return state
 
     def _measure(
-        self, start_w: FloatArray, start_yaw: float, power: float, action_rate: float
+        self, start_w: FloatArray, start_yaw: float, power: float, action_rate: float, dt: float
     ) -> StepState:
-        sim, dt = self.sim, self.config.agent_dt_s
+        sim = self.sim
         pos, yaw = sim.torso_position(), sim.torso_yaw()
         moved = to_body((pos[:2] - start_w) / dt, start_yaw)
         velocity = np.array([moved[0], moved[1], wrap_angle(yaw - start_yaw) / dt])
