@@ -12,8 +12,11 @@ same points again.
 
 from __future__ import annotations
 
+import contextlib
+import datetime
 import json
 import os
+import socket
 import time
 import warnings
 from dataclasses import dataclass
@@ -216,12 +219,24 @@ def _x0(config: SearchConfig) -> dict[str, float]:
 
 
 _COUNTED = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.RUNNING)
+#: The user attribute a worker's objective sets first: a running trial without it whose worker
+#: died never had a heartbeat either.
+_STARTED = "started_by"
 
 
 def _fail_stale_trials(study: optuna.Study) -> None:
+    """Fails the trials of dead workers: those whose heartbeat stopped (Optuna's check), and
+    those of a worker killed before its trial's first heartbeat (never marked as started by
+    the objective, and older than the grace period)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
         optuna.storages.fail_stale_trials(study)
+    cutoff = datetime.datetime.now() - datetime.timedelta(seconds=GRACE_PERIOD_S)
+    for t in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
+        started = t.datetime_start
+        if _STARTED not in t.user_attrs and started is not None and started < cutoff:
+            with contextlib.suppress(ValueError, RuntimeError):  # another worker was first
+                study.tell(t.number, state=optuna.trial.TrialState.FAIL)
 
 
 def _within_budget(study: optuna.Study, trial: optuna.Trial, n_trials: int) -> bool:
@@ -280,6 +295,7 @@ def run_search(
     name = study.study_name
 
     def objective(trial: optuna.Trial) -> float:
+        trial.set_user_attr(_STARTED, f"{socket.gethostname()}:{os.getpid()}")
         x = [trial.suggest_float(f, -1.0, 1.0) for f in config.fields]
         if not _within_budget(study, trial, config.n_trials):
             raise optuna.TrialPruned("the study has its trials")

@@ -1,8 +1,9 @@
 """quadgait: the Bruce-Lenser-Veloso parametric walk engine driving a MuJoCo quadruped.
 
-``import quadgait_env`` registers the Gymnasium ids ``QuadGait-Speed-v0``, ``QuadGait-Track-v0``
-and ``QuadGait-Waypoints-v0`` (at once if Gymnasium is loaded, else when it is), without loading
-MuJoCo, Gymnasium or torch itself: the walk engine (`quadgait_env.gait`) stays pure NumPy.
+``import quadgait_env`` registers the Gymnasium ids of `ENV_IDS` (``QuadGait-Speed-v0``,
+``-Track-v0``, ``-Waypoints-v0``, ``-Kick-v0``, ``-Rough-v0``; at once if Gymnasium is loaded,
+else when it is), without loading MuJoCo, Gymnasium or torch itself: the walk engine
+(`quadgait_env.gait`) stays pure NumPy.
 """
 
 from __future__ import annotations

@@ -26,9 +26,23 @@ ENV_IDS: Final[dict[str, tuple[str, int]]] = {
     "QuadGait-Track-v0": ("track", 938),  # 30 s
     "QuadGait-Waypoints-v0": ("waypoints", 1250),  # 40 s
     "QuadGait-Kick-v0": ("kick", 625),  # 20 s
+    "QuadGait-Rough-v0": ("track", 938),  # 30 s
 }
 #: Keyword defaults of an id beyond its task.
-_ID_KWARGS: Final[dict[str, dict[str, Any]]] = {"QuadGait-Kick-v0": {"action_mode": "command"}}
+_ID_KWARGS: Final[dict[str, dict[str, Any]]] = {
+    "QuadGait-Kick-v0": {"action_mode": "command"},
+    # Track's command program on rough ground, with the robot's properties drawn per episode
+    # (paw friction, a load up to a tenth of its mass, servos ±10 %) and a gentle push every 4 s.
+    "QuadGait-Rough-v0": {
+        "terrain": "rough",
+        # Lists, not tuples: the spec round-trips through JSON unchanged.
+        "friction_range": [0.6, 1.2],
+        "payload_kg_range": [0.0, 0.16],
+        "servo_speed_scale_range": [0.9, 1.1],
+        "push_interval_s": 4.0,
+        "push_force_n": 8.0,
+    },
+}
 
 
 def register_envs() -> None:

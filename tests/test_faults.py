@@ -179,3 +179,21 @@ def test_a_full_disk_while_checkpointing_keeps_the_last_checkpoint(tmp_path: Pat
         atomic_save_model(Model(b"second checkpoint", fail=True), path)
     assert path.read_bytes() == b"first checkpoint"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["checkpoint.zip"]
+
+
+@pytest.mark.filterwarnings("ignore:Heartbeat of storage:UserWarning")  # ask() in the test
+def test_a_trial_killed_before_its_first_heartbeat_is_failed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import agents.search as search
+
+    study = optuna.create_study(storage=search._storage(f"sqlite:///{tmp_path / 's.db'}"))
+    orphan = study.ask()  # created, then its worker died: no heartbeat, never started
+    started = study.ask()
+    started.set_user_attr("started_by", "elsewhere:1")
+    monkeypatch.setattr(search, "GRACE_PERIOD_S", 0)
+    time.sleep(0.01)
+    search._fail_stale_trials(study)
+    states = {t.number: t.state for t in study.trials}
+    assert states[orphan.number] is optuna.trial.TrialState.FAIL
+    assert states[started.number] is optuna.trial.TrialState.RUNNING  # its heartbeat decides

@@ -74,3 +74,18 @@ QuadGait-Kick-v0:
   learning_rate: 3.0e-4
   gamma: 0.99
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)"
+
+# Track's program on rough ground with the robot's properties randomised (QuadGait-Rough-v0).
+QuadGait-Rough-v0:
+  policy: MlpPolicy
+  n_timesteps: 5.0e4
+  n_envs: 2
+  normalize: true
+  env_kwargs: {action_mode: gait, preset: trot}
+  n_steps: 512
+  batch_size: 128
+  learning_rate: 3.0e-4
+  gamma: 0.98
+  use_sde: true
+  sde_sample_freq: -1
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-3.0)"

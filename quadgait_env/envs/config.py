@@ -83,6 +83,20 @@ class CommandRanges:
         return from_mapping(cls, value, "command_ranges key")
 
 
+def _check_range(name: str, value: object, low: float, high: float) -> tuple[float, float] | None:
+    """``value`` as a (low, high) range inside [``low``, ``high``], or None; else `ConfigError`."""
+    if value is None:
+        return None
+    if not isinstance(value, tuple | list) or len(value) != 2:
+        raise ConfigError(f"{name} must be (low, high) or None, got {value!r}")
+    a, b = value
+    check_in_range(f"{name} low", a, low, high)
+    check_in_range(f"{name} high", b, low, high)
+    if a > b:
+        raise ConfigError(f"{name} must have low <= high, got {value!r}")
+    return (float(a), float(b))
+
+
 @dataclass(frozen=True)
 class EnvConfig:
     """Settings of a `QuadGaitEnv`.
@@ -124,6 +138,19 @@ class EnvConfig:
         recover: keep an episode running through a fall: the motion state machine detects it
             from the G-sensor and gets the robot up (the fall term is charged once per fall)
             instead of terminating the episode. Default for the kick task.
+        terrain: the ground (`quadgait_env.envs.terrain.TERRAINS`): ``"flat"`` (default),
+            ``"rough"`` (bumps redrawn from each episode's seed), ``"slope"``, ``"steps"``.
+        terrain_height_m: the bumps' highest point, the slope's top, each stair's rise, m
+            (None: a third of the preset's step height, what the walker lifts its feet by).
+        slope_grade: rise over run of the ``"slope"`` ground.
+        friction_range: (low, high) paw and floor friction drawn at each reset (None: the
+            model's 1.0).
+        payload_kg_range: (low, high) mass added to the trunk at each reset, kg.
+        servo_speed_scale_range: (low, high) the simulated servos' speed as a multiple of the
+            robot's, drawn at each reset (the walker plans with the nominal speed).
+        push_interval_s: a push every this many seconds (None: no pushes) ...
+        push_force_n: ... of this horizontal force on the trunk, in a random direction, for one
+            agent step.
         width, height: rendered frame size, pixels.
     """
 
@@ -147,6 +174,14 @@ class EnvConfig:
     reset_noise_rad: float = 0.02
     motion_requests: bool | None = None
     recover: bool | None = None
+    terrain: str = "flat"
+    terrain_height_m: float | None = None
+    slope_grade: float = 0.05
+    friction_range: tuple[float, float] | None = None
+    payload_kg_range: tuple[float, float] | None = None
+    servo_speed_scale_range: tuple[float, float] | None = None
+    push_interval_s: float | None = None
+    push_force_n: float = 0.0
     width: int = 480
     height: int = 480
 
@@ -198,6 +233,19 @@ class EnvConfig:
         object.__setattr__(self, "command_ranges", CommandRanges.from_value(self.command_ranges))
         if not isinstance(self.privileged_obs, bool):
             raise ConfigError(f"privileged_obs must be True or False, got {self.privileged_obs!r}")
+        check_choice("terrain", self.terrain, ("flat", "rough", "slope", "steps"))
+        if self.terrain_height_m is not None:
+            check_in_range("terrain_height_m", self.terrain_height_m, 0.0, 0.05)
+        check_in_range("slope_grade", self.slope_grade, 1e-3, 0.5)
+        for name, low, high in (
+            ("friction_range", 0.0, 5.0),
+            ("payload_kg_range", 0.0, 5.0),
+            ("servo_speed_scale_range", 1e-3, 10.0),
+        ):
+            object.__setattr__(self, name, _check_range(name, getattr(self, name), low, high))
+        if self.push_interval_s is not None:
+            check_in_range("push_interval_s", self.push_interval_s, 0.05, 1e4)
+        check_in_range("push_force_n", self.push_force_n, 0.0, 1e3)
         kick = self.task is TaskName.KICK
         for name in ("motion_requests", "recover"):
             value = getattr(self, name)

@@ -9,6 +9,7 @@ tick loop (`runner.ControlLoop`), the task (`tasks/`), observations and reward t
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -26,10 +27,17 @@ from quadgait_env.envs.controllers import (
     WalkerController,
 )
 from quadgait_env.envs.observations import ObservationLayout
+from quadgait_env.envs.randomization import (
+    Nominal,
+    Randomization,
+    apply_randomization,
+    draw_randomization,
+)
 from quadgait_env.envs.rewards import StepState, weighted_terms
 from quadgait_env.envs.robot import RobotSim, SimOptions
 from quadgait_env.envs.runner import ControlLoop
 from quadgait_env.envs.tasks import Task, make_task
+from quadgait_env.envs.terrain import height_map, peak_height, write_terrain
 from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.frames import to_body, wrap_angle
 from quadgait_env.gait.motion import MotionEngine
@@ -48,6 +56,9 @@ FloatArray = npt.NDArray[np.float64]
 FALL_UPRIGHT = 0.5
 #: ... or the trunk origin outside this band of heights above the floor, m.
 FALL_HEIGHT_M = (0.05, 0.30)
+
+#: Cells a side of the terrain's height field (2.5 cm over ±3 m).
+TERRAIN_CELLS = 240
 
 _RENDER_CAMERA = {"type": 1, "distance": 0.75, "elevation": -20.0, "azimuth": 135.0}
 _SENSORS = (("accelerometer", 3), ("gyro", 3), ("joint_angles", 12), ("paw_contacts", 4))
@@ -117,8 +128,22 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         check_choice("preset", cfg.preset, presets)
         preset = presets[cfg.preset]
         self.base_params = preset.params
-        mjcf = MjcfOptions(timestep_s=cfg.physics_dt_s, ball=cfg.task is TaskName.KICK)
+        #: The terrain's height scale, m (bumps, the slope's top, a stair's rise).
+        self.terrain_height_m = (
+            cfg.terrain_height_m
+            if cfg.terrain_height_m is not None
+            else preset.params.step_height_m / 3.0
+        )
+        mjcf = MjcfOptions(
+            timestep_s=cfg.physics_dt_s,
+            ball=cfg.task is TaskName.KICK,
+            terrain_cells=0 if cfg.terrain == "flat" else TERRAIN_CELLS,
+            terrain_height_m=max(peak_height(cfg.terrain, self.terrain_height_m), 1e-4),
+        )
         self.sim = RobotSim(robot, SimOptions(mjcf=mjcf))
+        self._nominal = Nominal.of(self.sim)
+        #: This episode's draw of the randomised properties.
+        self.randomization = Randomization()
         self.model, self.data = self.sim.model, self.sim.data
         max_velocity = np.array(preset.walker.path.max_velocity)
         self.actions = ActionLayout(cfg, preset.params, max_velocity)
@@ -151,6 +176,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
         self._was_fallen = False
+        self._next_push_t = math.inf
 
     def _controller(self, walker: Walker) -> Controller:
         cfg = self.config
@@ -174,9 +200,11 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         super().reset(seed=seed)
         if options:
             raise ConfigError(f"reset takes no options, got {sorted(options)}")
-        noise = self.config.reset_noise_rad
+        cfg = self.config
+        noise = self.np_random.uniform(-cfg.reset_noise_rad, cfg.reset_noise_rad, 12)
         self.actions.reset()
-        self.loop.reset_to_stance(self.base_params, self.np_random.uniform(-noise, noise, 12))
+        self._randomize()
+        self.loop.reset_to_stance(self.base_params, noise)
         self._episode_t = 0.0
         self._t0 = self.sim.time
         self._last_velocity = np.zeros(3)
@@ -215,6 +243,22 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         info = self._info(command, state, terms)
         return self._observe(), float(reward), bool(terminated), False, info
 
+    def _randomize(self) -> None:
+        """This episode's ground and randomised properties, from its seed (nothing is drawn for
+        what the config leaves off, so those episodes stay as they were)."""
+        cfg, rng = self.config, self.np_random
+        if cfg.terrain != "flat":
+            size = MjcfOptions().terrain_size_m
+            heights = height_map(
+                cfg.terrain, rng, TERRAIN_CELLS, size, self.terrain_height_m, cfg.slope_grade
+            )
+            write_terrain(self.model, heights)
+        ranges = (cfg.friction_range, cfg.payload_kg_range, cfg.servo_speed_scale_range)
+        if any(r is not None for r in ranges):
+            self.randomization = draw_randomization(rng, *ranges)
+            apply_randomization(self.sim, self._nominal, self.randomization)
+        self._next_push_t = cfg.push_interval_s if cfg.push_interval_s is not None else math.inf
+
     def _tick_plan(self) -> list[int]:
         """Control ticks of each sub-step of this agent step: ``agent_step_ticks`` once, or
         (``decision="cycle"``) the gait cycle in force (half of it for a gait that moves its
@@ -233,9 +277,17 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
 
     def _run(self, ticks: int, action_rate: float) -> StepState:
         """Runs ``ticks`` control ticks; measures them and advances the task."""
-        sim = self.sim
+        sim, cfg = self.sim, self.config
         start_w, start_yaw = sim.torso_position()[:2], sim.torso_yaw()
+        pushed = self._episode_t >= self._next_push_t
+        if pushed:
+            angle = float(self.np_random.uniform(0.0, 2.0 * math.pi))
+            force = cfg.push_force_n
+            sim.push_trunk((force * math.cos(angle), force * math.sin(angle), 0.0))
+            self._next_push_t += cfg.push_interval_s or math.inf
         power = self.loop.run_ticks(ticks, self.on_substep)
+        if pushed:
+            sim.push_trunk((0.0, 0.0, 0.0))
         dt = ticks * self.config.control_dt_s
         self._episode_t += dt
         state = self._measure(start_w, start_yaw, power, action_rate, dt)

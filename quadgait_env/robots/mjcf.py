@@ -38,6 +38,11 @@ class MjcfOptions:
         paw_friction: sliding friction of the paws (rubber on carpet).
         floor_friction: sliding friction of the floor.
         ball: add a 4 cm-radius, 40 g ball (the AIBO league's) in front of the robot.
+        terrain_cells: with a number of cells, the floor is a square height field of that many
+            cells a side (heights set at run time, `quadgait_env.envs.terrain`) instead of a
+            plane; 0: the flat plane.
+        terrain_size_m: the height field's half-width, m.
+        terrain_height_m: its highest point above the ground plane, m.
     """
 
     timestep_s: float = 0.002
@@ -49,6 +54,9 @@ class MjcfOptions:
     paw_friction: float = 1.0
     floor_friction: float = 1.0
     ball: bool = False
+    terrain_cells: int = 0
+    terrain_size_m: float = 3.0
+    terrain_height_m: float = 0.05
 
 
 def _v(x: npt.ArrayLike) -> str:
@@ -138,6 +146,21 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
         if o.ball
         else ""
     )
+    floor_friction = f'friction="{o.floor_friction} 0.005 0.0001"'
+    hfield, floor = (
+        "",
+        (
+            f'<geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="1" '
+            f'conaffinity="2" {floor_friction}/>'
+        ),
+    )
+    if o.terrain_cells > 0:
+        n, r, h = o.terrain_cells + 1, o.terrain_size_m, o.terrain_height_m
+        hfield = f'\n    <hfield name="terrain" nrow="{n}" ncol="{n}" size="{r} {r} {h} 0.05"/>'
+        floor = (
+            f'<geom name="floor" type="hfield" hfield="terrain" material="grid" contype="1" '
+            f'conaffinity="2" {floor_friction}/>'
+        )
     return f"""<mujoco model="{robot.name}">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{o.timestep_s}" integrator="implicitfast" cone="elliptic" impratio="10"/>
@@ -167,12 +190,11 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.35 0.55 0.35" rgb2="0.3 0.5 0.3"
              width="256" height="256"/>
-    <material name="grid" texture="grid" texrepeat="8 8" texuniform="true" reflectance="0"/>
+    <material name="grid" texture="grid" texrepeat="8 8" texuniform="true" reflectance="0"/>{hfield}
   </asset>
   <worldbody>
     <light name="sun" pos="0 0 3" dir="0 0 -1" directional="true" castshadow="false"/>
-    <geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="1" conaffinity="2"
-          friction="{o.floor_friction} 0.005 0.0001"/>
+    {floor}
     <body name="torso" pos="0 0 0.12">
       <freejoint name="root"/>
       <camera name="track" mode="trackcom" pos="0.25 -0.55 0.3"

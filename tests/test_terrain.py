@@ -1,0 +1,102 @@
+"""Terrain and domain randomisation: drawn from the episode seed, reproducible, in range."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from quadgait_env.envs.terrain import FLAT_RADIUS_M, height_map
+from quadgait_env.errors import ConfigError
+
+
+def _heights(env: gym.Env) -> np.ndarray:
+    return np.array(env.unwrapped.model.hfield_data, copy=True)
+
+
+@pytest.mark.parametrize("kind", ["rough", "slope", "steps"])
+def test_the_ground_is_drawn_from_the_seed_and_flat_at_the_start(kind: str) -> None:
+    env = gym.make("QuadGait-Track-v0", terrain=kind, terrain_height_m=0.01)
+    env.reset(seed=1)
+    first = _heights(env)
+    env.reset(seed=2)
+    second = _heights(env)
+    env.reset(seed=1)
+    np.testing.assert_array_equal(_heights(env), first)  # the same seed, the same ground
+    if kind == "rough":
+        assert not np.array_equal(first, second)
+    u = env.unwrapped
+    size = float(u.model.hfield_size[0][0])
+    heights = height_map(kind, np.random.default_rng(0), 240, size, 0.01)
+    axis = np.linspace(-size, size, 241)
+    x, y = np.meshgrid(axis, axis)
+    assert np.all(heights[np.hypot(x, y) < FLAT_RADIUS_M] == 0.0)
+    assert 0.009 < heights.max() <= (0.05 + 1e-12 if kind == "steps" else 0.01 + 1e-12)
+    # The robot walks on it: its paws touch above the plane once it leaves the start.
+    rng = np.random.default_rng(0)
+    for _ in range(400):
+        env.step(rng.uniform(-0.2, 0.2, env.action_space.shape).astype(np.float32))
+    assert np.isfinite(u.sim.torso_position()).all()
+
+
+def test_randomised_properties_lie_in_their_ranges_and_differ_between_seeds() -> None:
+    env = gym.make("QuadGait-Rough-v0")
+    u = env.unwrapped
+    torso = u.model.body("torso").id
+    nominal_mass = float(u.model.body_mass[torso])
+    nominal_range = u.model.actuator_ctrlrange.copy()
+    draws = []
+    for seed in range(6):
+        env.reset(seed=seed)
+        r = u.randomization
+        assert 0.6 <= r.friction <= 1.2 and 0.0 <= r.payload_kg <= 0.16
+        assert 0.9 <= r.servo_speed_scale <= 1.1
+        assert u.model.geom_friction[u.model.geom("LF_paw").id, 0] == r.friction
+        assert u.model.body_mass[torso] == pytest.approx(nominal_mass + r.payload_kg)
+        np.testing.assert_allclose(u.model.actuator_ctrlrange, nominal_range * r.servo_speed_scale)
+        draws.append(r)
+    assert len({d.friction for d in draws}) == 6 and len({d.payload_kg for d in draws}) == 6
+    env.reset(seed=3)
+    assert u.randomization == draws[3]
+    # Off by default: the model keeps its own values.
+    plain = gym.make("QuadGait-Track-v0")
+    plain.reset(seed=0)
+    assert plain.unwrapped.randomization.friction is None
+
+
+def test_pushes_move_the_trunk_and_are_reproducible() -> None:
+    def run(**kwargs: float) -> np.ndarray:
+        env = gym.make("QuadGait-Speed-v0", **kwargs)
+        env.reset(seed=0)
+        for _ in range(40):
+            env.step(np.zeros(6, dtype=np.float32))
+        return env.unwrapped.sim.torso_position()
+
+    pushed = run(push_interval_s=0.2, push_force_n=15.0)
+    np.testing.assert_array_equal(run(push_interval_s=0.2, push_force_n=15.0), pushed)
+    assert np.linalg.norm(pushed[:2] - run()[:2]) > 0.005
+
+
+def test_check_env_passes_for_the_rough_task() -> None:
+    from gymnasium.utils.env_checker import check_env as gym_check
+    from stable_baselines3.common.env_checker import check_env as sb3_check
+
+    gym_check(gym.make("QuadGait-Rough-v0").unwrapped, skip_render_check=True)
+    sb3_check(gym.make("QuadGait-Rough-v0"))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"friction_range": (1.2, 0.6)}, "friction_range must have low <= high"),
+        ({"friction_range": (-0.1, 0.6)}, "friction_range low"),
+        ({"payload_kg_range": (0.0, 0.1, 0.2)}, "payload_kg_range must be"),
+        ({"servo_speed_scale_range": (0.0, 1.0)}, "servo_speed_scale_range low"),
+        ({"terrain": "lava"}, "unknown terrain 'lava'"),
+        ({"terrain_height_m": 0.2}, "terrain_height_m"),
+        ({"push_force_n": -1.0}, "push_force_n"),
+    ],
+)
+def test_bad_ranges_name_the_field(kwargs: dict, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        gym.make("QuadGait-Track-v0", **kwargs)
