@@ -43,7 +43,9 @@ __all__ = [
 #: so ``--conf-file configs/ppo.yml`` works for rl-zoo3 too).
 CONFIG_DIR: Final = Path(__file__).resolve().parent / "configs"
 
-RL_METHODS: Final = ("ppo", "sac", "td3")
+#: Stable-Baselines3's PPO, SAC, TD3 and sb3-contrib's TQC and ARS (ARS with a linear policy
+#: is how PMTG-style work learns on top of a structured gait).
+RL_METHODS: Final = ("ppo", "sac", "td3", "tqc", "ars")
 SEARCH_METHODS: Final = ("cmaes", "tpe", "random")
 METHODS: Final = RL_METHODS + SEARCH_METHODS
 #: What a search trial maximises (`SearchConfig.objective`).
@@ -71,6 +73,10 @@ _RL_KEYS = (
 def algorithm_class(algo: str) -> Any:
     """The Stable-Baselines3 class of an `RL_METHODS` name (the one algorithm table)."""
     check_choice("RL algorithm", algo, RL_METHODS)
+    if algo in ("tqc", "ars"):
+        from sb3_contrib import ARS, TQC
+
+        return {"tqc": TQC, "ars": ARS}[algo]
     from stable_baselines3 import PPO, SAC, TD3
 
     return {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]

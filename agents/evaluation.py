@@ -213,7 +213,9 @@ def run_episode(
 ) -> tuple[dict[str, float], EpisodeLog]:
     """Rolls out one episode; returns its metrics and traces. ``on_frame`` gets the env's
     MuJoCo data after every step (for a video)."""
-    env = gym.make(env_id, max_episode_steps=max_steps, **policy.env_kwargs)
+    # The evaluation sets the episode length, whatever the run trained with.
+    kwargs = {k: v for k, v in policy.env_kwargs.items() if k != "max_episode_steps"}
+    env = gym.make(env_id, max_episode_steps=max_steps, **kwargs)
     u: Any = env.unwrapped
     meter = FootSlipMeter()
     u.on_substep = meter

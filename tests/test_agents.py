@@ -33,8 +33,8 @@ def _run(*args: str, timeout: int = 600) -> subprocess.CompletedProcess[str]:
 def trained(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     base = tmp_path_factory.mktemp("runs")
     runs = {}
-    budgets = {"ppo": "512", "sac": "600", "td3": "600"}
-    for method in ("cmaes", "tpe", "random", "ppo", "sac", "td3"):
+    budgets = {"ppo": "512", "sac": "600", "td3": "600", "tqc": "600", "ars": "600"}
+    for method in ("cmaes", "tpe", "random", "ppo", "sac", "td3", "tqc", "ars"):
         out = base / method
         budget = (
             ["--n-trials", "3"] if method not in budgets else ["--total-timesteps", budgets[method]]
@@ -50,7 +50,7 @@ def test_every_method_trains_and_evaluates(trained: dict[str, Path], tmp_path: P
     for method in ("cmaes", "tpe", "random"):
         best = json.loads((trained[method] / "best_params.json").read_text())
         assert best["n_trials"] == 3 and best["fall_rate"] is not None
-    for method in ("ppo", "sac", "td3"):
+    for method in ("ppo", "sac", "td3", "tqc", "ars"):
         assert (trained[method] / "model.zip").stat().st_size > 1000
     assert (trained["ppo"] / "vecnormalize.pkl").exists()
     report_dir = tmp_path / "report"
@@ -60,7 +60,7 @@ def test_every_method_trains_and_evaluates(trained: dict[str, Path], tmp_path: P
     assert proc.returncode == 0, proc.stderr[-3000:]
     report = json.loads((report_dir / "report.json").read_text())
     presets = list(load_gait_presets())
-    assert len(report["policies"]) == len(presets) + 6  # every hand-tuned preset, the six runs
+    assert len(report["policies"]) == len(presets) + 8  # every hand-tuned preset, the eight runs
     for entry in report["policies"].values():
         assert set(entry["metrics"]) == set(METRICS)
         assert entry["metrics"]["speed_cm_per_min"]["n"] == 2
