@@ -20,6 +20,7 @@ KEYS = {
     "motion_figures.py": {"knock_overs", "kicks", "false_falls"},
     "walk_figures.py": {"straight", "program", "turning", "spread", "tick_cost"},
     "seed_schedule.py": {"crawl", "crawl_seed"},
+    "premise.py": {"bands", "distinct_best_gaits"},
 }
 
 

@@ -1,0 +1,113 @@
+"""The premise of contextual gait learning, measured: the best fixed gait of each context band.
+
+    python benchmarks/premise.py [--seeds 5] [--smoke] [--out runs/benchmarks/premise.json]
+
+Every hand-tuned preset walks QuadGait-Track-v0 with its gait held (no learning) in each band:
+a command held for the whole episode (zero, slow, fast, turning in place, an arc), and a mid
+command on a changed robot or ground (low or high paw friction, a payload, rough ground). Per
+band and preset: the mean return per second with its 95 % interval over seeds, the tracking
+error of the mean velocity over the last 8 s, and the leg power. A band's best gait is the one
+with the highest return; it is *distinct* when its interval lies above the runner-up's. If one
+gait is best in every band, a fixed gait suffices and the task is not contextual.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import quadgait_env  # noqa: F401  (registers the ids)
+from agents.evaluation import aggregate
+from quadgait_env.envs.tasks.track import Command
+from quadgait_env.io import write_json_atomic
+from quadgait_env.presets import preset_names
+
+#: band -> (held command (vx, vy, ω), extra env keywords).
+BANDS: dict[str, tuple[tuple[float, float, float], dict[str, Any]]] = {
+    "zero": ((0.0, 0.0, 0.0), {}),
+    "slow": ((0.015, 0.0, 0.0), {}),
+    "mid": ((0.04, 0.0, 0.0), {}),
+    "fast": ((0.10, 0.0, 0.0), {}),
+    "turn": ((0.0, 0.0, 0.4), {}),
+    "arc": ((0.03, 0.0, 0.2), {}),
+    "low_friction": ((0.04, 0.0, 0.0), {"friction_range": [0.4, 0.4]}),
+    "high_friction": ((0.04, 0.0, 0.0), {"friction_range": [1.2, 1.2]}),
+    "payload": ((0.04, 0.0, 0.0), {"payload_kg_range": [0.3, 0.3]}),
+    "rough": ((0.04, 0.0, 0.0), {"terrain": "rough", "terrain_height_m": 0.01}),
+}
+
+
+def episode(preset: str, band: str, seed: int, seconds: float) -> dict[str, float]:
+    """One episode of ``preset`` holding the band's command."""
+    twist, kwargs = BANDS[band]
+    steps = round(seconds / 0.032)
+    env = gym.make("QuadGait-Track-v0", preset=preset, max_episode_steps=steps, **kwargs)
+    u: Any = env.unwrapped
+    env.reset(seed=seed)
+    u.task.program = [Command(0.0, twist, band)]
+    u.task._starts = [0.0]
+    action = np.zeros(env.action_space.shape, dtype=np.float32)
+    total, velocities, powers, fell, done = 0.0, [], [], False, False
+    while not done:
+        _, reward, terminated, truncated, info = env.step(action)
+        total += float(reward)
+        if info["t"] > seconds - 8.0:
+            velocities.append(info["trunk_velocity"])
+            powers.append(info["power_w"])
+        fell = fell or bool(info["fell"])
+        done = terminated or truncated
+    env.close()
+    mean = np.mean(velocities, axis=0) if velocities else np.full(3, np.nan)
+    error = mean - np.array(twist)
+    return {
+        "return_per_s": total / seconds,
+        "tracking_error": float(math.hypot(error[0], error[1]) + 0.1 * abs(error[2])),
+        "power_w": float(np.mean(powers)) if powers else math.nan,
+        "fell": float(fell),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--seconds", type=float, default=12.0, help="episode length, s")
+    parser.add_argument("--smoke", action="store_true", help="seconds: 2 bands, 2 presets")
+    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/premise.json"))
+    args = parser.parse_args()
+    presets = preset_names()
+    bands = list(BANDS)
+    if args.smoke:
+        presets, bands, args.seeds, args.seconds = presets[:2], bands[:2], 2, 9.0
+    if args.seeds < 2 or args.seconds < 9.0:
+        parser.error("--seeds must be >= 2 and --seconds >= 9")
+    results: dict[str, Any] = {"seeds": args.seeds, "seconds": args.seconds, "bands": {}}
+    for band in bands:
+        rows = {}
+        for preset in presets:
+            runs = [episode(preset, band, seed, args.seconds) for seed in range(args.seeds)]
+            rows[preset] = {key: aggregate([r[key] for r in runs]) for key in runs[0]}
+        ranked = sorted(rows, key=lambda p: rows[p]["return_per_s"]["mean"], reverse=True)
+        best, second = rows[ranked[0]]["return_per_s"], rows[ranked[1]]["return_per_s"]
+        distinct = best["mean"] - best["ci95"] > second["mean"] + second["ci95"]
+        results["bands"][band] = {"presets": rows, "best": ranked[0], "distinct": distinct}
+        summary = ", ".join(
+            f"{p} {rows[p]['return_per_s']['mean']:.2f}±{rows[p]['return_per_s']['ci95']:.2f}"
+            for p in ranked
+        )
+        print(f"{band:<14} best {ranked[0]:<11} (distinct: {distinct}): {summary}", flush=True)
+    bests = {b["best"] for b in results["bands"].values() if b["distinct"]}
+    results["distinct_best_gaits"] = sorted(bests)
+    print(f"distinct best gaits over the bands: {sorted(bests)}")
+    write_json_atomic(args.out, results, default=lambda v: None if v != v else v)
+    print(f"written {args.out}")
+
+
+if __name__ == "__main__":
+    main()
