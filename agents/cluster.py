@@ -20,10 +20,10 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from agents.config import SearchConfig, load_method_config
+from agents.config import SearchConfig
 from agents.postgres import ThrowawayPostgres
 from agents.search import prepare_study
-from agents.training import TrainRequest, check_env_id
+from agents.training import TrainRequest, resolve_config
 from quadgait_env.errors import ConfigError, QuadGaitError
 
 __all__ = ["cma_population", "run_cluster"]
@@ -39,13 +39,9 @@ def cma_population(n_fields: int, workers: int, configured: int | None = None) -
 
 
 def _search_config(request: TrainRequest) -> SearchConfig:
-    check_env_id(request.env_id)
-    config = load_method_config(request.method, request.env_id, request.config)
+    config = resolve_config(request)
     if not isinstance(config, SearchConfig):
         raise ConfigError(f"a cluster runs a search (cmaes, tpe, random), not {request.method!r}")
-    config = replace(config, env_id=request.env_id)
-    if request.n_trials is not None:
-        config = replace(config, n_trials=request.n_trials)
     return config
 
 
@@ -58,9 +54,9 @@ def run_cluster(request: TrainRequest, workers: int, storage: str | None = None)
     if workers < 1:
         raise ConfigError(f"workers must be >= 1, got {workers}")
     config = _search_config(request)
-    population = request.population
+    population = config.population  # the request's, else the config's
     if config.method == "cmaes":
-        population = cma_population(len(config.fields), workers, population or config.population)
+        population = cma_population(len(config.fields), workers, population)
     if storage is not None:
         return _run_workers(request, config, workers, storage, population)
     with ThrowawayPostgres() as server:

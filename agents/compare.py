@@ -109,8 +109,7 @@ def write_video(path: Path, env_id: str, policy: Policy, seed: int, steps: int) 
     """Replays the seed's episode (deterministic) rendering each step into an mp4."""
     from quadgait_env.viz.video import VideoWriter
 
-    kwargs = {k: v for k, v in policy.env_kwargs.items() if k != "max_episode_steps"}
-    env = gym.make(env_id, max_episode_steps=steps, **kwargs)
+    env = policy.make_env(env_id, steps)
     u: Any = env.unwrapped
     obs, _ = env.reset(seed=seed)
     with VideoWriter(u.model, path, fps=u.metadata["render_fps"], size=(480, 360)) as video:

@@ -91,6 +91,12 @@ class Policy:
     wall_time_s: float = 0.0
     curve: list[tuple[float, float]] = field(default_factory=list)
 
+    def make_env(self, env_id: str, max_steps: int, **kwargs: Any) -> gym.Env:
+        """An env of ``env_id`` as this policy acts in it; the evaluation sets the episode
+        length, whatever the run trained with."""
+        made = {k: v for k, v in self.env_kwargs.items() if k != "max_episode_steps"}
+        return gym.make(env_id, max_episode_steps=max_steps, **made, **kwargs)
+
 
 def _held(params: GaitParams, fields: tuple[str, ...]) -> Callable[[Any], npt.NDArray[np.float32]]:
     action = to_normalized(params, fields).astype(np.float32)
@@ -213,9 +219,7 @@ def run_episode(
 ) -> tuple[dict[str, float], EpisodeLog]:
     """Rolls out one episode; returns its metrics and traces. ``on_frame`` gets the env's
     MuJoCo data after every step (for a video)."""
-    # The evaluation sets the episode length, whatever the run trained with.
-    kwargs = {k: v for k, v in policy.env_kwargs.items() if k != "max_episode_steps"}
-    env = gym.make(env_id, max_episode_steps=max_steps, **kwargs)
+    env = policy.make_env(env_id, max_steps)
     u: Any = env.unwrapped
     meter = FootSlipMeter()
     u.on_substep = meter

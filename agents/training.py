@@ -19,7 +19,7 @@ from agents.config import RLConfig, SearchConfig, load_method_config
 from agents.runs import RunDir
 from quadgait_env.errors import QuadGaitError
 
-__all__ = ["TrainRequest", "check_env_id", "train", "train_rl", "train_search"]
+__all__ = ["TrainRequest", "check_env_id", "resolve_config", "train", "train_rl", "train_search"]
 
 
 @dataclass(frozen=True)
@@ -67,20 +67,29 @@ def check_env_id(env_id: str) -> None:
     gym.spec(env_id)
 
 
-def train(request: TrainRequest) -> None:
-    """Resolves the config and runs the training or search."""
+def resolve_config(request: TrainRequest) -> RLConfig | SearchConfig:
+    """The method's config for the request's env id (its variant entry, if named), with the
+    request's overrides (budget, trials, population) applied."""
     check_env_id(request.env_id)
     key = f"{request.env_id}-{request.variant}" if request.variant else request.env_id
     config = replace(load_method_config(request.method, key, request.config), env_id=request.env_id)
     if isinstance(config, RLConfig):
         if request.total_timesteps is not None:
             config = replace(config, n_timesteps=request.total_timesteps)
+        return config
+    if request.n_trials is not None:
+        config = replace(config, n_trials=request.n_trials)
+    if request.population is not None:
+        config = replace(config, population=request.population)
+    return config
+
+
+def train(request: TrainRequest) -> None:
+    """Resolves the config and runs the training or search."""
+    config = resolve_config(request)
+    if isinstance(config, RLConfig):
         train_rl(config, request)
     else:
-        if request.n_trials is not None:
-            config = replace(config, n_trials=request.n_trials)
-        if request.population is not None:
-            config = replace(config, population=request.population)
         train_search(config, request)
 
 

@@ -41,7 +41,6 @@ from quadgait_env.envs.terrain import height_map, peak_height, write_terrain
 from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.frames import to_body, wrap_angle
 from quadgait_env.gait.motion import MotionEngine
-from quadgait_env.gait.params import to_normalized
 from quadgait_env.gait.walker import Walker
 from quadgait_env.gl import check_window_display
 from quadgait_env.presets import load_gait_presets
@@ -180,7 +179,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
 
     def _controller(self, walker: Walker) -> Controller:
         cfg = self.config
-        gait_norm = to_normalized(self.base_params, cfg.gait_fields)
+        gait_norm = self.actions.gait_origin
         gait_entry = cfg.action_mode in (ActionMode.GAIT, ActionMode.FULL)
         if self.motion is not None:
             return MotionController(self.motion, gait_norm, gait_entry)
@@ -248,9 +247,13 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         what the config leaves off, so those episodes stay as they were)."""
         cfg, rng = self.config, self.np_random
         if cfg.terrain != "flat":
-            size = MjcfOptions().terrain_size_m
             heights = height_map(
-                cfg.terrain, rng, TERRAIN_CELLS, size, self.terrain_height_m, cfg.slope_grade
+                cfg.terrain,
+                rng,
+                TERRAIN_CELLS,
+                self.sim.options.mjcf.terrain_size_m,
+                self.terrain_height_m,
+                cfg.slope_grade,
             )
             write_terrain(self.model, heights)
         ranges = (cfg.friction_range, cfg.payload_kg_range, cfg.servo_speed_scale_range)

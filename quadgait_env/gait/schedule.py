@@ -40,13 +40,7 @@ def walk_fraction(
         return 0.0
     fastest = base.replace(cycle_time_s=config.schedule_cycle_time_s[0])
     direction = np.asarray(twist, dtype=np.float64).reshape(3) / reach  # at the path's limit
-    walkable = limit.scale(
-        direction,
-        fastest,
-        config.swing_speed_margin,
-        config.max_reach_m,
-        config.min_swing_fraction,
-    )
+    walkable = limit.scale(direction, fastest)
     return 1.0 if walkable <= 0.0 else min(1.0, reach / walkable)
 
 

@@ -25,6 +25,7 @@ from quadgait_env.constants import N_LEGS
 from quadgait_env.gait._kernel import pack_leg_constants, stance_rates_kernel
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.params import GaitParams
+from quadgait_env.gait.walker_types import WalkerConfig
 
 __all__ = ["GaitSpeedLimit"]
 
@@ -36,11 +37,19 @@ class GaitSpeedLimit:
 
     Args:
         kinematics: the robot's legs.
+        config: the walker's settings (its swing speed margin, reach and least swing).
+        leg_constants: `pack_leg_constants` of ``kinematics`` (computed here if not given).
     """
 
-    def __init__(self, kinematics: LegKinematics) -> None:
+    def __init__(
+        self,
+        kinematics: LegKinematics,
+        config: WalkerConfig,
+        leg_constants: npt.NDArray[np.float64] | None = None,
+    ) -> None:
         self._kin = kinematics
-        self._consts = pack_leg_constants(kinematics)
+        self._config = config
+        self._consts = pack_leg_constants(kinematics) if leg_constants is None else leg_constants
         self._speed_max = kinematics.robot.servo_speed_max[: 3 * N_LEGS]
         self._key: tuple[tuple[float, ...], float, float] | None = None
         #: The neutral (x, y) of each leg, body frame, m (no spread with turning).
@@ -78,9 +87,6 @@ class GaitSpeedLimit:
         self,
         twist: npt.ArrayLike,
         params: GaitParams,
-        swing_speed_margin: float,
-        max_reach_m: float,
-        min_swing_fraction: float,
     ) -> float:
         """The factor (<= 1) by which a body twist must shrink for the gait to walk it.
 
@@ -90,8 +96,9 @@ class GaitSpeedLimit:
         vx, vy, w = (float(v) for v in np.asarray(twist, dtype=np.float64).reshape(3))
         if vx == 0.0 and vy == 0.0 and w == 0.0:
             return 1.0
+        cfg = self._config
         swing = 1.0 - params.beta
-        if swing < min_swing_fraction:
+        if swing < cfg.min_swing_fraction:
             return 0.0
         peak = 4.0 / (3.0 * swing) - 1.0
         stance_s = params.beta * params.cycle_time_s
@@ -107,6 +114,6 @@ class GaitSpeedLimit:
             # Joint rates per m/s of foot speed in this direction, over each servo's limit.
             load = max(abs(a * dx + b * dy) for a, b in zip(rates_x, rates_y, strict=True))
             if load > 1e-9:  # zero only where the neutral point is out of reach
-                scale = min(scale, swing_speed_margin / (load * speed * peak))
-            scale = min(scale, 2.0 * max_reach_m / (speed * stance_s))
+                scale = min(scale, cfg.swing_speed_margin / (load * speed * peak))
+            scale = min(scale, 2.0 * cfg.max_reach_m / (speed * stance_s))
         return scale

@@ -73,7 +73,7 @@ class Walker:
         self._legs = Legs()
         self._omega_max = self.config.path.max_velocity[2]
         self._leg_constants = pack_leg_constants(self.kinematics)
-        self._speed_limit = GaitSpeedLimit(self.kinematics)
+        self._speed_limit = GaitSpeedLimit(self.kinematics, self.config, self._leg_constants)
         self._step_dt, self._step_max = 0.0, self.robot.servo_step_max(0.0)[: 3 * N_LEGS]
         #: The gait parameters as set; `params` are those in force (the schedule's β and cycle).
         self._base = params or GaitParams()
@@ -241,10 +241,7 @@ class Walker:
     def gait_speed_scale(self, twist: npt.ArrayLike) -> float:
         """The factor (<= 1) by which a body twist must shrink for the current gait to walk it
         (`quadgait_env.gait.speed_limit`)."""
-        cfg = self.config
-        return self._speed_limit.scale(
-            twist, self.params, cfg.swing_speed_margin, cfg.max_reach_m, cfg.min_swing_fraction
-        )
+        return self._speed_limit.scale(twist, self.params)
 
     def max_velocity(self) -> FloatArray:
         """(3,) the largest ``(vx, vy, ω)`` the current gait walks, each on its own, m/s, rad/s
@@ -254,16 +251,7 @@ class Walker:
         if cfg.schedule != "fixed":
             params = self._base.replace(cycle_time_s=cfg.schedule_cycle_time_s[0])
         limits = np.array(cfg.path.max_velocity)
-        scales = [
-            self._speed_limit.scale(
-                np.eye(3)[i] * limits[i],
-                params,
-                cfg.swing_speed_margin,
-                cfg.max_reach_m,
-                cfg.min_swing_fraction,
-            )
-            for i in range(3)
-        ]
+        scales = [self._speed_limit.scale(np.eye(3)[i] * limits[i], params) for i in range(3)]
         return np.asarray(limits * np.array(scales))
 
     def set_params(self, params: GaitParams) -> None:
