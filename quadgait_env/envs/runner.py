@@ -195,7 +195,9 @@ class MotionSim(ControlLoop[MotionOutput]):
     def reset(self, params: GaitParams | None = None) -> MotionOutput:
         """Standing on the stand pose; physics settled for ``settle_s``."""
         self.reset_to_stance(params or self.engine.params)
-        self.last = self._controller.reset_output
+        out = self._controller.reset_output
+        assert out is not None, "reset_to_stance resets the controller"
+        self.last = out
         return self.last
 
     def tick(self, on_substep: Callable[[RobotSim], None] | None = None) -> MotionOutput:
@@ -224,7 +226,8 @@ class _StandingMotion(MotionController):
 
     def __init__(self, engine: MotionEngine) -> None:
         super().__init__(engine, to_normalized(engine.params), gait_entry=False)
-        self.reset_output = engine.reset()
+        #: The engine's output at the last reset (None before the first).
+        self.reset_output: MotionOutput | None = None
 
     def reset(self, params: GaitParams) -> tuple[FloatArray, FloatArray | None]:
         self.reset_output = self.engine.reset(params)
