@@ -69,6 +69,9 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         type=int,
         help="search: CMA-ES population size (at least the number of workers on one study)",
     )
+    parser.add_argument(
+        "--robot", help="robot name (ers210, go1; default: the config's, else ers210)"
+    )
     ns = parser.parse_args(argv)
     for name in ("total_timesteps", "n_trials"):
         value = getattr(ns, name)
@@ -76,10 +79,11 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
             parser.error(f"--{name.replace('_', '-')} must be >= 1, got {value}")
     if ns.n_jobs < 1:
         parser.error(f"--n-jobs must be >= 1, got {ns.n_jobs}")
+    suffix = f"-{ns.robot}" if ns.robot not in (None, "ers210") else ""
     return TrainRequest(
         method=ns.method,
         env_id=ns.env_id,
-        out=ns.out or Path("runs") / f"{ns.env_id}-{ns.method}",
+        out=ns.out or Path("runs") / f"{ns.env_id}-{ns.method}{suffix}",
         config=ns.config,
         variant=ns.variant,
         total_timesteps=ns.total_timesteps,
@@ -89,6 +93,7 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         storage=ns.storage,
         n_jobs=ns.n_jobs,
         population=ns.population,
+        robot=ns.robot,
     )
 
 
@@ -127,6 +132,9 @@ def parse_evaluate(
     )
     parser.add_argument("--out", type=Path, default=Path("runs/report"))
     parser.add_argument("--no-video", action="store_true")
+    parser.add_argument(
+        "--robot", help="robot of the presets (default: the first run's, else ers210)"
+    )
     ns = parser.parse_args(argv)
     if ns.seeds < 1:
         parser.error(f"--seeds must be >= 1, got {ns.seeds}")
@@ -142,20 +150,25 @@ def evaluate_main(argv: list[str] | None = None) -> int:
     runs, presets, ns = parse_evaluate(argv)
     if not ns.no_video:
         ensure_gl_backend()
-    from agents.compare import EvaluationRequest, evaluate
+    from dataclasses import replace
+
+    from agents.compare import EvaluationRequest, evaluate, resolve_robot
     from quadgait_env.presets import preset_names
 
     request = EvaluationRequest(
         runs=tuple(runs),
-        presets=tuple(preset_names() if presets is None else presets),
+        presets=(),
         out=ns.out,
         env_id=ns.env_id,
         seeds=ns.seeds,
         episode_steps=ns.episode_steps,
         video=not ns.no_video,
+        robot=ns.robot,
     )
     try:
-        md_path = evaluate(request)
+        robot = resolve_robot(request)
+        chosen = preset_names(robot) if presets is None else presets
+        md_path = evaluate(replace(request, presets=tuple(chosen), robot=robot))
     except QuadGaitError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -16,7 +16,7 @@ from agents.report import write_plots, write_report
 from agents.runs import RunDir
 from quadgait_env.errors import QuadGaitError
 
-__all__ = ["EvaluationRequest", "evaluate", "resolve_env_id"]
+__all__ = ["EvaluationRequest", "evaluate", "resolve_env_id", "resolve_robot"]
 
 #: The id evaluated when neither the request nor a run names one.
 DEFAULT_ENV_ID = "QuadGait-Speed-v0"
@@ -34,6 +34,8 @@ class EvaluationRequest:
         seeds: evaluation episodes, seeds 0 .. N-1.
         episode_steps: agent steps per episode (None: the id's limit).
         video: write an mp4 of each policy's first episode.
+        robot: the robot whose presets are evaluated (None: the first run's, else the
+            ERS-210).
     """
 
     runs: tuple[Path, ...]
@@ -43,6 +45,17 @@ class EvaluationRequest:
     seeds: int = 5
     episode_steps: int | None = None
     video: bool = True
+    robot: str | None = None
+
+
+def resolve_robot(request: EvaluationRequest) -> str:
+    """The robot of the presets: the request's, else the first run's, else the ERS-210."""
+    if request.robot is not None:
+        return request.robot
+    if request.runs:
+        kwargs = RunDir(request.runs[0]).config().get("env_kwargs") or {}
+        return str(kwargs.get("robot", "ers210"))
+    return "ers210"
 
 
 def resolve_env_id(request: EvaluationRequest) -> str:
@@ -66,12 +79,14 @@ def evaluate(request: EvaluationRequest) -> Path:
     """
     policies = [load_run(run) for run in request.runs]
     env_id = resolve_env_id(request)
-    policies = [preset_policy(p) for p in request.presets] + policies
+    robot = resolve_robot(request)
+    policies = [preset_policy(p, {"robot": robot}) for p in request.presets] + policies
     steps = request.episode_steps or int(gym.spec(env_id).max_episode_steps or 625)
     request.out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     report: dict[str, Any] = {
         "env_id": env_id,
+        "robot": robot,
         "seeds": list(range(request.seeds)),
         "episode_steps": steps,
         "policies": {},

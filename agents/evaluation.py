@@ -24,7 +24,7 @@ from agents.factory import load_model
 from agents.runs import RunDir
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.errors import QuadGaitError
-from quadgait_env.gait.params import TUNABLE_FIELDS, GaitParams, to_normalized
+from quadgait_env.gait.params import TUNABLE_FIELDS, GaitParams, param_bounds, to_normalized
 from quadgait_env.gait.walker import StitchEvent
 from quadgait_env.presets import load_gait_presets
 
@@ -43,6 +43,7 @@ FloatArray = npt.NDArray[np.float64]
 #: The report's metric names (fixed, so that other tools can read them).
 METRICS = (
     "speed_cm_per_min",
+    "body_lengths_per_s",
     "fall_rate",
     "tracking_rmse_vx",
     "tracking_rmse_vy",
@@ -98,16 +99,22 @@ class Policy:
         return gym.make(env_id, max_episode_steps=max_steps, **made, **kwargs)
 
 
-def _held(params: GaitParams, fields: tuple[str, ...]) -> Callable[[Any], npt.NDArray[np.float32]]:
-    action = to_normalized(params, fields).astype(np.float32)
+def _held(
+    params: GaitParams, fields: tuple[str, ...], robot: str = "ers210"
+) -> Callable[[Any], npt.NDArray[np.float32]]:
+    action = to_normalized(params, fields, param_bounds(robot)).astype(np.float32)
     return lambda obs: action
 
 
 def preset_policy(preset: str, env_kwargs: dict[str, Any] | None = None) -> Policy:
-    """The hand-tuned walker: a preset of `quadgait_env.presets` held for the whole episode."""
-    presets = load_gait_presets()
+    """The hand-tuned walker: a preset of `quadgait_env.presets` (of the ``env_kwargs``'
+    robot) held for the whole episode."""
+    robot = str((env_kwargs or {}).get("robot", "ers210"))
+    presets = load_gait_presets(robot)
     if preset not in presets:
-        raise QuadGaitError(f"unknown preset {preset!r}; allowed: {sorted(presets)}")
+        raise QuadGaitError(
+            f"unknown preset {preset!r} for robot {robot!r}; allowed: {sorted(presets)}"
+        )
     kwargs = {
         **(env_kwargs or {}),
         "action_mode": "gait",
@@ -115,7 +122,10 @@ def preset_policy(preset: str, env_kwargs: dict[str, Any] | None = None) -> Poli
         "gait_action": "absolute",
     }
     return Policy(
-        f"hand-tuned {preset}", "preset", kwargs, _held(presets[preset].params, TUNABLE_FIELDS)
+        f"hand-tuned {preset}",
+        "preset",
+        kwargs,
+        _held(presets[preset].params, TUNABLE_FIELDS, robot),
     )
 
 
@@ -140,7 +150,7 @@ def load_run(run_dir: Path) -> Policy:
             f"{method} ({run_dir.name})",
             str(method),
             kwargs,
-            _held(params, fields),
+            _held(params, fields, str(kwargs.get("robot", "ers210"))),
             int(result.get("env_steps", 0)),
             float(result.get("wall_time_s", 0.0)),
             curve,
@@ -267,6 +277,7 @@ def run_episode(
     forward = c * dx + s * dy
     metrics: dict[str, float] = {
         "speed_cm_per_min": 6000.0 * forward / t_end,
+        "body_lengths_per_s": forward / t_end / u.sim.robot.body_length_m,
         "fall_rate": float(fell),
         "foot_slip_mm_per_stance": meter.mean_slip_mm(),
         "max_planned_velocity_jump": max(jumps)

@@ -31,7 +31,7 @@ import quadgait_env  # noqa: F401  (registers the ids)
 from agents.config import SEARCH_OBJECTIVES, TRAINING_SEED_BASE, SearchConfig
 from agents.runs import RunDir
 from quadgait_env.errors import ConfigError, check_choice
-from quadgait_env.gait.params import GaitParams, from_normalized, to_normalized
+from quadgait_env.gait.params import GaitParams, from_normalized, param_bounds, to_normalized
 from quadgait_env.presets import load_gait_presets
 
 __all__ = [
@@ -77,7 +77,8 @@ def evaluate_params(
     kwargs = {**(env_kwargs or {}), "action_mode": "gait", "gait_fields": fields, "preset": preset}
     kwargs["gait_action"] = "absolute"
     env = gym.make(env_id, max_episode_steps=episode_steps, **kwargs)
-    action = to_normalized(params, fields).astype(np.float32)
+    bounds = param_bounds(str(kwargs.get("robot", "ers210")))
+    action = to_normalized(params, fields, bounds).astype(np.float32)
     returns, speeds, fell, steps = [], [], [], 0
     for seed in seeds:
         env.reset(seed=seed)
@@ -106,9 +107,16 @@ def evaluate_params(
     )
 
 
+def robot_of(config: SearchConfig) -> str:
+    """The robot a search walks (its ``env_kwargs``' ``robot``, default the ERS-210)."""
+    return str(config.env_kwargs.get("robot", "ers210"))
+
+
 def study_name(config: SearchConfig) -> str:
-    """The study's name in its storage."""
-    return f"{config.env_id}-{config.method}"
+    """The study's name in its storage (another robot than the ERS-210 is part of it)."""
+    robot = robot_of(config)
+    suffix = "" if robot == "ers210" else f"-{robot}"
+    return f"{config.env_id}-{config.method}{suffix}"
 
 
 #: A running trial sends a heartbeat this often (s); one silent for `GRACE_PERIOD_S` belongs to a
@@ -214,8 +222,10 @@ def prepare_study(config: SearchConfig, storage: str | optuna.storages.BaseStora
 
 
 def _x0(config: SearchConfig) -> dict[str, float]:
-    base = load_gait_presets()[config.preset].params
-    return dict(zip(config.fields, to_normalized(base, config.fields).tolist(), strict=True))
+    robot = robot_of(config)
+    base = load_gait_presets(robot)[config.preset].params
+    x0 = to_normalized(base, config.fields, param_bounds(robot))
+    return dict(zip(config.fields, x0.tolist(), strict=True))
 
 
 _COUNTED = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.RUNNING)
@@ -279,7 +289,13 @@ def run_search(
     out_dir.mkdir(parents=True, exist_ok=True)
     run = RunDir(out_dir)
     url = storage or run.study_url
-    base = load_gait_presets()[config.preset].params
+    robot = robot_of(config)
+    presets = load_gait_presets(robot)
+    if config.preset not in presets:
+        raise ConfigError(
+            f"no preset {config.preset!r} for robot {robot!r}; allowed: {sorted(presets)}"
+        )
+    base, bounds = presets[config.preset].params, param_bounds(robot)
     store = _storage(url)
     done_before = len(prepare_study(config, store).trials)
     # A worker on a shared storage mixes its process id into its seed, so that two workers
@@ -299,7 +315,7 @@ def run_search(
         x = [trial.suggest_float(f, -1.0, 1.0) for f in config.fields]
         if not _within_budget(study, trial, config.n_trials):
             raise optuna.TrialPruned("the study has its trials")
-        params = from_normalized(x, base, config.fields)
+        params = from_normalized(x, base, config.fields, bounds)
         start = time.perf_counter()
         seeds = range(TRAINING_SEED_BASE, TRAINING_SEED_BASE + config.episodes)
         result = evaluate_params(
@@ -327,7 +343,7 @@ def run_search(
         )
     _wait_for_running(study)
     best = study.best_trial
-    params = from_normalized([best.params[f] for f in config.fields], base, config.fields)
+    params = from_normalized([best.params[f] for f in config.fields], base, config.fields, bounds)
     run.write_best_params(
         {
             "study": name,
@@ -339,6 +355,7 @@ def run_search(
             "normalized": best.params,
             "params": params.to_dict(),
             "preset": config.preset,
+            "robot": robot,
             "n_trials": len(study.get_trials(states=(complete,))),
         },
     )

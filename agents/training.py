@@ -17,7 +17,8 @@ from typing import Any
 
 from agents.config import RLConfig, SearchConfig, load_method_config
 from agents.runs import RunDir
-from quadgait_env.errors import QuadGaitError
+from quadgait_env.errors import QuadGaitError, check_choice
+from quadgait_env.robots import ROBOTS
 
 __all__ = ["TrainRequest", "check_env_id", "resolve_config", "train", "train_rl", "train_search"]
 
@@ -39,6 +40,7 @@ class TrainRequest:
         storage: search: an Optuna RDB storage URL shared by many workers.
         n_jobs: search: parallel trials in this process.
         population: search: the CMA-ES population size (overrides the config).
+        robot: the robot (sets the config's ``env_kwargs`` ``robot``; None: the config's).
     """
 
     method: str
@@ -53,6 +55,7 @@ class TrainRequest:
     storage: str | None = None
     n_jobs: int = 1
     population: int | None = None
+    robot: str | None = None
 
 
 def check_env_id(env_id: str) -> None:
@@ -73,6 +76,9 @@ def resolve_config(request: TrainRequest) -> RLConfig | SearchConfig:
     check_env_id(request.env_id)
     key = f"{request.env_id}-{request.variant}" if request.variant else request.env_id
     config = replace(load_method_config(request.method, key, request.config), env_id=request.env_id)
+    if request.robot is not None:
+        check_choice("robot", request.robot, ROBOTS)
+        config = replace(config, env_kwargs={**config.env_kwargs, "robot": request.robot})
     if isinstance(config, RLConfig):
         if request.total_timesteps is not None:
             config = replace(config, n_timesteps=request.total_timesteps)

@@ -1,6 +1,6 @@
 """Env overhead: physics steps per second inside the env vs raw mj_step loops (same run).
 
-    python benchmarks/env_throughput.py [--steps 3000] [--repeats 3]
+    python benchmarks/env_throughput.py [--robot ers210 | go1] [--steps 3000] [--repeats 3]
 
 For each configuration the env is stepped (resets excluded from the timing) and its physics
 steps per second (agent steps x ticks x substeps) are compared with
@@ -59,7 +59,8 @@ def env_rate(
     unwrapped: Any = env.unwrapped
     hold = np.zeros(env.action_space.shape, dtype=np.float32)
     if policy == "hold" and getattr(unwrapped.config, "gait_action", "") == "absolute":
-        hold = to_normalized(unwrapped.base_params, unwrapped.config.gait_fields).astype(np.float32)
+        fields, bounds = unwrapped.config.gait_fields, unwrapped.actions.bounds
+        hold = to_normalized(unwrapped.base_params, fields, bounds).astype(np.float32)
     elapsed, done_steps = 0.0, 0
     while done_steps < steps:
         action = (
@@ -116,7 +117,7 @@ def _echo(conn: Any) -> None:
         conn.send(message)
 
 
-def vec_env_scaling(steps: int) -> dict[str, float]:
+def vec_env_scaling(steps: int, robot: str = "ers210") -> dict[str, float]:
     """Agent steps per second of one env (DummyVecEnv) and of SubprocVecEnv with two workers,
     held gait action; and the machine's pipe round trip, which SubprocVecEnv pays every step."""
     import multiprocessing
@@ -124,10 +125,11 @@ def vec_env_scaling(steps: int) -> dict[str, float]:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    one = make_vec_env("quadgait_env:QuadGait-Speed-v0", n_envs=1, vec_env_cls=DummyVecEnv)
+    env_id, kwargs = "quadgait_env:QuadGait-Speed-v0", {"robot": robot}
+    one = make_vec_env(env_id, n_envs=1, vec_env_cls=DummyVecEnv, env_kwargs=kwargs)
     one_rate = _vec_rate(one, steps)
     one.close()
-    two = make_vec_env("quadgait_env:QuadGait-Speed-v0", n_envs=2, vec_env_cls=SubprocVecEnv)
+    two = make_vec_env(env_id, n_envs=2, vec_env_cls=SubprocVecEnv, env_kwargs=kwargs)
     two_rate = _vec_rate(two, steps)
     two.close()
     parent, child = multiprocessing.Pipe()
@@ -155,14 +157,17 @@ def main() -> None:
     )
     parser.add_argument("--steps", type=int, default=3000, help="agent steps per measurement")
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/env_throughput.json"))
+    parser.add_argument("--robot", default="ers210", help="robot name (ers210, go1)")
+    parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
     parser.add_argument("--smoke", action="store_true", help="seconds: 50 steps, one repeat")
     args = parser.parse_args()
+    suffix = "" if args.robot == "ers210" else f"_{args.robot}"
+    args.out = args.out or Path(f"runs/benchmarks/env_throughput{suffix}.json")
     if args.smoke:
         args.steps, args.repeats = 50, 1
     if args.steps < 4 or args.repeats < 1:
         parser.error("--steps must be >= 4 and --repeats >= 1")
-    results: dict[str, Any] = {}
+    results: dict[str, Any] = {"robot": args.robot}
     cases = [
         (
             "QuadGait-Speed-v0 gait, held action",
@@ -191,6 +196,8 @@ def main() -> None:
         ("Ant-v5 (reference), random actions", "Ant-v5", {}, "random"),
     ]
     for label, env_id, kwargs, policy in cases:
+        if env_id.startswith("QuadGait"):
+            kwargs = {**kwargs, "robot": args.robot}
         env = gym.make(env_id, **kwargs)
         unwrapped: Any = env.unwrapped
         ours = env_id.startswith("QuadGait")
@@ -222,7 +229,7 @@ def main() -> None:
             f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}"
         )
         env.close()
-    results["vec_env"] = vec_env_scaling(args.steps)
+    results["vec_env"] = vec_env_scaling(args.steps, args.robot)
     v = results["vec_env"]
     print(
         f"SubprocVecEnv x2 {v['subproc_2_steps_per_s']:.0f} agent steps/s vs one env "

@@ -1,9 +1,10 @@
 """The walker issue's figures, measured in MuJoCo (about half a minute; ``--smoke`` in CI).
 
-    python benchmarks/walk_figures.py [--quick | --smoke] [--out runs/benchmarks/walk_figures.json]
+    python benchmarks/walk_figures.py [--robot ers210 | go1] [--quick | --smoke] [--out FILE]
 
-1. Straight-line speed of each hand-tuned preset (``quadgait_env/presets/ers210.yaml``; 20 s
-   after a 2 s start, cm/min, fall, foot slip).
+1. Straight-line speed of each hand-tuned preset (``quadgait_env/presets/<robot>.yaml``; 20 s
+   after a 2 s start at the preset's fastest request; cm/min and body lengths per second, fall,
+   foot slip).
 2. The transition program (scripted tour + 60 s of random transitions) over several seeds: falls,
    transitions, the largest jump of the planned body velocity at a stitch, foot slip.
 3. Turning in place and on an arc: measured ω against the accepted request at steady state.
@@ -28,15 +29,28 @@ from quadgait_env.frames import to_body
 from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import GaitPreset, load_gait_presets
+from quadgait_env.robots import RobotDescription, get_robot
+
+#: The robot of this run (``--robot``).
+ROBOT: RobotDescription = get_robot("ers210")
 
 
 def _sim(preset: GaitPreset) -> WalkerSim:
-    return WalkerSim(preset.params, WalkerSimOptions(walker=preset.walker))
+    return WalkerSim(preset.params, WalkerSimOptions(walker=preset.walker), robot=ROBOT)
+
+
+def _scaled(twist: tuple[float, float, float]) -> tuple[float, float, float]:
+    """An ERS-210 request scaled to the robot (by its transition programs' twist)."""
+    ers = get_robot("ers210").env.program_twist
+    mine = ROBOT.env.program_twist
+    vx, vy, w = (t * (m / e) for t, m, e in zip(twist, mine, ers, strict=True))
+    return (vx, vy, w)
 
 
 def straight_speed(preset: GaitPreset, seconds: float = 20.0) -> dict[str, float | bool]:
     ws = _sim(preset)
-    report = ws.walker.request(velocity=(1.0, 0.0, 0.0))
+    # Far past every limit: the body path and the gait speed limit clamp it to the fastest walk.
+    report = ws.walker.request(velocity=(10.0, 0.0, 0.0))
     ws.run(2.0)
     start = ws.sim.torso_position()
     meter, upright = FootSlipMeter(), 1.0
@@ -47,6 +61,8 @@ def straight_speed(preset: GaitPreset, seconds: float = 20.0) -> dict[str, float
     return {
         "planned_cm_per_min": 6000 * float(report.velocity_b[0]),
         "speed_cm_per_min": 6000 * float(moved[0]) / seconds,
+        "speed_mps": float(moved[0]) / seconds,
+        "body_lengths_per_s": float(moved[0]) / seconds / ROBOT.body_length_m,
         "lateral_drift_cm_per_min": 6000 * float(moved[1]) / seconds,
         "fell": upright < 0.5,
         "foot_slip_mm_per_stance": meter.mean_slip_mm(),
@@ -59,9 +75,10 @@ def transition_program(
     ws = _sim(preset)
     walker = ws.walker
     t0 = walker.t
-    tour = scripted_tour(walker.params, t0)
+    twist = ROBOT.env.program_twist
+    tour = scripted_tour(walker.params, t0, twist)
     program = random_transition_program(
-        np.random.default_rng(seed), walker.params, program_s, t0 + 20.0
+        np.random.default_rng(seed), walker.params, program_s, t0 + 20.0, max_twist=twist
     )
     player = ProgramPlayer(tour + program)
     meter, upright, jumps = FootSlipMeter(), 1.0, [0.0]
@@ -135,7 +152,7 @@ def spread(preset: GaitPreset, seconds: float = 6.0) -> dict[str, float]:
 def tick_cost(preset: GaitPreset, ticks: int = 3000) -> dict[str, float]:
     ws = _sim(preset)
     walker, sim = ws.walker, ws.sim
-    walker.request(velocity=(0.05, 0.0, 0.3))
+    walker.request(velocity=_scaled((0.05, 0.0, 0.3)))
     t_walker = t_physics = 0.0
     for k in range(ticks):
         a = time.perf_counter()
@@ -164,12 +181,24 @@ def main() -> None:
     parser.add_argument(
         "--smoke", action="store_true", help="seconds: one preset, one seed, short runs (tests)"
     )
-    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/walk_figures.json"))
+    parser.add_argument("--robot", default="ers210", help="robot name (ers210, go1)")
+    parser.add_argument(
+        "--seed-base",
+        type=int,
+        default=0,
+        help="first program seed (100 for the Go1: its crawl was tuned on seeds 0 to 13)",
+    )
+    parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
     args = parser.parse_args()
-    presets = load_gait_presets()
-    seeds = range(1) if args.smoke else range(2) if args.quick else range(10)
+    global ROBOT
+    ROBOT = get_robot(args.robot)
+    suffix = "" if args.robot == "ers210" else f"_{args.robot}"
+    out = args.out or Path(f"runs/benchmarks/walk_figures{suffix}.json")
+    presets = load_gait_presets(args.robot)
+    results: dict[str, Any] = {"robot": args.robot, "body_length_m": ROBOT.body_length_m}
+    n_seeds = 1 if args.smoke else 2 if args.quick else 10
+    seeds = range(args.seed_base, args.seed_base + n_seeds)
     seconds, program_s, ticks = (1.0, 2.0, 200) if args.smoke else (20.0, 60.0, 3000)
-    results: dict[str, Any] = {}
     wall = time.perf_counter()
 
     chosen = {"crawl": presets["crawl"]} if args.smoke else presets
@@ -179,8 +208,8 @@ def main() -> None:
         planned, speed = r["planned_cm_per_min"], r["speed_cm_per_min"]
         slip = r["foot_slip_mm_per_stance"]
         print(
-            f"straight {name:<11} {speed:7.0f} cm/min (planned {planned:.0f}),"
-            f" fell={r['fell']}, slip {slip:.2f} mm/stance"
+            f"straight {name:<11} {speed:7.0f} cm/min = {r['body_lengths_per_s']:.2f} body"
+            f" lengths/s (planned {planned:.0f}), fell={r['fell']}, slip {slip:.2f} mm/stance"
         )
 
     programs = [transition_program(presets["crawl"], s, program_s) for s in seeds]
@@ -196,7 +225,7 @@ def main() -> None:
     turns = {
         "in_place_left": turning(presets["crawl"], (0.0, 0.0, 1.0), turn_s),
         "in_place_right": turning(presets["crawl"], (0.0, 0.0, -1.0), turn_s),
-        "arc": turning(presets["crawl"], (0.05, 0.0, 0.25), turn_s),
+        "arc": turning(presets["crawl"], _scaled((0.05, 0.0, 0.25)), turn_s),
     }
     results["turning"] = turns
     for name, r in turns.items():
@@ -225,8 +254,8 @@ def main() -> None:
         f" {100 * tc['ratio']:.0f} %"
     )
     results["wall_s"] = time.perf_counter() - wall
-    write_json_atomic(args.out, results, default=float)
-    print(f"written {args.out} ({results['wall_s']:.0f} s)")
+    write_json_atomic(out, results, default=float)
+    print(f"written {out} ({results['wall_s']:.0f} s)")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""The walk engine driving the simulated ERS-210-like robot, headless.
+"""The walk engine driving the simulated ERS-210-like robot (or ``--robot go1``), headless.
 
 Walks forward, sideways, turns in place, walks an arc, stops, then runs a program of random
 transitions (velocity requests at random ticks, one second of requests at every tick, β and
@@ -29,6 +29,9 @@ def main() -> None:
         "--program-s", type=float, default=60.0, help="length of the random program, s"
     )
     parser.add_argument("--no-video", action="store_true", help="skip the mp4")
+    parser.add_argument(
+        "--robot", default="ers210", help="robot name (ers210, go1; motions: ers210 only)"
+    )
     ns = parser.parse_args()
     if not ns.program_s > 0:
         parser.error(f"--program-s must be > 0, got {ns.program_s}")
@@ -38,11 +41,13 @@ def main() -> None:
     # MuJoCo is imported only now, once the GL backend is chosen.
     from quadgait_env.viz.demo import motion_demo, walk_demo
 
-    summary = walk_demo(ns.out, ns.seed, ns.program_s, video)
-    summary["motions"] = motion_demo(ns.out, video)
+    summary = walk_demo(ns.out, ns.seed, ns.program_s, video, ns.robot)
+    if ns.robot == "ers210":  # the keyframe motions (kicks, get-ups) are the ERS-210's
+        summary["motions"] = motion_demo(ns.out, video)
     write_json_atomic(ns.out / "summary.json", summary)
     print(json.dumps(summary, indent=2))
-    names = "walk.mp4, motions.mp4, footfalls.png, body_path.png, velocity.png, summary.json"
+    motions = "motions.mp4, " if ns.robot == "ers210" else ""
+    names = f"walk.mp4, {motions}footfalls.png, body_path.png, velocity.png, summary.json"
     print(f"outputs in {ns.out}/: {names}")
 
 

@@ -14,9 +14,12 @@ from quadgait_env.gait.params import (
     PARAM_BOUNDS,
     TUNABLE_FIELDS,
     GaitParams,
+    check_params,
     from_normalized,
+    param_bounds,
     to_normalized,
 )
+from quadgait_env.robots import ROBOTS
 
 ALL_FIELDS = tuple(PARAM_BOUNDS)
 
@@ -61,7 +64,8 @@ def test_unlisted_fields_keep_the_base() -> None:
     [
         ("beta", 0.3, r"beta must be in \[0.5, 1.0\], got 0.3"),
         ("beta", 1.2, "beta"),
-        ("cycle_time_s", 0.0, r"cycle_time_s must be in \[0.3, 2.5\] s, got 0.0"),
+        # A GaitParams is checked against the hull of every robot's bounds (the Go1's 0.2 s).
+        ("cycle_time_s", 0.0, r"cycle_time_s must be in \[0.2, 2.5\] s, got 0.0"),
         ("cycle_time_s", -1.0, "cycle_time_s"),
         ("step_height_m", float("nan"), "step_height_m must be finite"),
         ("body_height_m", float("inf"), "body_height_m must be finite"),
@@ -114,3 +118,30 @@ def test_neutral_points_mirror_and_spread() -> None:
 def test_unknown_leg_name() -> None:
     with pytest.raises(ConfigError, match="unknown leg 'XX'; allowed: 'LF', 'RF', 'LH', 'RH'"):
         leg_index("XX")
+
+
+@pytest.mark.parametrize("robot", sorted(ROBOTS))
+def test_every_robot_bounds_every_scalar_field_and_its_defaults_lie_inside(robot: str) -> None:
+    bounds = param_bounds(robot)
+    assert set(bounds) == set(PARAM_BOUNDS)
+    assert all(lo < hi for lo, hi in bounds.values())
+    p = GaitParams.for_robot(robot)
+    check_params(p, ROBOTS[robot])
+    assert np.all(np.abs(to_normalized(p, ALL_FIELDS, bounds)) <= 1.0)
+    # ±1 spans the robot's own bounds.
+    high = from_normalized(np.ones(len(ALL_FIELDS)), p, ALL_FIELDS, bounds)
+    assert all(getattr(high, n) == hi for n, (_, hi) in bounds.items())
+
+
+def test_a_robot_refuses_parameters_outside_its_bounds_naming_itself() -> None:
+    from quadgait_env.gait.walker import Walker
+
+    go1 = GaitParams.for_robot("go1")
+    with pytest.raises(ConfigError, match=r"body_height_m must be in \[0.07, 0.14\] m on robot"):
+        Walker("ers210", go1)
+    walker = Walker("go1")
+    assert walker.params == go1
+    with pytest.raises(ConfigError, match="on robot 'go1'"):
+        walker.set_params(GaitParams())  # the ERS-210's 11.5 cm body height
+    with pytest.raises(ConfigError, match="unknown robot 'aibo'; allowed: 'ers210', 'go1'"):
+        GaitParams.for_robot("aibo")

@@ -10,6 +10,18 @@ QuadGait-Speed-v0:
   sigma0: 0.1
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
 
+# The Go1-scale robot (train.py --method cmaes --variant go1): from the trot opened to 2 m/s,
+# which falls by hand; the result is presets/go1.yaml's trot_tuned.
+QuadGait-Speed-v0-go1:
+  n_trials: 60
+  episodes: 3
+  episode_steps: 625          # whole 20 s episodes: 10 s ones let through gaits that fall later
+  preset: trot_fast
+  objective: speed
+  sigma0: 0.1
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
+  env_kwargs: {robot: go1}
+
 QuadGait-Track-v0:
   n_trials: 30
   episodes: 2

@@ -24,7 +24,7 @@ from quadgait_env.constants import N_LEG_JOINTS
 from quadgait_env.envs.config import ActionMode, EnvConfig
 from quadgait_env.errors import QuadGaitError
 from quadgait_env.gait.motion import MotionState
-from quadgait_env.gait.params import GaitParams, from_normalized, to_normalized
+from quadgait_env.gait.params import GaitParams, from_normalized, param_bounds, to_normalized
 
 __all__ = ["MOTION_REQUESTS", "ActionLayout", "DecodedAction"]
 
@@ -69,7 +69,7 @@ class ActionLayout:
 
     Args:
         config: the env's settings (action mode, gait fields, residual or absolute gait action,
-            joint offset, motion requests).
+            joint offset, motion requests; the robot, whose parameter bounds ±1 spans).
         base_params: the preset's gait parameters (the origin of residual gait actions).
         max_velocity: (3,) the twist a command residual of ±1 adds, m/s and rad/s.
     """
@@ -79,6 +79,8 @@ class ActionLayout:
     ) -> None:
         self.config = config
         self.base_params = base_params
+        #: The robot's gait-parameter bounds (`param_bounds`): what ±1 of a gait entry spans.
+        self.bounds = param_bounds(config.robot)
         self.max_velocity = np.asarray(max_velocity, dtype=np.float64)
         mode, k = config.action_mode, len(config.gait_fields)
         entries: list[tuple[str, int]] = []
@@ -98,7 +100,7 @@ class ActionLayout:
             start += size
         self.size = start
         #: The preset's gait parameters, normalised (a residual gait action of 0).
-        self.gait_origin = to_normalized(base_params, config.gait_fields)
+        self.gait_origin = to_normalized(base_params, config.gait_fields, self.bounds)
         self.reset()
 
     def reset(self) -> None:
@@ -134,8 +136,10 @@ class ActionLayout:
             if self._last_gait is None or not np.array_equal(x, self._last_gait):
                 self._last_gait = x.copy()
                 y = x + self.gait_origin if cfg.gait_action == "residual" else x
-                gait = from_normalized(np.clip(y, -1.0, 1.0), self.base_params, cfg.gait_fields)
-                gait_norm = to_normalized(gait, cfg.gait_fields)
+                gait = from_normalized(
+                    np.clip(y, -1.0, 1.0), self.base_params, cfg.gait_fields, self.bounds
+                )
+                gait_norm = to_normalized(gait, cfg.gait_fields, self.bounds)
         if "command" in self.slices:
             residual = a[self.slices["command"]] * self.max_velocity
         if "joints" in self.slices:

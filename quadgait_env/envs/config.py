@@ -13,7 +13,9 @@ from enum import StrEnum
 from typing import Any
 
 from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
+from quadgait_env.gait.motion import ROBOTS_WITH_MOTIONS
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
+from quadgait_env.robots import ROBOTS, get_robot
 from quadgait_env.schema import check_keys, from_mapping
 
 __all__ = ["ActionMode", "CommandRanges", "EnvConfig", "TaskName"]
@@ -41,7 +43,8 @@ class TaskName(StrEnum):
 
 @dataclass(frozen=True)
 class CommandRanges:
-    """Ranges of the commands a task draws (body frame).
+    """Ranges of the commands a task draws (body frame). The defaults are the ERS-210's; every
+    robot has its own (`EnvScales.command_ranges`, `for_robot`).
 
     Attributes:
         vx_mps, vy_mps, omega_radps: largest |command| of each component.
@@ -74,13 +77,17 @@ class CommandRanges:
             object.__setattr__(self, name, (float(lo_hi[0]), float(lo_hi[1])))
 
     @classmethod
-    def from_value(cls, value: CommandRanges | Mapping[str, Any] | None) -> CommandRanges:
-        """From an instance, a mapping of field overrides (unknown keys rejected), or None."""
-        if value is None:
-            return cls()
+    def from_value(
+        cls, value: CommandRanges | Mapping[str, Any] | None, robot: str = "ers210"
+    ) -> CommandRanges:
+        """From an instance, a mapping of field overrides over ``robot``'s ranges (unknown keys
+        rejected), or None (``robot``'s ranges)."""
         if isinstance(value, CommandRanges):
             return value
-        return from_mapping(cls, value, "command_ranges key")
+        if value is not None and not isinstance(value, Mapping):
+            raise ConfigError(f"command_ranges must be a mapping or None, got {value!r}")
+        defaults = get_robot(robot).env.command_ranges
+        return from_mapping(cls, {**defaults, **(value or {})}, "command_ranges key")
 
 
 def _check_range(name: str, value: object, low: float, high: float) -> tuple[float, float] | None:
@@ -104,7 +111,10 @@ class EnvConfig:
     Attributes:
         task: which task (`TaskName`).
         action_mode: what the action sets (`ActionMode`).
-        robot: robot description name.
+        robot: robot description name (`quadgait_env.robots.ROBOTS`: ``"ers210"``, ``"go1"``);
+            the presets, parameter bounds, command ranges, fall band, reward scales and camera
+            are the robot's. Motions (kicks, get-ups: the kick task, ``motion_requests``,
+            ``recover``) exist only for the robots in `ROBOTS_WITH_MOTIONS`.
         preset: the hand-tuned walker set-up (`quadgait_env.presets`) that actions modulate.
         servo_speed_scale: the robot's servo speed limits as a multiple of the recommended
             maxima (`RobotDescription.servo_speed_scale`: the walker, the motion engine and the
@@ -126,7 +136,7 @@ class EnvConfig:
             the action is the normalised parameter itself (black-box search uses this).
         joint_offset_rad: a ``joints`` action of ±1 moves a joint this far from neutral.
         reward_weights: overrides of the task's reward weights, by term name.
-        command_ranges: overrides of the task's command ranges.
+        command_ranges: overrides of the task's command ranges (over the robot's).
         obs_noise_std: standard deviation of Gaussian noise on the sensor observations.
         privileged_obs: include the measured trunk velocity (a simulation-only signal).
         settle_s: seconds of physics after a reset, standing, before the first step.
@@ -141,7 +151,8 @@ class EnvConfig:
         terrain: the ground (`quadgait_env.envs.terrain.TERRAINS`): ``"flat"`` (default),
             ``"rough"`` (bumps redrawn from each episode's seed), ``"slope"``, ``"steps"``.
         terrain_height_m: the bumps' highest point, the slope's top, each stair's rise, m
-            (None: a third of the preset's step height, what the walker lifts its feet by).
+            (None: a third of the preset's step height, what the walker lifts its feet by; at
+            most half the robot's highest body height).
         slope_grade: rise over run of the ``"slope"`` ground.
         friction_range: (low, high) paw and floor friction drawn at each reset (None: the
             model's 1.0).
@@ -167,7 +178,7 @@ class EnvConfig:
     gait_action: str = "residual"
     joint_offset_rad: float = 0.6
     reward_weights: Mapping[str, float] = field(default_factory=dict)
-    command_ranges: CommandRanges = field(default_factory=CommandRanges)
+    command_ranges: CommandRanges | Mapping[str, Any] | None = None
     obs_noise_std: float = 0.0
     privileged_obs: bool = True
     settle_s: float = 0.3
@@ -186,6 +197,7 @@ class EnvConfig:
     height: int = 480
 
     def __post_init__(self) -> None:
+        check_choice("robot", self.robot, ROBOTS)
         for name, enum in (("task", TaskName), ("action_mode", ActionMode)):
             value = getattr(self, name)
             check_choice(name, value, [e.value for e in enum])
@@ -230,12 +242,14 @@ class EnvConfig:
             )
         for name, weight in self.reward_weights.items():
             check_finite(f"reward_weights[{name!r}]", weight)
-        object.__setattr__(self, "command_ranges", CommandRanges.from_value(self.command_ranges))
+        ranges = CommandRanges.from_value(self.command_ranges, self.robot)
+        object.__setattr__(self, "command_ranges", ranges)
         if not isinstance(self.privileged_obs, bool):
             raise ConfigError(f"privileged_obs must be True or False, got {self.privileged_obs!r}")
         check_choice("terrain", self.terrain, ("flat", "rough", "slope", "steps"))
         if self.terrain_height_m is not None:
-            check_in_range("terrain_height_m", self.terrain_height_m, 0.0, 0.05)
+            highest = 0.5 * get_robot(self.robot).gait_bounds["body_height_m"][1]
+            check_in_range("terrain_height_m", self.terrain_height_m, 0.0, highest)
         check_in_range("slope_grade", self.slope_grade, 1e-3, 0.5)
         for name, low, high in (
             ("friction_range", 0.0, 5.0),
@@ -253,6 +267,11 @@ class EnvConfig:
                 object.__setattr__(self, name, kick)
             elif not isinstance(value, bool):
                 raise ConfigError(f"{name} must be True or False, got {value!r}")
+        if self.uses_motions and self.robot not in ROBOTS_WITH_MOTIONS:
+            raise ConfigError(
+                f"robot {self.robot!r} has no keyframe motions (kicks, get-ups), so the kick "
+                f"task, motion_requests and recover need one of {list(ROBOTS_WITH_MOTIONS)}"
+            )
         if self.action_mode is ActionMode.JOINTS and (self.motion_requests or self.recover):
             raise ConfigError(
                 "motion_requests and recover need the walker's motion state machine; the "

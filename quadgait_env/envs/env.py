@@ -19,7 +19,7 @@ import numpy.typing as npt
 from gymnasium import spaces
 
 from quadgait_env.envs.actions import MOTION_REQUESTS, ActionLayout
-from quadgait_env.envs.config import ActionMode, EnvConfig, TaskName
+from quadgait_env.envs.config import ActionMode, CommandRanges, EnvConfig, TaskName
 from quadgait_env.envs.controllers import (
     Controller,
     JointsController,
@@ -37,14 +37,14 @@ from quadgait_env.envs.rewards import StepState, weighted_terms
 from quadgait_env.envs.robot import RobotSim, SimOptions
 from quadgait_env.envs.runner import ControlLoop
 from quadgait_env.envs.tasks import Task, make_task
-from quadgait_env.envs.terrain import height_map, peak_height, write_terrain
+from quadgait_env.envs.terrain import height_map, peak_height, terrain_grid, write_terrain
 from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.frames import to_body, wrap_angle
 from quadgait_env.gait.motion import MotionEngine
 from quadgait_env.gait.walker import Walker
 from quadgait_env.gl import check_window_display
 from quadgait_env.presets import load_gait_presets
-from quadgait_env.robots import get_robot
+from quadgait_env.robots import ERS210, get_robot
 from quadgait_env.robots.mjcf import MjcfOptions
 
 __all__ = ["FALL_HEIGHT_M", "FALL_UPRIGHT", "MOTION_REQUESTS", "QuadGaitEnv"]
@@ -53,13 +53,15 @@ FloatArray = npt.NDArray[np.float64]
 
 #: The episode ends on a fall: the trunk's z axis tilted past 60° (its z component below this)...
 FALL_UPRIGHT = 0.5
-#: ... or the trunk origin outside this band of heights above the floor, m.
-FALL_HEIGHT_M = (0.05, 0.30)
+#: ... or the trunk origin outside this band of heights above the floor, m (the ERS-210's;
+#: every robot has its own, `EnvScales.fall_height_m`).
+FALL_HEIGHT_M = ERS210.env.fall_height_m
 
-#: Cells a side of the terrain's height field (2.5 cm over ±3 m).
+#: Cells a side of the ERS-210's terrain height field (2.5 cm over ±3 m); other robots keep
+#: the cell size relative to their body length.
 TERRAIN_CELLS = 240
 
-_RENDER_CAMERA = {"type": 1, "distance": 0.75, "elevation": -20.0, "azimuth": 135.0}
+_RENDER_CAMERA = {"type": 1, "elevation": -20.0, "azimuth": 135.0}
 _SENSORS = (("accelerometer", 3), ("gyro", 3), ("joint_angles", 12), ("paw_contacts", 4))
 
 
@@ -123,6 +125,9 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             check_window_display()
         self.render_mode = render_mode
         robot = get_robot(cfg.robot).with_servo_speed_scale(cfg.servo_speed_scale)
+        #: The robot's scales (fall band, reward scales, camera, terrain size).
+        self.scales = robot.env
+        self._terrain_cells, self._length_scale = terrain_grid(robot, TERRAIN_CELLS)
         presets = load_gait_presets(cfg.robot)
         check_choice("preset", cfg.preset, presets)
         preset = presets[cfg.preset]
@@ -136,7 +141,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         mjcf = MjcfOptions(
             timestep_s=cfg.physics_dt_s,
             ball=cfg.task is TaskName.KICK,
-            terrain_cells=0 if cfg.terrain == "flat" else TERRAIN_CELLS,
+            terrain_cells=0 if cfg.terrain == "flat" else self._terrain_cells,
+            terrain_size_m=robot.env.terrain_size_m,
             terrain_height_m=max(peak_height(cfg.terrain, self.terrain_height_m), 1e-4),
         )
         self.sim = RobotSim(robot, SimOptions(mjcf=mjcf))
@@ -153,7 +159,9 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self.loop: ControlLoop[Any] = ControlLoop(
             self.sim, self.controller, cfg.control_dt_s, cfg.settle_s
         )
-        self.task: Task = make_task(cfg.task, cfg.command_ranges, cfg.reward_weights, max_velocity)
+        ranges = cfg.command_ranges
+        assert isinstance(ranges, CommandRanges), "EnvConfig resolves the command ranges"
+        self.task: Task = make_task(cfg.task, ranges, cfg.reward_weights, max_velocity, robot.env)
         self.task.prepare(self.sim)
         entries = [*_SENSORS, *self.controller.obs_entries, *self.task.obs_entries]
         if cfg.privileged_obs:
@@ -250,10 +258,11 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             heights = height_map(
                 cfg.terrain,
                 rng,
-                TERRAIN_CELLS,
+                self._terrain_cells,
                 self.sim.options.mjcf.terrain_size_m,
                 self.terrain_height_m,
                 cfg.slope_grade,
+                length_scale=self._length_scale,
             )
             write_terrain(self.model, heights)
         ranges = (cfg.friction_range, cfg.payload_kg_range, cfg.servo_speed_scale_range)
@@ -305,7 +314,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         moved = to_body((pos[:2] - start_w) / dt, start_yaw)
         velocity = np.array([moved[0], moved[1], wrap_angle(yaw - start_yaw) / dt])
         upright = sim.torso_upright()
-        fell = upright < FALL_UPRIGHT or not FALL_HEIGHT_M[0] < pos[2] < FALL_HEIGHT_M[1]
+        low, high = self.scales.fall_height_m
+        fell = upright < FALL_UPRIGHT or not low < pos[2] < high
         if self.config.recover:
             # Recovering episodes run on: a fall counts once, on the step it happens.
             fell, self._was_fallen = fell and not self._was_fallen, fell
@@ -367,7 +377,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if self._renderer is None:
             from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
 
-            camera = {**_RENDER_CAMERA, "trackbodyid": self.model.body("torso").id}
+            distance, body = self.scales.camera_distance_m, self.model.body("torso").id
+            camera = {**_RENDER_CAMERA, "distance": distance, "trackbodyid": body}
             self._renderer = MujocoRenderer(
                 self.model, self.data, camera, self.config.width, self.config.height, camera_id=-1
             )

@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.constants import JOINT_NAMES, LEGS, N_LEG_JOINTS, NECK_JOINTS
+from quadgait_env.constants import JOINT_NAMES, LEGS, N_LEG_JOINTS
 from quadgait_env.errors import QuadGaitError, as_vector
 from quadgait_env.frames import to_body
 from quadgait_env.robots import RobotDescription, get_robot
@@ -65,9 +65,10 @@ class RobotSim:
         self._root_qpos = int(m.jnt_qposadr[m.joint("root").id])
         self._leg_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in JOINT_NAMES])
         self._leg_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in JOINT_NAMES])
-        self._neck_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in NECK_JOINTS])
+        neck = self.robot.neck_joints
+        self._neck_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in neck], dtype=int)
         self._leg_ctrl = np.array([m.actuator(n).id for n in JOINT_NAMES])
-        self._neck_ctrl = np.array([m.actuator(n).id for n in NECK_JOINTS])
+        self._neck_ctrl = np.array([m.actuator(n).id for n in neck], dtype=int)
         self._paw_geoms = np.array([m.geom(f"{leg}_paw").id for leg in LEGS])
         self._sensor = {
             name: slice(
@@ -130,7 +131,8 @@ class RobotSim:
         mujoco.mj_forward(m, d)
 
     def set_targets(self, leg_q: FloatArray, neck_q: FloatArray | None = None) -> None:
-        """New servo targets (12,) (and neck (3,)); reached at no more than the servo speed."""
+        """New servo targets (12,) (and the neck's, on a robot with one); reached at no more than
+        the servo speed."""
         self._target[:N_LEG_JOINTS] = leg_q
         if neck_q is not None:
             self._target[N_LEG_JOINTS:] = neck_q

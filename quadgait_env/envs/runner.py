@@ -21,7 +21,7 @@ from quadgait_env.envs.controllers import Controller, MotionController, WalkerCo
 from quadgait_env.envs.robot import RobotSim, SimOptions
 from quadgait_env.errors import ConfigError, check_in_range
 from quadgait_env.gait.motion import MotionConfig, MotionEngine, MotionOutput
-from quadgait_env.gait.params import GaitParams, to_normalized
+from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
 from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerOutput
 from quadgait_env.robots import RobotDescription, get_robot
 
@@ -105,13 +105,13 @@ class WalkerSimOptions:
         control_dt_s: the control tick (the walker's period), a whole number of physics steps.
         settle_s: seconds of physics after a reset with the stance held, before walking.
         sim: the simulated robot's settings.
-        walker: the walk engine's settings.
+        walker: the walk engine's settings (None: the robot's, `WalkerConfig.for_robot`).
     """
 
     control_dt_s: float = 0.008
     settle_s: float = 0.3
     sim: SimOptions = field(default_factory=SimOptions)
-    walker: WalkerConfig = field(default_factory=WalkerConfig)
+    walker: WalkerConfig | None = None
 
     def __post_init__(self) -> None:
         check_in_range("control_dt_s", self.control_dt_s, 1e-4, 1.0)
@@ -146,14 +146,15 @@ class WalkerSim(ControlLoop[WalkerOutput]):
     ) -> None:
         self.options = o = options or WalkerSimOptions()
         self.walker = Walker(_robot(robot), params, o.walker)
-        norm = to_normalized(self.walker.params)
+        norm = to_normalized(self.walker.params, bounds=param_bounds(self.walker.robot))
         controller = WalkerController(self.walker, norm, gait_entry=False)
         super().__init__(RobotSim(self.walker.robot, o.sim), controller, o.control_dt_s, o.settle_s)
         self.last: WalkerOutput = self.reset()
 
     def reset(self, params: GaitParams | None = None) -> WalkerOutput:
-        """Walker and robot standing on the neutral stance; physics settled for ``settle_s``."""
-        self.reset_to_stance(params or self.walker.params)
+        """Walker and robot standing on the neutral stance; physics settled for ``settle_s``
+        (``params`` None: the walker's own, as set, not as a schedule retimed them)."""
+        self.reset_to_stance(params or self.walker.base_params)
         self.last = self.walker.last
         return self.last
 
@@ -225,7 +226,8 @@ class _StandingMotion(MotionController):
     so a reset leaves the engine standing, target stand, and actions are never applied."""
 
     def __init__(self, engine: MotionEngine) -> None:
-        super().__init__(engine, to_normalized(engine.params), gait_entry=False)
+        bounds = param_bounds(engine.walker.robot)
+        super().__init__(engine, to_normalized(engine.params, bounds=bounds), gait_entry=False)
         #: The engine's output at the last reset (None before the first).
         self.reset_output: MotionOutput | None = None
 

@@ -24,6 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.errors import check_choice
+from quadgait_env.robots import ERS210, RobotDescription
 
 __all__ = [
     "BLEND_M",
@@ -33,6 +34,7 @@ __all__ = [
     "TERRAINS",
     "height_map",
     "peak_height",
+    "terrain_grid",
     "write_terrain",
 ]
 
@@ -55,6 +57,16 @@ def peak_height(kind: str, height_m: float) -> float:
     return N_STEPS * height_m if kind == "steps" else height_m
 
 
+def terrain_grid(robot: RobotDescription, ers210_cells: int) -> tuple[int, float]:
+    """The height field's cells a side and its length scale for ``robot``: lengths (the flat
+    start, bumps, treads) scale with the body length over the ERS-210's, and the cell size with
+    them over the robot's terrain (`EnvScales.terrain_size_m`); the ERS-210 has
+    ``ers210_cells`` over its ±3 m."""
+    scale = robot.body_length_m / ERS210.body_length_m
+    extent = robot.env.terrain_size_m / ERS210.env.terrain_size_m
+    return round(ers210_cells * extent / max(scale, 1.0)), scale
+
+
 def height_map(
     kind: str,
     rng: np.random.Generator,
@@ -63,9 +75,13 @@ def height_map(
     height_m: float,
     grade: float = 0.05,
     step_length_m: float = 0.15,
+    length_scale: float = 1.0,
 ) -> FloatArray:
     """(cells + 1, cells + 1) ground heights, m, rows along y and columns along x from
-    ``-size_m`` to ``size_m`` (MuJoCo's height field layout); all randomness from ``rng``."""
+    ``-size_m`` to ``size_m`` (MuJoCo's height field layout); all randomness from ``rng``.
+
+    ``length_scale`` scales the flat start, the blend, the bumps and the treads with the robot
+    (1: the ERS-210's; the robot's body length over the ERS-210's for another robot)."""
     check_choice("terrain", kind, TERRAINS)
     axis = np.linspace(-size_m, size_m, cells + 1)
     x, y = np.meshgrid(axis, axis)  # rows: y, columns: x
@@ -75,7 +91,7 @@ def height_map(
         noise = rng.standard_normal(x.shape)
         freq = np.fft.fftfreq(cells + 1, d=2.0 * size_m / cells)
         fx, fy = np.meshgrid(freq, freq)
-        kernel = np.exp(-2.0 * (math.pi * BUMP_M) ** 2 * (fx**2 + fy**2))
+        kernel = np.exp(-2.0 * (math.pi * BUMP_M * length_scale) ** 2 * (fx**2 + fy**2))
         heights = np.real(np.fft.ifft2(np.fft.fft2(noise) * kernel))
         heights -= heights.min()
         heights *= height_m / max(float(heights.max()), 1e-12)
@@ -84,11 +100,13 @@ def height_map(
         r = np.abs(x)
         heights = np.where(r < top, grade * r, np.maximum(0.0, height_m - grade * (r - top)))
     else:
-        level = np.floor((np.abs(x) - FLAT_RADIUS_M) / step_length_m) + 1.0
+        flat, tread = FLAT_RADIUS_M * length_scale, step_length_m * length_scale
+        level = np.floor((np.abs(x) - flat) / tread) + 1.0
         heights = np.clip(level, 0.0, N_STEPS) * height_m
     # Flat at the start, blending into the terrain.
     distance = np.hypot(x, y)
-    blend = np.clip((distance - FLAT_RADIUS_M) / BLEND_M, 0.0, 1.0)
+    flat, width = FLAT_RADIUS_M * length_scale, BLEND_M * length_scale
+    blend = np.clip((distance - flat) / width, 0.0, 1.0)
     return np.asarray(heights * blend)
 
 

@@ -53,8 +53,9 @@ _LC_UPPER = 5  # upper leg (3)
 _LC_LOWER = 8  # lower leg (3)
 _LC_KC0, _LC_KH, _LC_KALIGN, _LC_COS_MIN, _LC_COS_MAX = 11, 12, 13, 14, 15  # knee equation
 _LC_Q_LOWER, _LC_Q_UPPER = 16, 19  # joint limits of the IK branch (3 each)
+_LC_ROLL_FIRST, _LC_HIP_Y = 22, 23  # 1 for the roll_pitch_knee chain; its lateral hip offset
 #: Columns of the per-leg constants.
-LC_SIZE = 22
+LC_SIZE = 24
 
 
 def pack_leg_constants(kin: LegKinematics) -> npt.NDArray[np.float64]:
@@ -71,6 +72,8 @@ def pack_leg_constants(kin: LegKinematics) -> npt.NDArray[np.float64]:
     out[:, _LC_COS_MAX] = kin.knee_cos_max
     out[:, _LC_Q_LOWER : _LC_Q_LOWER + 3] = kin.q_lower
     out[:, _LC_Q_UPPER : _LC_Q_UPPER + 3] = kin.q_upper
+    out[:, _LC_ROLL_FIRST] = 1.0 if kin.roll_first else 0.0
+    out[:, _LC_HIP_Y] = kin.hip_y
     return out
 
 
@@ -78,8 +81,9 @@ def pack_leg_constants(kin: LegKinematics) -> npt.NDArray[np.float64]:
 def _leg_ik(
     bx: float, by: float, bz: float, k_: npt.NDArray[np.float64]
 ) -> tuple[float, float, float, bool]:
-    """The closed-form IK of one leg (the solution and clamping of `LegKinematics.inverse`):
-    (rotator, elevator, knee) for the body-frame paw target, and whether it was clamped."""
+    """The closed-form IK of one leg (the solution and clamping of `LegKinematics.inverse`, for
+    either chain order): (rotator, elevator, knee) for the body-frame paw target, and whether it
+    was clamped."""
     mx, my = k_[_LC_MIRROR], k_[_LC_MIRROR + 1]
     sx, sy, sz = k_[_LC_SHOULDER], k_[_LC_SHOULDER + 1], k_[_LC_SHOULDER + 2]
     ux, uy, uz = k_[_LC_UPPER], k_[_LC_UPPER + 1], k_[_LC_UPPER + 2]
@@ -100,23 +104,35 @@ def _leg_ik(
     wx = ux + ck * lx_ - sk * lz_
     wy = uy + ly_
     wz = uz + sk * lx_ + ck * lz_
-    reach = math.sqrt(wx * wx + wy * wy + wz * wz)
+    t = k_[_LC_HIP_Y]
+    reach = math.sqrt(wx * wx + wy * wy + wz * wz + t * t + 2.0 * t * wy)
     dist = math.sqrt(dist2)
     if dist < 1e-12:
         px, py, pz = 0.0, 0.0, -reach
     else:
         scale = reach / dist
         px, py, pz = px * scale, py * scale, pz * scale
-    # Elevator from the lateral component, then the rotator from the sagittal ones.
-    eh = math.sqrt(wz * wz + wy * wy)
-    ratio = py / (eh if eh > 1e-12 else 1e-12)
-    if ratio > 1.0:
-        ratio, clamped = 1.0, True
-    elif ratio < -1.0:
-        ratio, clamped = -1.0, True
-    e = math.atan2(-wz, wy) - math.acos(ratio)
-    uzr = math.sin(e) * wy + math.cos(e) * wz
-    r = math.atan2(wx * pz - uzr * px, wx * px + uzr * pz)
+    if k_[_LC_ROLL_FIRST] > 0.5:
+        # Abduction from the leg plane in (y, z) (below the hip offset), then the flexion.
+        ay = wy + t
+        rho2 = py * py + pz * pz - ay * ay
+        if rho2 < 0.0:
+            rho2, clamped = 0.0, True
+        az = -math.sqrt(rho2)
+        e = math.atan2(pz, py) - math.atan2(az, ay)
+        e = (e + math.pi) % (2.0 * math.pi) - math.pi
+        r = math.atan2(wx * az - wz * px, wx * px + wz * az)
+    else:
+        # Elevator from the lateral component, then the rotator from the sagittal ones.
+        eh = math.sqrt(wz * wz + wy * wy)
+        ratio = py / (eh if eh > 1e-12 else 1e-12)
+        if ratio > 1.0:
+            ratio, clamped = 1.0, True
+        elif ratio < -1.0:
+            ratio, clamped = -1.0, True
+        e = math.atan2(-wz, wy) - math.acos(ratio)
+        uzr = math.sin(e) * wy + math.cos(e) * wz
+        r = math.atan2(wx * pz - uzr * px, wx * px + uzr * pz)
     lo, hi = k_[_LC_Q_LOWER], k_[_LC_Q_UPPER]
     if r < lo:
         r, clamped = lo, True
@@ -140,7 +156,7 @@ def _leg_jacobian(
     r: float, e: float, k: float, k_: npt.NDArray[np.float64], J: npt.NDArray[np.float64]
 ) -> None:
     """Fills ``J`` (3, 3) with d paw / d (rotator, elevator, knee) of one leg, body frame (the
-    formula of `LegKinematics.jacobian`, its test oracle)."""
+    formulas of `LegKinematics.jacobian`, its test oracle, for either chain order)."""
     ux, uy, uz = k_[_LC_UPPER], k_[_LC_UPPER + 1], k_[_LC_UPPER + 2]
     lx_, ly_, lz_ = k_[_LC_LOWER], k_[_LC_LOWER + 1], k_[_LC_LOWER + 2]
     ck, sk = math.cos(k), math.sin(k)
@@ -154,6 +170,15 @@ def _leg_jacobian(
     dwx, dwz = -sk * lx_ - ck * lz_, ck * lx_ - sk * lz_
     duy_k, duz_k = -se * dwz, ce * dwz
     mx, my = k_[_LC_MIRROR], k_[_LC_MIRROR + 1]
+    if k_[_LC_ROLL_FIRST] > 0.5:
+        # D (S + Rx(e) (H + Ry(-r) w(k))).
+        az, ay = sr * wx + cr * wz, wy + k_[_LC_HIP_Y]
+        drx, drz = -sr * wx - cr * wz, cr * wx - sr * wz
+        bx, bz = cr * dwx - sr * dwz, sr * dwx + cr * dwz
+        J[0, 0], J[1, 0], J[2, 0] = mx * drx, my * (-se * drz), ce * drz
+        J[0, 1], J[1, 1], J[2, 1] = 0.0, my * (-se * ay - ce * az), ce * ay - se * az
+        J[0, 2], J[1, 2], J[2, 2] = mx * bx, my * (-se * bz), ce * bz
+        return
     J[0, 0], J[1, 0], J[2, 0] = mx * (-sr * wx - cr * uz_), 0.0, cr * wx - sr * uz_
     J[0, 1], J[1, 1], J[2, 1] = mx * (-sr * duz_e), my * duy_e, cr * duz_e
     J[0, 2], J[1, 2], J[2, 2] = mx * (cr * dwx - sr * duz_k), my * duy_k, sr * dwx + cr * duz_k

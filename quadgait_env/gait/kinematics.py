@@ -1,12 +1,21 @@
 """Closed-form forward and inverse kinematics of the three-joint legs with offsets.
 
-Every leg is solved in its canonical (left-front) form (see `quadgait_env.robots.ers210`):
-``p = D (S' + Ry(-r) Rx(e) (U' + Ry(-k) L'))``. Each joint of the inverse solves
-``a sin θ + b cos θ = c``: the knee from the shoulder-to-paw distance alone, then the elevator
-from the lateral component, then the rotator from the sagittal components.
+Every leg is solved in its canonical (left) form (`quadgait_env.robots.description`), for
+either chain order:
+
+- ``pitch_roll_knee`` (the AIBO): ``p = D (S + Ry(-r) Rx(e) (U + Ry(-k) L))``;
+- ``roll_pitch_knee`` (the Go1): ``p = D (S + Rx(e) (H + Ry(-r) (U + Ry(-k) L)))``, ``H``
+  lateral.
+
+In both the knee follows from the shoulder-to-paw distance alone (``|H + Ry w|² = |H|² + |w|² +
+2 H_y w_y`` because ``Ry`` keeps y): ``a sin k + b cos k = c``. Then, for the AIBO, the elevator
+from the lateral component and the rotator from the sagittal ones; for the Go1, the abduction
+from the leg's plane in (y, z) (the paw below the hip offset) and the flexion from the sagittal
+components.
 
 The chosen branch bends the knee beyond the straight (aligned) leg, keeps the paw below the
-shoulder (elevator on the ``atan2(a, b) - acos`` branch) and takes the rotator in (-π, π].
+shoulder (AIBO: elevator on the ``atan2(a, b) - acos`` branch; Go1: the leg plane's z below the
+hip) and takes the rotator in (-π, π].
 
 An unreachable target is never a NaN: the shoulder-to-paw distance is clamped to the knee's
 reachable range along the same direction, the elevator's equation to its solvable range, and the
@@ -67,13 +76,20 @@ class LegKinematics:
         self._U = r.upper_c
         self._L = r.lower_c
         self._D = r.mirror
+        #: True for the ``roll_pitch_knee`` chain (abduction first).
+        self.roll_first = r.topology == "roll_pitch_knee"
+        #: (4,) m, the lateral hip offset ``H_y`` of the roll-first chain (0 for the AIBO).
+        self.hip_y = r.hip_offset_c[:, 1].copy()
         U, L = self._U, self._L
         # Knee: |U + Ry(-k) L|² = |U|² + |L|² + 2 (a sin k + b cos k + Uy Ly).
         self._ka = U[:, 2] * L[:, 0] - U[:, 0] * L[:, 2]
         self._kb = U[:, 0] * L[:, 0] + U[:, 2] * L[:, 2]
         self._kh = np.hypot(self._ka, self._kb)
         self._k_align = np.arctan2(self._ka, self._kb)
-        self._kc0 = (np.sum(U * U, axis=1) + np.sum(L * L, axis=1) + 2.0 * U[:, 1] * L[:, 1]) / 2.0
+        t = self.hip_y
+        self._kc0 = (
+            np.sum(U * U, axis=1) + np.sum(L * L, axis=1) + 2.0 * U[:, 1] * L[:, 1]
+        ) / 2.0 + (t * t / 2.0 + t * (U[:, 1] + L[:, 1]))
         self.q_lower = np.broadcast_to(r.joint_lower, (N_LEGS, 3)).copy()
         self.q_upper = np.broadcast_to(r.joint_upper, (N_LEGS, 3)).copy()
         #: (4,) rad, the knee range of the chosen branch: from the aligned (straightest) leg.
@@ -109,6 +125,11 @@ class LegKinematics:
         r, e, k = qa[..., 0], qa[..., 1], qa[..., 2]
         wx, wy, wz = self._lower_rotated(k)
         ce, se = np.cos(e), np.sin(e)
+        if self.roll_first:
+            cr, sr = np.cos(r), np.sin(r)
+            ax, ay, az = cr * wx - sr * wz, wy + self.hip_y, sr * wx + cr * wz
+            p = np.stack([ax, ce * ay - se * az, se * ay + ce * az], axis=-1) + self._S
+            return np.asarray(p * self._D)
         uy = ce * wy - se * wz
         uz = se * wy + ce * wz
         cr, sr = np.cos(r), np.sin(r)
@@ -126,6 +147,10 @@ class LegKinematics:
         ck, sk = np.cos(k), np.sin(k)
         ce, se = np.cos(e), np.sin(e)
         cr, sr = np.cos(r), np.sin(r)
+        dwx = -sk * L[:, 0] - ck * L[:, 2]
+        dwz = ck * L[:, 0] - sk * L[:, 2]
+        if self.roll_first:
+            return self._jacobian_roll_first(wx, wy, wz, dwx, dwz, cr, sr, ce, se)
         uz = se * wy + ce * wz
         zero = np.zeros_like(r)
         # d/dr of Ry(-r) u
@@ -135,11 +160,35 @@ class LegKinematics:
         duz_e = ce * wy - se * wz
         d_e = np.stack([-sr * duz_e, duy_e, cr * duz_e], axis=-1)
         # d/dk: Ry(-r) Rx(e) dw/dk
-        dwx = -sk * L[:, 0] - ck * L[:, 2]
-        dwz = ck * L[:, 0] - sk * L[:, 2]
         duy_k = -se * dwz
         duz_k = ce * dwz
         d_k = np.stack([cr * dwx - sr * duz_k, duy_k, sr * dwx + cr * duz_k], axis=-1)
+        J = np.stack([d_r, d_e, d_k], axis=-1)
+        return np.asarray(J * self._D[..., :, None])
+
+    def _jacobian_roll_first(
+        self,
+        wx: FloatArray,
+        wy: FloatArray,
+        wz: FloatArray,
+        dwx: FloatArray,
+        dwz: FloatArray,
+        cr: FloatArray,
+        sr: FloatArray,
+        ce: FloatArray,
+        se: FloatArray,
+    ) -> FloatArray:
+        """The Jacobian of ``D (S + Rx(e) (H + Ry(-r) w(k)))``."""
+        az = sr * wx + cr * wz
+        ay = wy + self.hip_y
+        # d/dr: Rx(e) dRy(-r)/dr w, whose y component is 0.
+        drx, drz = -sr * wx - cr * wz, cr * wx - sr * wz
+        d_r = np.stack([drx, -se * drz, ce * drz], axis=-1)
+        # d/de: dRx(e)/de a.
+        d_e = np.stack([np.zeros_like(az), -se * ay - ce * az, ce * ay - se * az], axis=-1)
+        # d/dk: Rx(e) Ry(-r) dw/dk.
+        bx, bz = cr * dwx - sr * dwz, sr * dwx + cr * dwz
+        d_k = np.stack([bx, -se * bz, ce * bz], axis=-1)
         J = np.stack([d_r, d_e, d_k], axis=-1)
         return np.asarray(J * self._D[..., :, None])
 
@@ -156,7 +205,8 @@ class LegKinematics:
         clamped = np.abs(cos_cl - cos_rel) > 0.0
         k = self._k_align + np.arccos(cos_cl)
         wx, wy, wz = self._lower_rotated(k)
-        reach = np.sqrt(wx * wx + wy * wy + wz * wz)
+        t = self.hip_y
+        reach = np.sqrt(wx * wx + wy * wy + wz * wz + t * t + 2.0 * t * wy)
         dist = np.sqrt(dist2)
         # A target at the shoulder itself has no direction: reach straight down.
         degenerate = dist < 1e-12
@@ -164,6 +214,8 @@ class LegKinematics:
         vx = np.where(degenerate, 0.0, vx * scale)
         vy = np.where(degenerate, 0.0, vy * scale)
         vz = np.where(degenerate, -reach, vz * scale)
+        if self.roll_first:
+            return self._inverse_roll_first(vx, vy, vz, wx, wy, wz, k, clamped)
         # Elevator: vy = wy cos e - wz sin e.
         ea, eb = -wz, wy
         eh = np.hypot(ea, eb)
@@ -177,6 +229,34 @@ class LegKinematics:
         q = np.stack([r, e, k], axis=-1)
         q_cl = np.clip(q, self.q_lower, self.q_upper)
         clamped |= np.any(q_cl != q, axis=-1)
+        return IKResult(q_cl, clamped)
+
+    def _inverse_roll_first(
+        self,
+        vx: FloatArray,
+        vy: FloatArray,
+        vz: FloatArray,
+        wx: FloatArray,
+        wy: FloatArray,
+        wz: FloatArray,
+        k: FloatArray,
+        clamped: BoolArray,
+    ) -> IKResult:
+        """Abduction and flexion of the ``roll_pitch_knee`` chain for the target ``v`` (canonical,
+        hip-relative, scaled to the knee's reach)."""
+        # The leg plane's lateral coordinate is fixed by the hip offset and the knee: a_y; its
+        # z is below the hip: a_z = -sqrt(v_y² + v_z² - a_y²).
+        ay = wy + self.hip_y
+        rho2 = vy * vy + vz * vz - ay * ay
+        clamped = clamped | (rho2 < 0.0)
+        az = -np.sqrt(np.maximum(rho2, 0.0))
+        e = np.arctan2(vz, vy) - np.arctan2(az, ay)
+        e = (e + np.pi) % (2.0 * np.pi) - np.pi
+        # Flexion: (v_x, a_z) = Ry(-r) (w_x, w_z).
+        r = np.arctan2(wx * az - wz * vx, wx * vx + wz * az)
+        q = np.stack([r, e, k], axis=-1)
+        q_cl = np.clip(q, self.q_lower, self.q_upper)
+        clamped = clamped | np.any(q_cl != q, axis=-1)
         return IKResult(q_cl, clamped)
 
     def reachable(self, p: npt.ArrayLike) -> BoolArray:

@@ -1,6 +1,9 @@
 """`GaitParams`: the walker's parameters in SI units, their bounds, and the [-1, 1] mapping.
 
-The bounds table `PARAM_BOUNDS` is the only place that knows the physical range of a parameter;
+Every robot has its own bounds table (`RobotDescription.gait_bounds`, read through
+`param_bounds`; `PARAM_BOUNDS` is the ERS-210's): the ranges a gait action or a search spans
+and the robot's walker accepts (`check_params`). A `GaitParams` itself is checked against the
+hull of every known robot's bounds, so that its numbers are plausible for some robot.
 `to_normalized` / `from_normalized` are the only places that map agent actions to physical
 values and back.
 
@@ -23,15 +26,19 @@ import numpy.typing as npt
 
 from quadgait_env.constants import LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError, check_choice, check_finite
+from quadgait_env.robots import ROBOTS, RobotDescription, get_robot
+from quadgait_env.robots.ers210 import ERS210_GAIT_BOUNDS
 from quadgait_env.schema import check_keys, from_mapping
 
 __all__ = [
     "GAIT_PATTERNS",
     "PARAM_BOUNDS",
     "TUNABLE_FIELDS",
+    "Bounds",
     "GaitParams",
     "check_params",
     "from_normalized",
+    "param_bounds",
     "to_normalized",
 ]
 
@@ -46,24 +53,26 @@ GAIT_PATTERNS: Final[Mapping[str, tuple[float, float, float, float]]] = {
     "bound": (0.0, 0.0, 0.5, 0.5),
 }
 
-#: Physical bounds (low, high) of every scalar parameter, SI units.
-PARAM_BOUNDS: Final[Mapping[str, tuple[float, float]]] = {
-    "beta": (0.5, 1.0),
-    "cycle_time_s": (0.3, 2.5),
-    "step_height_m": (0.0, 0.06),
-    "spread_m": (-0.02, 0.03),
-    "turn_spread": (0.0, 0.4),
-    "body_height_m": (0.07, 0.14),
-    "body_pitch_rad": (-0.35, 0.35),
-    "neutral_front_x_m": (0.02, 0.15),
-    "neutral_hind_x_m": (-0.15, -0.02),
-    "neutral_front_y_m": (0.04, 0.11),
-    "neutral_hind_y_m": (0.04, 0.11),
-    "sway_m": (0.0, 0.03),
-    "lift_velocity_mps": (0.0, 0.6),
-    "touchdown_velocity_mps": (0.0, 0.6),
-    "neutral_phase": (0.2, 0.8),
+#: ``{parameter: (low, high)}``, SI units.
+Bounds = Mapping[str, tuple[float, float]]
+
+#: The ERS-210's bounds (low, high) of every scalar parameter, SI units (`param_bounds`).
+PARAM_BOUNDS: Final[Bounds] = ERS210_GAIT_BOUNDS
+
+#: What any `GaitParams` must satisfy: the hull of every known robot's bounds.
+_LIMITS: Final[Bounds] = {
+    name: (
+        min(r.gait_bounds[name][0] for r in ROBOTS.values()),
+        max(r.gait_bounds[name][1] for r in ROBOTS.values()),
+    )
+    for name in PARAM_BOUNDS
 }
+
+
+def param_bounds(robot: str | RobotDescription = "ers210") -> Bounds:
+    """The gait-parameter bounds of ``robot`` (`RobotDescription.gait_bounds`)."""
+    return (get_robot(robot) if isinstance(robot, str) else robot).gait_bounds
+
 
 #: The parameters an agent tunes by default, in action order.
 TUNABLE_FIELDS: Final[tuple[str, ...]] = (
@@ -129,7 +138,7 @@ class GaitParams:
 
     def __post_init__(self) -> None:
         # Runs for every agent step of the gait action mode: kept to plain comparisons.
-        for name, (low, high) in PARAM_BOUNDS.items():
+        for name, (low, high) in _LIMITS.items():
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ConfigError(f"{name} must be a number, got {value!r}")
@@ -153,6 +162,16 @@ class GaitParams:
         """Parameters with the phase offsets of a named gait pattern (`GAIT_PATTERNS`)."""
         check_choice("gait pattern", pattern, GAIT_PATTERNS)
         return cls(phase_offsets=GAIT_PATTERNS[pattern], **changes)
+
+    @classmethod
+    def for_robot(cls, robot: str | RobotDescription, **changes: Any) -> GaitParams:
+        """The default stance and crawl of ``robot`` (`RobotDescription.gait_defaults`; the
+        class defaults are the ERS-210's) with ``changes``; ``pattern`` may name the phase
+        offsets."""
+        r = get_robot(robot) if isinstance(robot, str) else robot
+        params = cls.from_dict({**r.gait_defaults, **changes})
+        check_params(params, r)
+        return params
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> GaitParams:
@@ -204,10 +223,20 @@ class GaitParams:
         return np.array(rows)
 
 
-def check_params(params: object) -> None:
-    """Raises `ConfigError` unless ``params`` is a `GaitParams`."""
+def check_params(params: object, robot: RobotDescription | None = None) -> None:
+    """Raises `ConfigError` unless ``params`` is a `GaitParams` (within ``robot``'s bounds,
+    `param_bounds`, when one is given)."""
     if not isinstance(params, GaitParams):
         raise ConfigError(f"params must be a GaitParams, got {type(params).__name__}")
+    if robot is None:
+        return
+    for name, (low, high) in robot.gait_bounds.items():
+        value = getattr(params, name)
+        if not low <= value <= high:
+            unit = _UNITS.get(name, "")
+            raise ConfigError(
+                f"{name} must be in [{low}, {high}]{unit} on robot {robot.name!r}, got {value!r}"
+            )
 
 
 def _check_fields(fields: Sequence[str]) -> None:
@@ -215,8 +244,11 @@ def _check_fields(fields: Sequence[str]) -> None:
         check_choice("tunable parameter", name, PARAM_BOUNDS)
 
 
-def to_normalized(params: GaitParams, fields: Sequence[str] = TUNABLE_FIELDS) -> FloatArray:
-    """The ``fields`` of ``params`` mapped linearly from their bounds onto [-1, 1].
+def to_normalized(
+    params: GaitParams, fields: Sequence[str] = TUNABLE_FIELDS, bounds: Bounds = PARAM_BOUNDS
+) -> FloatArray:
+    """The ``fields`` of ``params`` mapped linearly from their ``bounds`` (default the
+    ERS-210's; `param_bounds` gives a robot's) onto [-1, 1].
 
     Returns:
         (len(fields),) float64 array.
@@ -224,7 +256,7 @@ def to_normalized(params: GaitParams, fields: Sequence[str] = TUNABLE_FIELDS) ->
     _check_fields(fields)
     out = np.empty(len(fields))
     for i, name in enumerate(fields):
-        low, high = PARAM_BOUNDS[name]
+        low, high = bounds[name]
         out[i] = (2.0 * getattr(params, name) - low - high) / (high - low)
     return out
 
@@ -233,11 +265,13 @@ def from_normalized(
     action: npt.ArrayLike,
     base: GaitParams | None = None,
     fields: Sequence[str] = TUNABLE_FIELDS,
+    bounds: Bounds = PARAM_BOUNDS,
 ) -> GaitParams:
     """Parameters whose ``fields`` take the values of a normalised vector in [-1, 1].
 
-    Entries outside [-1, 1] are clipped; -1 and +1 give exactly the lower and upper bounds.
-    Fields not listed keep the values of ``base`` (default `GaitParams()`).
+    Entries outside [-1, 1] are clipped; -1 and +1 give exactly the lower and upper ``bounds``
+    (default the ERS-210's; `param_bounds` gives a robot's). Fields not listed keep the values
+    of ``base`` (default `GaitParams()`).
 
     Raises:
         QuadGaitError: on a wrong shape or a NaN / inf entry.
@@ -254,7 +288,7 @@ def from_normalized(
     a = np.clip(a, -1.0, 1.0)
     changes = {}
     for name, x in zip(fields, a, strict=True):
-        low, high = PARAM_BOUNDS[name]
+        low, high = bounds[name]
         # A convex combination, so that ±1 land exactly on the bounds.
         changes[name] = min(high, max(low, ((1.0 - x) * low + (1.0 + x) * high) / 2.0))
     return (base or GaitParams()).replace(**changes)

@@ -52,8 +52,9 @@ class Walker:
     Args:
         robot: a robot name (``"ers210"``) or description (its `servo_speed_max` is the rate
             limit of the joint targets).
-        params: initial gait parameters (default `GaitParams()`: the seed's crawl).
-        config: engine settings.
+        params: initial gait parameters, within the robot's bounds (`param_bounds`); default
+            `GaitParams.for_robot`: the seed's crawl on the robot's neutral stance.
+        config: engine settings (default `WalkerConfig.for_robot`).
     """
 
     def __init__(
@@ -64,7 +65,7 @@ class Walker:
     ) -> None:
         self.robot = get_robot(robot) if isinstance(robot, str) else robot
         self.kinematics = LegKinematics(self.robot)
-        self.config = config or WalkerConfig()
+        self.config = config or WalkerConfig.for_robot(self.robot)
         if not isinstance(self.config, WalkerConfig):
             raise ConfigError(f"config must be a WalkerConfig, got {type(self.config).__name__}")
         #: Called with a `StitchEvent` for every request stitched into the body path (None: off).
@@ -76,7 +77,7 @@ class Walker:
         self._speed_limit = GaitSpeedLimit(self.kinematics, self.config, self._leg_constants)
         self._step_dt, self._step_max = 0.0, self.robot.servo_step_max(0.0)[: 3 * N_LEGS]
         #: The gait parameters as set; `params` are those in force (the schedule's β and cycle).
-        self._base = params or GaitParams()
+        self._base = params or GaitParams.for_robot(self.robot)
         self.reset(self._base)
 
     # ---------------------------------------------------------------- state
@@ -88,7 +89,7 @@ class Walker:
     ) -> WalkerOutput:
         """Standing still on the neutral stance at ``pose``; returns the standing output."""
         if params is not None:
-            check_params(params)
+            check_params(params, self.robot)
             self._base = params
         self._speed_limit.update(self._base)
         # With the seed's schedule a robot with no request stands on all four feet (β = 1).
@@ -122,6 +123,12 @@ class Walker:
     def t(self) -> float:
         """The walker's time, s."""
         return self._t
+
+    @property
+    def base_params(self) -> GaitParams:
+        """The gait parameters as set (`reset`, `set_params`); `params` are those in force,
+        which the seed's schedule (``config.schedule``) retimes by the request."""
+        return self._base
 
     @property
     def last(self) -> WalkerOutput:
@@ -261,7 +268,7 @@ class Walker:
         ``config.param_transition_s``; phase offsets over ``config.pattern_transition_cycles``
         cycles; the rest replace at once and take effect at each leg's next lift-off.
         """
-        check_params(params)
+        check_params(params, self.robot)
         self._base = params
         self._speed_limit.update(params)
         request = np.zeros(3) if self._requested is None else self._requested

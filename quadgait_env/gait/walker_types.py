@@ -11,6 +11,7 @@ import numpy.typing as npt
 
 from quadgait_env.errors import check_choice, check_in_range
 from quadgait_env.gait.body_path import BodyPathLimits
+from quadgait_env.robots import RobotDescription, get_robot
 from quadgait_env.schema import from_mapping
 
 __all__ = ["StitchEvent", "WalkerConfig", "WalkerCounters", "WalkerOutput"]
@@ -63,6 +64,22 @@ class WalkerConfig:
         check_in_range("schedule_cycle_time_s (fastest)", fastest, 0.3, 2.5)
         check_in_range("schedule_cycle_time_s (slowest)", slowest, fastest, 2.5)
         object.__setattr__(self, "schedule_cycle_time_s", (fastest, slowest))
+
+    @classmethod
+    def for_robot(
+        cls, robot: str | RobotDescription, values: Mapping[str, Any] | None = None
+    ) -> WalkerConfig:
+        """The settings scaled to ``robot`` (`RobotDescription.walker_defaults`; the class
+        defaults are the ERS-210's) with ``values`` over them (``path`` merged key by key)."""
+        r = get_robot(robot) if isinstance(robot, str) else robot
+        merged: dict[str, Any] = dict(r.walker_defaults)
+        for key, value in (values or {}).items():
+            base = merged.get(key)
+            if key == "path" and isinstance(value, Mapping) and isinstance(base, Mapping):
+                merged[key] = {**base, **value}
+            else:
+                merged[key] = value
+        return cls.from_dict(merged)
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> WalkerConfig:

@@ -1,8 +1,10 @@
 """The hand-tuned gait presets of each robot: package data, read through `importlib.resources`.
 
 ``presets/<robot>.yaml`` maps preset names to ``{description, params, walker}``: `GaitParams`
-fields and `WalkerConfig` fields, each read by the strict loader (`quadgait_env.schema`), so an
-unknown key is an error naming it. Shipped inside the package, so an installed wheel finds them.
+fields over the robot's defaults (`GaitParams.for_robot`, within the robot's bounds) and
+`WalkerConfig` fields over the robot's (`WalkerConfig.for_robot`), each read by the strict
+loader (`quadgait_env.schema`), so an unknown key is an error naming it. Shipped inside the
+package, so an installed wheel finds them.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from pathlib import Path
 from quadgait_env.errors import ConfigError
 from quadgait_env.gait.params import GaitParams
 from quadgait_env.gait.walker_types import WalkerConfig
+from quadgait_env.robots import get_robot
 from quadgait_env.schema import check_keys, load_yaml, parse_yaml
 
 __all__ = ["GaitPreset", "load_gait_presets", "preset_names"]
@@ -28,7 +31,7 @@ class GaitPreset:
 
     name: str
     params: GaitParams
-    walker: WalkerConfig = field(default_factory=WalkerConfig)
+    walker: WalkerConfig = field(default_factory=WalkerConfig)  # the ERS-210's
     description: str = ""
 
 
@@ -44,7 +47,8 @@ def load_gait_presets(
     robot: str = "ers210", path: str | Path | None = None
 ) -> dict[str, GaitPreset]:
     """The presets of ``robot`` (the package's ``presets/<robot>.yaml``), or of the file
-    ``path``: ``{name: GaitPreset}`` in file order."""
+    ``path`` for ``robot``: ``{name: GaitPreset}`` in file order."""
+    get_robot(robot)
     if path is None:
         text, source = _package_text(robot)
         data = parse_yaml(text, source)
@@ -61,8 +65,8 @@ def load_gait_presets(
             )
         try:
             check_keys("key", entry, _PRESET_KEYS)
-            params = GaitParams.from_dict(entry.get("params") or {})
-            walker = WalkerConfig.from_dict(entry.get("walker") or {})
+            params = GaitParams.for_robot(robot, **(entry.get("params") or {}))
+            walker = WalkerConfig.for_robot(robot, entry.get("walker") or {})
         except ConfigError as exc:
             raise ConfigError(f"{source}: preset {name!r}: {exc}") from None
         presets[str(name)] = GaitPreset(

@@ -1,4 +1,4 @@
-"""Robot descriptions: one source of truth per robot for geometry, limits and masses.
+"""Robot descriptions: one source of truth per robot for geometry, limits, masses and scales.
 
 Pure Python and NumPy: the walk engine (`quadgait_env.gait`) reads the geometry from here and the
 MuJoCo model is generated from the same description.
@@ -7,11 +7,14 @@ MuJoCo model is generated from the same description.
 from __future__ import annotations
 
 from quadgait_env.errors import check_choice
-from quadgait_env.robots.ers210 import ERS210, RobotDescription
+from quadgait_env.robots.description import EnvScales, RobotDescription, ServoModel
+from quadgait_env.robots.ers210 import ERS210
+from quadgait_env.robots.go1 import GO1
 
-__all__ = ["ERS210", "ROBOTS", "RobotDescription", "get_robot"]
+__all__ = ["ERS210", "GO1", "ROBOTS", "EnvScales", "RobotDescription", "ServoModel", "get_robot"]
 
-ROBOTS: dict[str, RobotDescription] = {ERS210.name: ERS210}
+#: The known robots by name.
+ROBOTS: dict[str, RobotDescription] = {ERS210.name: ERS210, GO1.name: GO1}
 
 
 def get_robot(name: str) -> RobotDescription:

@@ -5,8 +5,11 @@ disagree: `tests/test_robot.py` checks MuJoCo's paw positions against `LegKinema
 
 Names follow DESIGN.md's public contract: trunk body ``torso`` with the free joint, leg joints
 and actuators ``{leg}_rotator / _elevator / _knee``, paw geoms ``{leg}_paw``, neck joints
-``neck_tilt / neck_pan / neck_roll``, sensors ``accelerometer`` (the seed's G-sensor), ``gyro``,
-``velocimeter`` and paw switches ``{leg}_paw_touch``.
+``neck_tilt / neck_pan / neck_roll`` (the AIBO's; robots without a neck have none), sensors
+``accelerometer`` (the seed's G-sensor), ``gyro``, ``velocimeter`` and paw switches
+``{leg}_paw_touch``. The leg's bodies nest in its chain order (`RobotDescription.topology`):
+the AIBO's rotator, elevator, knee; the Go1's elevator (abduction), rotator (flexion), knee.
+The servos (gains, torque limits, passive joint terms) are the robot's (`ServoModel`).
 """
 
 from __future__ import annotations
@@ -16,8 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.constants import JOINT_NAMES, LEGS, NECK_JOINTS
-from quadgait_env.robots.ers210 import RobotDescription
+from quadgait_env.constants import JOINT_NAMES, LEGS
+from quadgait_env.robots.description import RobotDescription
 
 __all__ = ["MjcfOptions", "build_mjcf"]
 
@@ -30,12 +33,7 @@ class MjcfOptions:
 
     Attributes:
         timestep_s: physics step.
-        servo_kp: position-servo stiffness, N·m/rad.
-        servo_kv: position-servo damping, N·m·s/rad.
-        servo_torque_max: servo torque limit, N·m.
-        joint_damping: passive joint damping, N·m·s/rad.
-        joint_armature: reflected rotor inertia, kg·m².
-        paw_friction: sliding friction of the paws (rubber on carpet).
+        paw_friction: sliding friction of the paws (None: the robot's, `paw_friction`).
         floor_friction: sliding friction of the floor.
         ball: add a 4 cm-radius, 40 g ball (the AIBO league's) in front of the robot.
         terrain_cells: with a number of cells, the floor is a square height field of that many
@@ -46,12 +44,7 @@ class MjcfOptions:
     """
 
     timestep_s: float = 0.002
-    servo_kp: float = 8.0
-    servo_kv: float = 0.1
-    servo_torque_max: float = 1.8
-    joint_damping: float = 0.02
-    joint_armature: float = 0.002
-    paw_friction: float = 1.0
+    paw_friction: float | None = None
     floor_friction: float = 1.0
     ball: bool = False
     terrain_cells: int = 0
@@ -82,7 +75,7 @@ def _capsule_inertial(mass: float, vec: FloatArray, radius: float) -> str:
     return f'<inertial pos="{_v(vec / 2)}" mass="{mass}" fullinertia="{_v(full)}"/>'
 
 
-def _leg(robot: RobotDescription, i: int, leg: str) -> str:
+def _leg_pitch_first(robot: RobotDescription, i: int, leg: str) -> str:
     m = robot.mirror[i]
     S, U, L = robot.shoulder_b[i], robot.upper_b[i], robot.lower_b[i]
     pitch_axis = _v((0.0, -m[0], 0.0))
@@ -111,6 +104,84 @@ def _leg(robot: RobotDescription, i: int, leg: str) -> str:
     </body>"""
 
 
+def _leg_roll_first(robot: RobotDescription, i: int, leg: str) -> str:
+    """A ``roll_pitch_knee`` leg: abduction at the hip, the flexion axis offset sideways by ``H``,
+    a planar thigh and calf."""
+    m = robot.mirror[i]
+    S, H = robot.shoulder_b[i], robot.hip_offset_b[i]
+    U, L = robot.upper_b[i], robot.lower_b[i]
+    pitch_axis = _v((0.0, -m[0], 0.0))
+    roll_axis = _v((m[1], 0.0, 0.0))
+    lo, hi = robot.joint_lower, robot.joint_upper
+    masses = robot.masses
+    r_paw = robot.paw_radius
+    r_thigh = 0.2 * float(np.linalg.norm(H))
+    r_calf = 0.6 * r_paw
+    hip_r = 0.5 * float(np.linalg.norm(H))
+    return f"""
+    <body name="{leg}_shoulder" pos="{_v(S)}">
+      <joint name="{leg}_elevator" axis="{roll_axis}" range="{lo[1]:.10g} {hi[1]:.10g}"/>
+      {_capsule_inertial(masses["shoulder"], H, hip_r)}
+      <geom class="visual" type="cylinder" fromto="-{hip_r:.6g} 0 0 {hip_r:.6g} 0 0"
+            size="{hip_r:.6g}" rgba="0.2 0.2 0.22 1"/>
+      <body name="{leg}_upper_leg" pos="{_v(H)}">
+        <joint name="{leg}_rotator" axis="{pitch_axis}" range="{lo[0]:.10g} {hi[0]:.10g}"/>
+        {_capsule_inertial(masses["upper_leg"], U, r_thigh)}
+        <geom class="limb" type="capsule" fromto="0 0 0 {_v(U)}" size="{r_thigh:.6g}"/>
+        <body name="{leg}_lower_leg" pos="{_v(U)}">
+          <joint name="{leg}_knee" axis="{pitch_axis}" range="{lo[2]:.10g} {hi[2]:.10g}"/>
+          {_capsule_inertial(masses["lower_leg"], L, r_calf)}
+          <geom class="limb" type="capsule" fromto="0 0 0 {_v(L * 0.85)}" size="{r_calf:.6g}"/>
+          <geom name="{leg}_paw" class="paw" type="sphere" pos="{_v(L)}" size="{r_paw:.10g}"/>
+          <site name="{leg}_paw_site" pos="{_v(L)}" size="{r_paw * 1.15:.10g}" type="sphere"
+                rgba="0 0 0 0"/>
+        </body>
+      </body>
+    </body>"""
+
+
+def _trunk(robot: RobotDescription) -> str:
+    """The trunk's inertial, geoms and IMU: the AIBO's with its neck, head and tail; any other
+    robot's a box of its ``trunk_half_size``."""
+    masses = robot.masses
+    if robot.neck_joints:
+        nlo, nhi = robot.neck_lower, robot.neck_upper
+        return f"""
+      <inertial pos="0 0 0.01" mass="{masses["body"] + masses["tail"]}"
+                diaginertia="{_v(robot.trunk_inertia)}"/>
+      <geom name="torso" type="box" pos="0 0 0.012" size="{_v(robot.trunk_half_size)}" mass="0"
+            rgba="0.9 0.9 0.92 1"/>
+      <geom name="tail" class="visual" type="capsule" fromto="-0.088 0 0.03 -0.12 0 0.05"
+            size="0.005" rgba="0.3 0.3 0.3 1"/>
+      <site name="imu" pos="0 0 0.01" size="0.005"/>
+      <body name="neck" pos="0.075 0 0.045">
+        <joint name="neck_tilt" axis="0 -1 0" range="{nlo[0]:.10g} {nhi[0]:.10g}"/>
+        <inertial pos="0 0 0.02" mass="{masses["neck"]}" diaginertia="2e-6 2e-6 1e-6"/>
+        <geom class="visual" type="capsule" fromto="0 0 0 0 0 0.04" size="0.01"
+              rgba="0.3 0.3 0.3 1"/>
+        <body name="head_base" pos="0 0 0.04">
+          <joint name="neck_pan" axis="0 0 1" range="{nlo[1]:.10g} {nhi[1]:.10g}"/>
+          <inertial pos="0 0 0" mass="{masses["head_base"]}" diaginertia="1e-6 1e-6 1e-6"/>
+          <body name="head" pos="0 0 0">
+            <joint name="neck_roll" axis="1 0 0" range="{nlo[2]:.10g} {nhi[2]:.10g}"/>
+            <inertial pos="0.03 0 0.01" mass="{masses["head"]}" diaginertia="1.5e-4 1.8e-4 1.5e-4"/>
+            <geom name="head" type="box" pos="0.03 0 0.01" size="0.04 0.03 0.032" mass="0"
+                  rgba="0.9 0.9 0.92 1"/>
+            <geom name="muzzle" type="box" pos="0.075 0 -0.005" size="0.012 0.02 0.015" mass="0"
+                  rgba="0.2 0.2 0.22 1"/>
+          </body>
+        </body>
+      </body>"""
+    hx, hy, hz = robot.trunk_half_size
+    return f"""
+      <inertial pos="0 0 0" mass="{masses["body"]}" diaginertia="{_v(robot.trunk_inertia)}"/>
+      <geom name="torso" type="box" size="{_v(robot.trunk_half_size)}" mass="0"
+            rgba="0.85 0.85 0.88 1"/>
+      <geom name="nose" class="visual" type="box" pos="{hx:.6g} 0 {0.3 * hz:.6g}"
+            size="0.01 {0.6 * hy:.6g} {0.4 * hz:.6g}" rgba="0.2 0.2 0.22 1"/>
+      <site name="imu" pos="0 0 0" size="0.01"/>"""
+
+
 def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> str:
     """The MJCF text of ``robot`` standing on a floor.
 
@@ -122,18 +193,21 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
         An MJCF document; load it with ``mujoco.MjModel.from_xml_string``.
     """
     o = options or MjcfOptions()
-    masses = robot.masses
-    legs = "".join(_leg(robot, i, leg) for i, leg in enumerate(LEGS))
-    nlo, nhi = robot.neck_lower, robot.neck_upper
+    leg = _leg_roll_first if robot.topology == "roll_pitch_knee" else _leg_pitch_first
+    legs = "".join(leg(robot, i, name) for i, name in enumerate(LEGS))
+    servo = robot.servo
+    paw_friction = robot.paw_friction if o.paw_friction is None else o.paw_friction
     # Integrated-velocity servos: the control is the target's velocity, limited to the servo
     # speed, integrated by MuJoCo into the position target (the actuator's activation) that a
     # PD servo tracks. The rate limit of the targets thus runs inside mj_step.
     # The speed limits are the robot's (`RobotDescription.servo_speed_max`, its speed scale).
     speeds = robot.servo_speed_max.tolist()
-    names = [*JOINT_NAMES, *NECK_JOINTS]
+    names = [*JOINT_NAMES, *robot.neck_joints]
+    torques = [*(servo.torque_max * len(LEGS)), *(max(servo.torque_max),) * len(robot.neck_joints)]
     actuators = "\n".join(
-        f'    <intvelocity name="{n}" joint="{n}" class="servo" ctrlrange="{-v:.10g} {v:.10g}"/>'
-        for n, v in zip(names, speeds, strict=True)
+        f'    <intvelocity name="{n}" joint="{n}" class="servo" ctrlrange="{-v:.10g} {v:.10g}" '
+        f'forcerange="{-f:.10g} {f:.10g}"/>'
+        for n, v, f in zip(names, speeds, torques, strict=True)
     )
     touch = "\n".join(f'    <touch name="{leg}_paw_touch" site="{leg}_paw_site"/>' for leg in LEGS)
     ball = (
@@ -146,6 +220,7 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
         if o.ball
         else ""
     )
+    cam = robot.env.camera_distance_m / 0.75
     floor_friction = f'friction="{o.floor_friction} 0.005 0.0001"'
     hfield, floor = (
         "",
@@ -170,12 +245,12 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
     <quality shadowsize="0"/>
   </visual>
   <default>
-    <joint damping="{o.joint_damping}" armature="{o.joint_armature}"/>
-    <geom contype="2" conaffinity="1" condim="3" friction="{o.paw_friction} 0.005 0.0001"
+    <joint damping="{servo.damping}" armature="{servo.armature}"
+           frictionloss="{servo.frictionloss}"/>
+    <geom contype="2" conaffinity="1" condim="3" friction="{paw_friction} 0.005 0.0001"
           solref="0.004 1" solimp="0.95 0.99 0.001"/>
     <default class="servo">
-      <intvelocity kp="{o.servo_kp}" kv="{o.servo_kv}" inheritrange="1"
-                   forcerange="{-o.servo_torque_max} {o.servo_torque_max}"/>
+      <intvelocity kp="{servo.kp}" kv="{servo.kv}" inheritrange="1"/>
     </default>
     <default class="visual">
       <geom contype="0" conaffinity="0" mass="0"/>
@@ -195,35 +270,10 @@ def build_mjcf(robot: RobotDescription, options: MjcfOptions | None = None) -> s
   <worldbody>
     <light name="sun" pos="0 0 3" dir="0 0 -1" directional="true" castshadow="false"/>
     {floor}
-    <body name="torso" pos="0 0 0.12">
+    <body name="torso" pos="0 0 {robot.home_height_m:.6g}">
       <freejoint name="root"/>
-      <camera name="track" mode="trackcom" pos="0.25 -0.55 0.3"
-              xyaxes="0.91 0.41 0 -0.15 0.33 0.93"/>
-      <inertial pos="0 0 0.01" mass="{masses["body"] + masses["tail"]}"
-                diaginertia="6.0e-4 1.5e-3 1.7e-3"/>
-      <geom name="torso" type="box" pos="0 0 0.012" size="0.088 0.045 0.034" mass="0"
-            rgba="0.9 0.9 0.92 1"/>
-      <geom name="tail" class="visual" type="capsule" fromto="-0.088 0 0.03 -0.12 0 0.05"
-            size="0.005" rgba="0.3 0.3 0.3 1"/>
-      <site name="imu" pos="0 0 0.01" size="0.005"/>
-      <body name="neck" pos="0.075 0 0.045">
-        <joint name="neck_tilt" axis="0 -1 0" range="{nlo[0]:.10g} {nhi[0]:.10g}"/>
-        <inertial pos="0 0 0.02" mass="{masses["neck"]}" diaginertia="2e-6 2e-6 1e-6"/>
-        <geom class="visual" type="capsule" fromto="0 0 0 0 0 0.04" size="0.01"
-              rgba="0.3 0.3 0.3 1"/>
-        <body name="head_base" pos="0 0 0.04">
-          <joint name="neck_pan" axis="0 0 1" range="{nlo[1]:.10g} {nhi[1]:.10g}"/>
-          <inertial pos="0 0 0" mass="{masses["head_base"]}" diaginertia="1e-6 1e-6 1e-6"/>
-          <body name="head" pos="0 0 0">
-            <joint name="neck_roll" axis="1 0 0" range="{nlo[2]:.10g} {nhi[2]:.10g}"/>
-            <inertial pos="0.03 0 0.01" mass="{masses["head"]}" diaginertia="1.5e-4 1.8e-4 1.5e-4"/>
-            <geom name="head" type="box" pos="0.03 0 0.01" size="0.04 0.03 0.032" mass="0"
-                  rgba="0.9 0.9 0.92 1"/>
-            <geom name="muzzle" type="box" pos="0.075 0 -0.005" size="0.012 0.02 0.015" mass="0"
-                  rgba="0.2 0.2 0.22 1"/>
-          </body>
-        </body>
-      </body>{legs}
+      <camera name="track" mode="trackcom" pos="{_v(np.array([0.25, -0.55, 0.3]) * cam)}"
+              xyaxes="0.91 0.41 0 -0.15 0.33 0.93"/>{_trunk(robot)}{legs}
     </body>{ball}
   </worldbody>
   <actuator>

@@ -25,6 +25,7 @@ from quadgait_env.envs.runner import MotionSim, WalkerSim, WalkerSimOptions
 from quadgait_env.frames import to_world
 from quadgait_env.gait.motion import BALL_SPOTS, MotionState
 from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+from quadgait_env.presets import load_gait_presets
 from quadgait_env.robots.mjcf import MjcfOptions
 from quadgait_env.viz.plots import plot_body_path, plot_footfalls, plot_velocity_tracking
 from quadgait_env.viz.recording import Recorder
@@ -34,17 +35,21 @@ __all__ = ["motion_demo", "walk_demo"]
 
 
 def walk_demo(
-    out: Path, seed: int = 0, program_s: float = 60.0, video: bool = True
+    out: Path, seed: int = 0, program_s: float = 60.0, video: bool = True, robot: str = "ers210"
 ) -> dict[str, Any]:
-    """The walker's tour and random transition program in MuJoCo; writes ``walk.mp4`` (with
-    ``video``), ``footfalls.png``, ``body_path.png`` and ``velocity.png`` into ``out`` and
-    returns the summary (falls, slip, counters)."""
+    """The walker's tour and random transition program in MuJoCo on ``robot`` (its ``crawl``
+    preset); writes ``walk.mp4`` (with ``video``), ``footfalls.png``, ``body_path.png`` and
+    ``velocity.png`` into ``out`` and returns the summary (falls, slip, counters)."""
     out.mkdir(parents=True, exist_ok=True)
-    ws = WalkerSim()
+    crawl = load_gait_presets(robot)["crawl"]
+    ws = WalkerSim(crawl.params, WalkerSimOptions(walker=crawl.walker), robot=robot)
     base = ws.walker.params
     t0 = ws.walker.t
-    tour = scripted_tour(base, t0)
-    program = random_transition_program(np.random.default_rng(seed), base, program_s, t0 + 20.0)
+    twist = ws.sim.robot.env.program_twist
+    tour = scripted_tour(base, t0, twist)
+    program = random_transition_program(
+        np.random.default_rng(seed), base, program_s, t0 + 20.0, max_twist=twist
+    )
     player = ProgramPlayer(tour + program)
     recorder = Recorder()
     meter = FootSlipMeter()
@@ -87,7 +92,11 @@ def walk_demo(
     plot_footfalls(
         log,
         [
-            (t0 + 1.5, t0 + 4.5, "crawl, straight (β = 0.75, cycle 1.2 s)"),
+            (
+                t0 + 1.5,
+                t0 + 4.5,
+                f"crawl, straight (β = {base.beta:g}, cycle {base.cycle_time_s:g} s)",
+            ),
             (prog_t0 + third + 4.0, prog_t0 + third + 6.0, "trot after the crawl -> trot switch"),
         ],
         out / "footfalls.png",
@@ -95,6 +104,7 @@ def walk_demo(
     plot_body_path(log, out / "body_path.png")
     plot_velocity_tracking(log, out / "velocity.png")
     summary = {
+        "robot": robot,
         "simulated_s": float(arrays["t"][-1] - t0),
         "wall_s": wall,
         "events": len(player.played),

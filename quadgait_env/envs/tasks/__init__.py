@@ -19,6 +19,7 @@ from quadgait_env.envs.tasks.kick import KickTask
 from quadgait_env.envs.tasks.speed import SpeedTask
 from quadgait_env.envs.tasks.track import COMMAND_KINDS, Command, TrackTask, draw_command
 from quadgait_env.envs.tasks.waypoints import WaypointsTask
+from quadgait_env.robots import EnvScales
 
 __all__ = [
     "COMMAND_KINDS",
@@ -46,6 +47,7 @@ def make_task(
     ranges: CommandRanges,
     reward_weights: Mapping[str, float],
     max_velocity: npt.NDArray[np.float64],
+    scales: EnvScales | None = None,
 ) -> Task:
-    """The task called ``name``."""
-    return TASKS[name](ranges, dict(reward_weights), max_velocity)
+    """The task called ``name`` (``scales``: the robot's, default the ERS-210's)."""
+    return TASKS[name](ranges, dict(reward_weights), max_velocity, scales)

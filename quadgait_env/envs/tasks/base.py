@@ -20,6 +20,7 @@ import numpy.typing as npt
 from quadgait_env.envs.config import CommandRanges, TaskName
 from quadgait_env.envs.rewards import RewardTerm, StepState, merge_weights
 from quadgait_env.envs.robot import RobotSim
+from quadgait_env.robots import ERS210, EnvScales
 
 __all__ = ["Task", "action_rate", "alive", "energy", "fall", "planar_pose"]
 
@@ -27,7 +28,8 @@ FloatArray = npt.NDArray[np.float64]
 
 
 def energy(s: StepState, c: FloatArray) -> float:
-    """Minus the mean mechanical power of the leg servos, W."""
+    """Minus the mean mechanical power of the leg servos, W (`Task.energy` scales it to the
+    robot)."""
     return -s.power_w
 
 
@@ -53,6 +55,9 @@ class Task(ABC):
         ranges: the command ranges.
         reward_weights: overrides of `default_weights`, by term name.
         max_velocity: (3,) the walker's velocity limits, for full-speed commands.
+        scales: the robot's scales (`RobotDescription.env`; default the ERS-210's): the energy
+            term is the leg power over ``power_scale_w``, speeds and distances in the reward
+            terms are over ``speed_scale``.
     """
 
     name: TaskName
@@ -60,14 +65,24 @@ class Task(ABC):
     obs_entries: tuple[tuple[str, int], ...] = ()
 
     def __init__(
-        self, ranges: CommandRanges, reward_weights: Mapping[str, float], max_velocity: FloatArray
+        self,
+        ranges: CommandRanges,
+        reward_weights: Mapping[str, float],
+        max_velocity: FloatArray,
+        scales: EnvScales | None = None,
     ) -> None:
         self.ranges = ranges
         self.max_velocity = np.asarray(max_velocity, dtype=np.float64)
+        self.scales = scales or ERS210.env
         # Every task ends with the action-rate term, weight 0 unless ``reward_weights`` sets one.
         defaults = {**self.default_weights(), "action_rate": 0.0}
         self.weights = merge_weights(defaults, reward_weights, self.name.value)
         self.terms: dict[str, RewardTerm] = {**self.reward_terms(), "action_rate": action_rate}
+
+    def energy(self, s: StepState, c: FloatArray) -> float:
+        """Minus the mean mechanical power of the leg servos over the robot's power scale
+        (``scales.power_scale_w``; watts on the ERS-210)."""
+        return -s.power_w / self.scales.power_scale_w
 
     @staticmethod
     @abstractmethod

@@ -12,10 +12,11 @@ import numpy.typing as npt
 from quadgait_env.envs.config import CommandRanges, TaskName
 from quadgait_env.envs.rewards import RewardTerm, StepState
 from quadgait_env.envs.robot import RobotSim
-from quadgait_env.envs.tasks.base import Task, alive, energy, fall, planar_pose
+from quadgait_env.envs.tasks.base import Task, alive, fall, planar_pose
 from quadgait_env.errors import ConfigError
 from quadgait_env.frames import to_body
 from quadgait_env.gait.motion import BALL_SPOTS, MotionState
+from quadgait_env.robots import EnvScales
 
 __all__ = ["KickTask"]
 
@@ -39,9 +40,13 @@ class KickTask(Task):
     pursuit_gain = 1.5
 
     def __init__(
-        self, ranges: CommandRanges, reward_weights: dict[str, float], max_velocity: FloatArray
+        self,
+        ranges: CommandRanges,
+        reward_weights: dict[str, float],
+        max_velocity: FloatArray,
+        scales: EnvScales | None = None,
     ) -> None:
-        super().__init__(ranges, reward_weights, max_velocity)
+        super().__init__(ranges, reward_weights, max_velocity, scales)
         self.ball0 = np.zeros(2)
         self._ball_now = np.zeros(2)
         self.goal = np.array([1.0, 0.0])
@@ -66,7 +71,7 @@ class KickTask(Task):
             "ball_progress": self.ball_progress,
             "approach": self.approach,
             "goal": self.goal_reached,
-            "energy": energy,
+            "energy": self.energy,
             "alive": alive,
             "fall": fall,
         }

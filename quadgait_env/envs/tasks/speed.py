@@ -9,21 +9,11 @@ import numpy.typing as npt
 from quadgait_env.envs.config import TaskName
 from quadgait_env.envs.rewards import RewardTerm, StepState
 from quadgait_env.envs.robot import RobotSim
-from quadgait_env.envs.tasks.base import Task, alive, energy, fall
+from quadgait_env.envs.tasks.base import Task, alive, fall
 
 __all__ = ["SpeedTask"]
 
 FloatArray = npt.NDArray[np.float64]
-
-
-def forward(s: StepState, c: FloatArray) -> float:
-    """The mean forward speed over the step, m/s."""
-    return float(s.velocity_b[0])
-
-
-def lateral(s: StepState, c: FloatArray) -> float:
-    """Minus the mean sideways speed, m/s."""
-    return -abs(float(s.velocity_b[1]))
 
 
 def turn(s: StepState, c: FloatArray) -> float:
@@ -53,13 +43,21 @@ class SpeedTask(Task):
 
     def reward_terms(self) -> dict[str, RewardTerm]:
         return {
-            "forward": forward,
-            "lateral": lateral,
+            "forward": self.forward,
+            "lateral": self.lateral,
             "turn": turn,
-            "energy": energy,
+            "energy": self.energy,
             "alive": alive,
             "fall": fall,
         }
+
+    def forward(self, s: StepState, c: FloatArray) -> float:
+        """The mean forward speed over the step, m/s (over the robot's ``speed_scale``)."""
+        return float(s.velocity_b[0]) / self.scales.speed_scale
+
+    def lateral(self, s: StepState, c: FloatArray) -> float:
+        """Minus the mean sideways speed, m/s (over the robot's ``speed_scale``)."""
+        return -abs(float(s.velocity_b[1])) / self.scales.speed_scale
 
     def reset(self, sim: RobotSim, rng: np.random.Generator) -> None:
         pass

@@ -13,7 +13,7 @@ import numpy.typing as npt
 from quadgait_env.envs.config import CommandRanges, TaskName
 from quadgait_env.envs.rewards import RewardTerm, StepState, tracking
 from quadgait_env.envs.robot import RobotSim
-from quadgait_env.envs.tasks.base import Task, alive, energy, fall
+from quadgait_env.envs.tasks.base import Task, alive, fall
 
 __all__ = ["COMMAND_KINDS", "Command", "TrackTask", "draw_command"]
 
@@ -73,11 +73,16 @@ class TrackTask(Task):
 
     name = TaskName.TRACK
     obs_entries = (("command", 3),)
-    #: Spread of the tracking rewards: m/s for the linear and rad/s for the angular error.
+    #: Spread of the tracking rewards: m/s for the linear (the robot's ``track_sigma_mps``;
+    #: the ERS-210's here) and rad/s for the angular error.
     sigma_lin = 0.02
     sigma_ang = 0.15
     #: Length of the command program drawn at each reset, s.
     horizon_s = 600.0
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.sigma_lin = self.scales.track_sigma_mps
 
     @staticmethod
     def default_weights() -> dict[str, float]:
@@ -93,7 +98,7 @@ class TrackTask(Task):
         return {
             "track_lin": self.track_lin,
             "track_ang": self.track_ang,
-            "energy": energy,
+            "energy": self.energy,
             "alive": alive,
             "fall": fall,
         }

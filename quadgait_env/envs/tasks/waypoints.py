@@ -11,7 +11,7 @@ import numpy.typing as npt
 from quadgait_env.envs.config import TaskName
 from quadgait_env.envs.rewards import RewardTerm, StepState
 from quadgait_env.envs.robot import RobotSim
-from quadgait_env.envs.tasks.base import Task, alive, energy, fall, planar_pose
+from quadgait_env.envs.tasks.base import Task, alive, fall, planar_pose
 from quadgait_env.frames import to_body
 
 __all__ = ["WaypointsTask"]
@@ -42,14 +42,15 @@ class WaypointsTask(Task):
         return {
             "progress": self.progress,
             "reached": self.reached,
-            "energy": energy,
+            "energy": self.energy,
             "alive": alive,
             "fall": fall,
         }
 
     def progress(self, s: StepState, c: FloatArray) -> float:
-        """Speed of approach to the current waypoint over the step, m/s."""
-        return self._progress
+        """Speed of approach to the current waypoint over the step, m/s (over the robot's
+        ``speed_scale``)."""
+        return self._progress / self.scales.speed_scale
 
     def reached(self, s: StepState, c: FloatArray) -> float:
         """1 on the step a waypoint is reached."""

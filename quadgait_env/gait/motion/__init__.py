@@ -26,7 +26,12 @@ from quadgait_env.gait.motion.keyframes import (
     KeyframePlayer,
     mirror_keyframe,
 )
-from quadgait_env.gait.motion.library import BALL_SPOTS, KICK_DIRECTIONS_DEG, default_motions
+from quadgait_env.gait.motion.library import (
+    BALL_SPOTS,
+    KICK_DIRECTIONS_DEG,
+    ROBOTS_WITH_MOTIONS,
+    default_motions,
+)
 from quadgait_env.gait.motion.stop import StopPhase, StopSequence
 from quadgait_env.gait.motion.types import MotionConfig, MotionCounters, MotionOutput
 
@@ -35,6 +40,7 @@ __all__ = [
     "KICK_DIRECTIONS_DEG",
     "MOTION_GRAPH",
     "REQUESTABLE_STATES",
+    "ROBOTS_WITH_MOTIONS",
     "FallDetector",
     "FallDetectorConfig",
     "FallSide",

@@ -40,8 +40,8 @@ KICK_DIRECTIONS_DEG: Final[Mapping[MotionState, float]] = {
     MotionState(name): angle for name, angle in ers210_motions.KICK_DIRECTIONS_DEG.items()
 }
 
-#: Robots that have keyframe motions.
-_ROBOTS_WITH_MOTIONS: Final = ("ers210",)
+#: Robots that have keyframe motions (kicks, get-ups).
+ROBOTS_WITH_MOTIONS: Final = ("ers210",)
 
 
 def _motion(
@@ -54,9 +54,9 @@ def _motion(
 
 def default_motions(robot: str = "ers210") -> dict[MotionState, KeyframeMotion]:
     """The kicks and get-ups of ``robot`` (only ``"ers210"`` has them)."""
-    if robot not in _ROBOTS_WITH_MOTIONS:
+    if robot not in ROBOTS_WITH_MOTIONS:
         raise ConfigError(
-            f"no keyframe motions for robot {robot!r}; allowed: {list(_ROBOTS_WITH_MOTIONS)}"
+            f"no keyframe motions for robot {robot!r}; allowed: {list(ROBOTS_WITH_MOTIONS)}"
         )
     t = ers210_motions
     getup_left = _motion(t.GETUP_LEFT, GETUP_HOLD_S, max_tilt_deg=180.0)
