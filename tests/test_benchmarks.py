@@ -21,7 +21,11 @@ KEYS = {
     "walk_figures.py": {"straight", "program", "turning", "spread", "tick_cost"},
     "seed_schedule.py": {"crawl", "crawl_seed"},
     "premise.py": {"bands", "distinct_best_gaits"},
+    "tune_program_preset.py": {"wide", "narrow", "finalists", "best"},
 }
+
+#: Benchmarks run once more on the second robot.
+ROBOT_RUNS = ["walk_figures.py", "env_throughput.py"]
 
 
 def test_every_benchmark_is_covered() -> None:
@@ -36,3 +40,13 @@ def test_benchmark_smoke_run_writes_its_results(name: str, tmp_path: Path) -> No
     done = subprocess.run(command, capture_output=True, text=True, env=env, cwd=tmp_path)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
     assert KEYS[name] <= set(json.loads(out.read_text()))
+
+
+@pytest.mark.parametrize("name", ROBOT_RUNS)
+def test_benchmark_smoke_run_on_the_go1(name: str, tmp_path: Path) -> None:
+    out = tmp_path / "result.json"
+    command = [sys.executable, str(ROOT / "benchmarks" / name), "--smoke", "--robot", "go1"]
+    done = subprocess.run([*command, "--out", str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
+    result = json.loads(out.read_text())
+    assert KEYS[name] <= set(result) and result["robot"] == "go1"

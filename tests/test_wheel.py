@@ -14,7 +14,7 @@ _SCRIPT = """
 import sys, gymnasium as gym, numpy as np, quadgait_env
 from quadgait_env.presets import load_gait_presets
 assert quadgait_env.__file__.startswith(sys.argv[1]), quadgait_env.__file__
-assert "crawl" in load_gait_presets()
+assert "crawl" in load_gait_presets() and "trot_tuned" in load_gait_presets("go1")
 for env_id in sorted(quadgait_env.ENV_IDS):
     env = gym.make(env_id)
     env.reset(seed=0)
@@ -23,6 +23,14 @@ for env_id in sorted(quadgait_env.ENV_IDS):
     assert np.isfinite(obs).all() and np.isfinite(reward)
     env.close()
     print(env_id, "ok")
+# The second robot (every id without the ERS-210's keyframe motions).
+for env_id in sorted(i for i in quadgait_env.ENV_IDS if i != "QuadGait-Kick-v0"):
+    env = gym.make(env_id, robot="go1")
+    env.reset(seed=0)
+    obs, reward, *_ = env.step(env.action_space.sample())
+    assert np.isfinite(obs).all() and np.isfinite(reward)
+    env.close()
+print("go1 ok")
 # The console scripts, as the installed metadata declares them, on package data alone.
 from importlib.metadata import entry_points
 scripts = {e.name: e for e in entry_points(group="console_scripts") if "quadgait" in e.name}
@@ -67,5 +75,6 @@ def test_the_wheel_installs_outside_the_repository_and_makes_every_id_and_runs_i
     import quadgait_env
 
     lines = [line for line in out.stdout.splitlines() if line.endswith(" ok")]
-    assert lines == [f"{i} ok" for i in sorted(quadgait_env.ENV_IDS)] + ["scripts ok"]
+    ids = [f"{i} ok" for i in sorted(quadgait_env.ENV_IDS)]
+    assert lines == [*ids, "go1 ok", "scripts ok"]
     assert (work / "report" / "report.json").exists()

@@ -10,11 +10,12 @@ QuadGait-Speed-v0:
   sigma0: 0.1
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
 
-# The Go1-scale robot (train.py --method cmaes --variant go1): from the trot opened to 2 m/s,
-# which falls by hand; the result is presets/go1.yaml's trot_tuned.
+# The Go1-scale robot (train.py --method cmaes --variant go1): from the trot opened to 2.2 m/s,
+# which falls from some starts; the result is presets/go1.yaml's trot_tuned (at 60 trials the
+# best walked 1.47 m/s).
 QuadGait-Speed-v0-go1:
-  n_trials: 60
-  episodes: 3
+  n_trials: 150
+  episodes: 10          # a gait that falls from one start in ten must lose
   episode_steps: 625          # whole 20 s episodes: 10 s ones let through gaits that fall later
   preset: trot_fast
   objective: speed

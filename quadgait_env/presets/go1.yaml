@@ -8,35 +8,35 @@
 
 crawl:
   description: >-
-    The seed's crawl (β 0.75, cycle 0.61 s) found by benchmarks/tune_program_preset.py (the
+    The seed's crawl (β 0.75, cycle 0.6 s) found by benchmarks/tune_program_preset.py (the
     stance, cycle, sway and swing that survive the transition program: 10 of 10 held-out
     programs; results/tune_program_preset_go1.json). The default of the walker on this robot.
   params:
     pattern: crawl
     beta: 0.75
-    cycle_time_s: 0.611
-    step_height_m: 0.054
-    body_height_m: 0.285
-    neutral_front_x_m: 0.192
-    neutral_hind_x_m: -0.179
-    neutral_front_y_m: 0.171
-    neutral_hind_y_m: 0.152
-    sway_m: 0.009
-    lift_velocity_mps: 0.198
-    touchdown_velocity_mps: 0.152
+    cycle_time_s: 0.599
+    step_height_m: 0.051
+    body_height_m: 0.269
+    neutral_front_x_m: 0.207
+    neutral_hind_x_m: -0.203
+    neutral_front_y_m: 0.148
+    neutral_hind_y_m: 0.146
+    sway_m: 0.015
+    lift_velocity_mps: 0.224
+    touchdown_velocity_mps: 0.113
   walker: {swing_speed_margin: 0.8}
 
 trot:
   description: >-
-    A trot found by hand (β 0.55, cycle 0.4 s, 8 cm steps, trunk 0.05 rad nose down): walks
-    1.5 m/s straight.
+    A trot found by hand (β 0.54, cycle 0.47 s, 7 cm steps, trunk 0.1 rad nose down, hips
+    0.30 m up), its body path capped at 1.2 m/s: walks about 1 m/s without a fall.
   params:
     pattern: trot
-    beta: 0.55
-    cycle_time_s: 0.4
-    step_height_m: 0.08
-    body_height_m: 0.29
-    body_pitch_rad: 0.05
+    beta: 0.54
+    cycle_time_s: 0.468
+    step_height_m: 0.068
+    body_height_m: 0.304
+    body_pitch_rad: 0.105
     sway_m: 0.0
     neutral_front_x_m: 0.1881
     neutral_hind_x_m: -0.1881
@@ -46,20 +46,20 @@ trot:
     touchdown_velocity_mps: 0.25
   walker:
     swing_speed_margin: 0.8
-    path: {max_velocity: [1.5, 0.6, 2.0]}
+    path: {max_velocity: [1.2, 0.6, 2.0]}
 
 trot_fast:
   description: >-
-    The trot with the body path opened to 2 m/s: by hand it falls within a second of reaching
-    it (the hand-tuned trot walks 1.5 m/s). The start of the CMA-ES search of
-    configs/search.yml's QuadGait-Speed-v0-go1, whose result is trot_tuned.
+    The hand-tuned trot with its body path opened to 2.2 m/s: it walks 1.8 m/s from some
+    starts and falls from others (2 of 5 seeds of QuadGait-Speed-v0). The start of the CMA-ES
+    search of configs/search.yml's QuadGait-Speed-v0-go1, whose result is trot_tuned.
   params:
     pattern: trot
-    beta: 0.55
-    cycle_time_s: 0.4
-    step_height_m: 0.08
-    body_height_m: 0.29
-    body_pitch_rad: 0.05
+    beta: 0.54
+    cycle_time_s: 0.468
+    step_height_m: 0.068
+    body_height_m: 0.304
+    body_pitch_rad: 0.105
     sway_m: 0.0
     neutral_front_x_m: 0.1881
     neutral_hind_x_m: -0.1881
@@ -69,21 +69,22 @@ trot_fast:
     touchdown_velocity_mps: 0.25
   walker:
     swing_speed_margin: 0.8
-    path: {max_velocity: [2.0, 0.6, 2.0]}
+    path: {max_velocity: [2.2, 0.6, 2.0]}
 
 trot_tuned:
   description: >-
-    CMA-ES from trot_fast on QuadGait-Speed-v0 (60 trials of three 20 s episodes:
-    python scripts/train.py --method cmaes --variant go1), rounded to 4 decimals: a quicker,
-    flatter trot (β 0.51, cycle 0.28 s) that walks 2 m/s.
+    CMA-ES from trot_fast on QuadGait-Speed-v0 (150 trials of five 20 s episodes:
+    python scripts/train.py --method cmaes --variant go1), as best_params.json has it (rounded
+    to 4 decimals it falls once in 5 seeds: the ridge is narrow): walks
+    1.7 m/s without a fall on held-out seeds.
   params:
     pattern: trot
-    beta: 0.5073
-    cycle_time_s: 0.279
-    step_height_m: 0.0623
-    spread_m: -0.0258
-    body_height_m: 0.2729
-    body_pitch_rad: 0.0388
+    beta: 0.536137838627033
+    cycle_time_s: 0.4956939556109209
+    step_height_m: 0.08512598215324581
+    spread_m: -0.008907176355881969
+    body_height_m: 0.30595110353471555
+    body_pitch_rad: 0.04052623219278284
     sway_m: 0.0
     neutral_front_x_m: 0.1881
     neutral_hind_x_m: -0.1881
@@ -93,4 +94,4 @@ trot_tuned:
     touchdown_velocity_mps: 0.25
   walker:
     swing_speed_margin: 0.8
-    path: {max_velocity: [2.0, 0.6, 2.0]}
+    path: {max_velocity: [2.2, 0.6, 2.0]}

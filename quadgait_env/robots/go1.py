@@ -71,10 +71,15 @@ GO1 = RobotDescription(
     neck_speed_max=np.zeros(0),
     paw_radius=0.023,
     masses={"body": 5.204, "shoulder": 0.68, "upper_leg": 1.009, "lower_leg": 0.196, "paw": 0.0},
-    # kp of the menagerie model; Unitree's torque limits; damping, armature and friction loss of
-    # the published description.
+    # Unitree's torque limits; the armature, friction loss and joint damping of the published
+    # description. The stiffness is not the menagerie model's kp 100 (made for torque-level
+    # policies): a position servo without gravity feed-forward, as the walker's servos are,
+    # needs the AIBO's stiffness relative to weight and leg length (kp / (m g L): 0.25 /
+    # 8 N·m/rad on the ERS-210, 200 N·m/rad here). At kp 100 the stance legs sag 17 mm, every
+    # touchdown lands short and the crawl turns in place 17 % and the trot 29 % slower than
+    # planned (benchmarks/walk_figures.py --robot go1 at 200: within 10 %).
     servo=ServoModel(
-        kp=100.0,
+        kp=200.0,
         kv=1.0,
         torque_max=(23.7, 23.7, 35.55),
         damping=1.0,
@@ -107,20 +112,21 @@ GO1 = RobotDescription(
     # The crawl of presets/go1.yaml (benchmarks/tune_program_preset.py): the walker's default.
     gait_defaults={
         "beta": 0.75,
-        "cycle_time_s": 0.611,
-        "step_height_m": 0.054,
-        "body_height_m": 0.285,
-        "neutral_front_x_m": 0.192,
-        "neutral_hind_x_m": -0.179,
-        "neutral_front_y_m": 0.171,
-        "neutral_hind_y_m": 0.152,
-        "sway_m": 0.009,
-        "lift_velocity_mps": 0.198,
-        "touchdown_velocity_mps": 0.152,
+        "cycle_time_s": 0.599,
+        "step_height_m": 0.051,
+        "body_height_m": 0.269,
+        "neutral_front_x_m": 0.207,
+        "neutral_hind_x_m": -0.203,
+        "neutral_front_y_m": 0.148,
+        "neutral_hind_y_m": 0.146,
+        "sway_m": 0.015,
+        "lift_velocity_mps": 0.224,
+        "touchdown_velocity_mps": 0.113,
     },
     walker_defaults={
-        # Accelerations an open-loop trot follows without pitching over (3 m/s² tips it).
-        "path": {"max_velocity": (2.5, 1.0, 4.0), "max_acceleration": (1.5, 1.5, 4.5)},
+        # Accelerations an open-loop trot follows without pitching over (3 m/s² tips it); turns
+        # up to 2 rad/s (MuJoCo Playground's Go1 joystick commands 1.2).
+        "path": {"max_velocity": (2.5, 1.0, 2.0), "max_acceleration": (1.5, 1.5, 4.5)},
         "max_reach_m": 0.22,
     },
 )
