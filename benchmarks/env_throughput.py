@@ -10,13 +10,16 @@ steps per second (agent steps x ticks x substeps) are compared with
 - ``ratio_vs_replay``: a raw loop replaying the controls the env produced, so the robot walks as
   it did in the env: the same physics, none of the env's or the walker's Python.
 
-Gymnasium's Ant-v5 (no controller at all) is measured the same way for reference.
+Gymnasium's Ant-v5 (no controller at all) is measured the same way for reference. And, inside
+the env's own steps, the time of the physics (the simulated robot's ``step``) apart from the
+rest (env and controller), per agent step: the overhead that does not depend on the robot.
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
+import math
 import statistics
 import time
 from pathlib import Path
@@ -75,6 +78,29 @@ def env_rate(
         if terminated or truncated:
             env.reset()
     return done_steps * physics_per_step / elapsed
+
+
+def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
+    """(physics, everything else) per agent step, µs, measured inside the same env steps: the
+    simulated robot's ``step`` (the servos' targets and ``mj_step``) is timed apart from the
+    rest of the env and the controller."""
+    sim = env.unwrapped.sim  # type: ignore[attr-defined]
+    inner = sim.step
+    spent = [0.0]
+
+    def timed(*args: Any, **kwargs: Any) -> None:
+        start = time.perf_counter()
+        inner(*args, **kwargs)
+        spent[0] += time.perf_counter() - start
+
+    sim.step = timed
+    try:
+        start = time.perf_counter()
+        env_rate(env, steps, policy, 1)
+        total = time.perf_counter() - start
+    finally:
+        del sim.step
+    return 1e6 * spent[0] / steps, 1e6 * (total - spent[0]) / steps
 
 
 def record_controls(env: gym.Env, steps: int, policy: str) -> tuple[Any, list[np.ndarray]]:
@@ -217,7 +243,10 @@ def main() -> None:
             replay = replay_rate(model, start, controls, unwrapped.loop.n_substeps) if ours else raw
             rows.append((raw, replay, inside))
         raw, replay, inside = (statistics.median(col) for col in zip(*rows, strict=True))
+        physics_us, rest_us = step_split(env, args.steps, policy) if ours else (math.nan,) * 2
         results[label] = {
+            "physics_us_per_step": physics_us,
+            "env_and_controller_us_per_step": rest_us,
             "raw_physics_steps_per_s": raw,
             "replay_physics_steps_per_s": replay,
             "env_physics_steps_per_s": inside,
@@ -226,7 +255,8 @@ def main() -> None:
         }
         print(
             f"{label:<44} raw {raw:7.0f}/s  replay {replay:7.0f}/s  env {inside:7.0f}/s  "
-            f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}"
+            f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}  per step: physics "
+            f"{physics_us:.0f} us, env and controller {rest_us:.0f} us"
         )
         env.close()
     results["vec_env"] = vec_env_scaling(args.steps, args.robot)

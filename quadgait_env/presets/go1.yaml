@@ -73,7 +73,7 @@ trot_fast:
 
 trot_tuned:
   description: >-
-    CMA-ES from trot_fast on QuadGait-Speed-v0 (150 trials of five 20 s episodes:
+    CMA-ES from trot_fast on QuadGait-Speed-v0 (150 trials of ten 20 s episodes:
     python scripts/train.py --method cmaes --variant go1), as best_params.json has it (rounded
     to 4 decimals it falls once in 5 seeds: the ridge is narrow): walks
     1.7 m/s without a fall on held-out seeds.
