@@ -162,6 +162,10 @@ def test_motions_and_unknown_robots_raise_naming_what_is_allowed() -> None:
         gym.make("QuadGait-Track-v0", robot="go1", recover=True)
     with pytest.raises(ConfigError, match="unknown robot 'a1'; allowed: 'ers210', 'go1'"):
         gym.make("QuadGait-Speed-v0", robot="a1")
+    from quadgait_env.envs.runner import MotionSim
+
+    with pytest.raises(ConfigError, match="no keyframe motions for robot 'go1'"):
+        MotionSim(robot="go1")
 
 
 def test_train_and_evaluate_take_the_go1(tmp_path: Path) -> None:

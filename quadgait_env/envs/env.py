@@ -66,7 +66,8 @@ _SENSORS = (("accelerometer", 3), ("gyro", 3), ("joint_angles", 12), ("paw_conta
 
 
 class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
-    """An ERS-210-like quadruped in MuJoCo whose low-level controller is the seed's walker.
+    """A quadruped in MuJoCo (the ERS-210-like robot, or ``robot="go1"``) whose low-level
+    controller is the seed's walker.
 
     Each agent step runs ``agent_step_ticks`` control ticks of 8 ms; each tick the controller
     (the walker, the motion state machine, or the joints baseline) writes the servo targets,
