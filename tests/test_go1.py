@@ -1,5 +1,5 @@
-"""The Go1-scale second robot: its model, kinematics, walker and every env that runs without
-the motion engine."""
+"""The Go1-scale second robot: its model, walker and every env that runs without the motion
+engine (its kinematics: `tests/test_kinematics.py`; MuJoCo against them: `tests/test_robot.py`)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ import warnings
 from pathlib import Path
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
@@ -22,7 +21,6 @@ from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.envs.robot import RobotSim
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
 from quadgait_env.errors import ConfigError
-from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
 from quadgait_env.presets import load_gait_presets
 from quadgait_env.robots import GO1
@@ -35,22 +33,6 @@ WALK_IDS = [i for i in quadgait_env.ENV_IDS if i != "QuadGait-Kick-v0"]
 @pytest.fixture(scope="module")
 def sim() -> RobotSim:
     return RobotSim("go1")
-
-
-def test_mujoco_paws_equal_the_kinematics_fk(sim: RobotSim) -> None:
-    kin = LegKinematics("go1")
-    m, d = sim.model, sim.data
-    rng = np.random.default_rng(0)
-    qadr = [m.jnt_qposadr[m.joint(n).id] for n in JOINT_NAMES]
-    worst = 0.0
-    for _ in range(200):
-        q = rng.uniform(GO1.leg_joint_lower, GO1.leg_joint_upper)
-        mujoco.mj_resetData(m, d)
-        d.qpos[qadr] = q
-        mujoco.mj_kinematics(m, d)
-        paws_b = sim.paw_positions() - sim.torso_position()
-        worst = max(worst, float(np.max(np.abs(paws_b - kin.forward(q.reshape(4, 3))))))
-    assert worst < 1e-9
 
 
 def test_contract_names_limits_torques_and_mass(sim: RobotSim) -> None:

@@ -20,8 +20,10 @@ def sim() -> RobotSim:
     return RobotSim("ers210")
 
 
-def test_mujoco_paws_equal_the_kinematics_fk(sim: RobotSim) -> None:
-    kin = LegKinematics("ers210")
+@pytest.mark.parametrize("robot", ["ers210", "go1"])
+def test_mujoco_paws_equal_the_kinematics_fk(robot: str) -> None:
+    sim = RobotSim(robot)
+    kin = LegKinematics(robot)
     m, d = sim.model, sim.data
     rng = np.random.default_rng(0)
     qadr = [m.jnt_qposadr[m.joint(n).id] for n in JOINT_NAMES]
@@ -34,7 +36,7 @@ def test_mujoco_paws_equal_the_kinematics_fk(sim: RobotSim) -> None:
         # The free joint at its reset pose: trunk upright at its body position.
         paws_b = sim.paw_positions() - sim.torso_position()
         worst = max(worst, float(np.max(np.abs(paws_b - kin.forward(q.reshape(4, 3))))))
-    assert worst < 1e-4
+    assert worst < 1e-9
 
 
 def test_contract_names_limits_and_mass(sim: RobotSim) -> None:

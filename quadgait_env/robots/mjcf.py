@@ -75,14 +75,30 @@ def _capsule_inertial(mass: float, vec: FloatArray, radius: float) -> str:
     return f'<inertial pos="{_v(vec / 2)}" mass="{mass}" fullinertia="{_v(full)}"/>'
 
 
+def _lower_leg(robot: RobotDescription, i: int, leg: str, radius: float, shown: float) -> str:
+    """The knee joint and the lower leg with its paw (both chain orders end alike): a capsule of
+    ``radius`` over the first ``shown`` of the knee-to-paw vector, then the paw ball."""
+    m = robot.mirror[i]
+    U, L = robot.upper_b[i], robot.lower_b[i]
+    lo, hi = robot.joint_lower[2], robot.joint_upper[2]
+    r_paw = robot.paw_radius
+    return f"""<body name="{leg}_lower_leg" pos="{_v(U)}">
+          <joint name="{leg}_knee" axis="{_v((0.0, -m[0], 0.0))}" range="{lo:.10g} {hi:.10g}"/>
+          {_capsule_inertial(robot.masses["lower_leg"], L, radius)}
+          <geom class="limb" type="capsule" fromto="0 0 0 {_v(L * shown)}" size="{radius:.6g}"/>
+          <geom name="{leg}_paw" class="paw" type="sphere" pos="{_v(L)}" size="{r_paw:.10g}"/>
+          <site name="{leg}_paw_site" pos="{_v(L)}" size="{r_paw * 1.15:.10g}" type="sphere"
+                rgba="0 0 0 0"/>
+        </body>"""
+
+
 def _leg_pitch_first(robot: RobotDescription, i: int, leg: str) -> str:
     m = robot.mirror[i]
-    S, U, L = robot.shoulder_b[i], robot.upper_b[i], robot.lower_b[i]
+    S, U = robot.shoulder_b[i], robot.upper_b[i]
     pitch_axis = _v((0.0, -m[0], 0.0))
     roll_axis = _v((m[1], 0.0, 0.0))
     lo, hi = robot.joint_lower, robot.joint_upper
     masses = robot.masses
-    r_paw = robot.paw_radius
     return f"""
     <body name="{leg}_shoulder" pos="{_v(S)}">
       <joint name="{leg}_rotator" axis="{pitch_axis}" range="{lo[0]:.10g} {hi[0]:.10g}"/>
@@ -92,14 +108,7 @@ def _leg_pitch_first(robot: RobotDescription, i: int, leg: str) -> str:
         <joint name="{leg}_elevator" axis="{roll_axis}" range="{lo[1]:.10g} {hi[1]:.10g}"/>
         {_capsule_inertial(masses["upper_leg"], U, 0.013)}
         <geom class="limb" type="capsule" fromto="0 0 0 {_v(U)}" size="0.013"/>
-        <body name="{leg}_lower_leg" pos="{_v(U)}">
-          <joint name="{leg}_knee" axis="{pitch_axis}" range="{lo[2]:.10g} {hi[2]:.10g}"/>
-          {_capsule_inertial(masses["lower_leg"], L, 0.011)}
-          <geom class="limb" type="capsule" fromto="0 0 0 {_v(L * 0.8)}" size="0.011"/>
-          <geom name="{leg}_paw" class="paw" type="sphere" pos="{_v(L)}" size="{r_paw:.10g}"/>
-          <site name="{leg}_paw_site" pos="{_v(L)}" size="{r_paw * 1.15:.10g}" type="sphere"
-                rgba="0 0 0 0"/>
-        </body>
+        {_lower_leg(robot, i, leg, 0.011, 0.8)}
       </body>
     </body>"""
 
@@ -108,15 +117,12 @@ def _leg_roll_first(robot: RobotDescription, i: int, leg: str) -> str:
     """A ``roll_pitch_knee`` leg: abduction at the hip, the flexion axis offset sideways by ``H``,
     a planar thigh and calf."""
     m = robot.mirror[i]
-    S, H = robot.shoulder_b[i], robot.hip_offset_b[i]
-    U, L = robot.upper_b[i], robot.lower_b[i]
+    S, H, U = robot.shoulder_b[i], robot.hip_offset_b[i], robot.upper_b[i]
     pitch_axis = _v((0.0, -m[0], 0.0))
     roll_axis = _v((m[1], 0.0, 0.0))
     lo, hi = robot.joint_lower, robot.joint_upper
     masses = robot.masses
-    r_paw = robot.paw_radius
     r_thigh = 0.2 * float(np.linalg.norm(H))
-    r_calf = 0.6 * r_paw
     hip_r = 0.5 * float(np.linalg.norm(H))
     return f"""
     <body name="{leg}_shoulder" pos="{_v(S)}">
@@ -128,14 +134,7 @@ def _leg_roll_first(robot: RobotDescription, i: int, leg: str) -> str:
         <joint name="{leg}_rotator" axis="{pitch_axis}" range="{lo[0]:.10g} {hi[0]:.10g}"/>
         {_capsule_inertial(masses["upper_leg"], U, r_thigh)}
         <geom class="limb" type="capsule" fromto="0 0 0 {_v(U)}" size="{r_thigh:.6g}"/>
-        <body name="{leg}_lower_leg" pos="{_v(U)}">
-          <joint name="{leg}_knee" axis="{pitch_axis}" range="{lo[2]:.10g} {hi[2]:.10g}"/>
-          {_capsule_inertial(masses["lower_leg"], L, r_calf)}
-          <geom class="limb" type="capsule" fromto="0 0 0 {_v(L * 0.85)}" size="{r_calf:.6g}"/>
-          <geom name="{leg}_paw" class="paw" type="sphere" pos="{_v(L)}" size="{r_paw:.10g}"/>
-          <site name="{leg}_paw_site" pos="{_v(L)}" size="{r_paw * 1.15:.10g}" type="sphere"
-                rgba="0 0 0 0"/>
-        </body>
+        {_lower_leg(robot, i, leg, 0.6 * robot.paw_radius, 0.85)}
       </body>
     </body>"""
 
