@@ -1,7 +1,7 @@
 """Learning efficiency: PPO on the walker's gait parameters vs PPO on raw joint targets.
 
     python benchmarks/learning_efficiency.py [--targets 500 700 900 1100] [--gait-budget N]
-        [--joints-budget N] [--search-trials N] [--gait-preset trot]
+        [--joints-budget N] [--search-trials N] [--gait-preset trot] [--robot go1]
 
 Both learn QuadGait-Speed-v0 (configs/ppo.yml: ``QuadGait-Speed-v0`` with the ``gait`` action,
 ``QuadGait-Speed-v0-joints`` with the ``joints`` action, no walker). Every ``--chunk`` steps the
@@ -11,7 +11,8 @@ time. A learner stops at its budget or once it has reached every target. For ref
 learner sets the same gait parameters by black-box search (CMA-ES, configs/search.yml): each
 time its best trial improves, that parameter set is evaluated the same way, at the environment
 steps of all its trials so far. The table printed at the end gives, per target, each learner's
-steps and the ratio joints / gait. Run it outside CI (minutes, by budget).
+steps and the ratio joints / gait. Run it outside CI (minutes, by budget). ``--robot`` runs all
+three on another robot (give ``--targets`` in its scale).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ import quadgait_env  # noqa: F401
 from agents.config import RLConfig, SearchConfig, load_method_config
 from agents.factory import make_model, make_vec_env
 from agents.search import evaluate_params, run_search
-from quadgait_env.gait.params import from_normalized
+from quadgait_env.gait.params import from_normalized, param_bounds
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import load_gait_presets
 
@@ -100,7 +101,8 @@ def search_until(
     with tempfile.TemporaryDirectory() as folder:
         study = run_search(config, Path(folder))
         trials = sorted(study.trials, key=lambda t: t.number)
-    base = load_gait_presets()[config.preset].params
+    robot = str(config.env_kwargs.get("robot", "ers210"))
+    base, bounds = load_gait_presets(robot)[config.preset].params, param_bounds(robot)
     history: list[dict[str, Any]] = []
     reached: dict[str, Any] = {}
     env_steps, wall, best = 0, 0.0, -np.inf
@@ -112,9 +114,16 @@ def search_until(
         if trial.value <= best:
             continue
         best = trial.value
-        params = from_normalized([trial.params[f] for f in config.fields], base, config.fields)
+        x = [trial.params[f] for f in config.fields]
+        params = from_normalized(x, base, config.fields, bounds)
         result = evaluate_params(
-            params, config.env_id, config.fields, range(1000, 1000 + seeds), steps, config.preset
+            params,
+            config.env_id,
+            config.fields,
+            range(1000, 1000 + seeds),
+            steps,
+            config.preset,
+            config.env_kwargs,
         )
         history.append(
             {
@@ -158,9 +167,8 @@ def main() -> None:
     parser.add_argument("--chunk", type=int, default=4_096)
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--episode-steps", type=int, default=312)
-    parser.add_argument(
-        "--out", type=Path, default=Path("runs/benchmarks/learning_efficiency.json")
-    )
+    parser.add_argument("--robot", default="ers210", help="robot name (ers210, go1)")
+    parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
     parser.add_argument(
         "--smoke", action="store_true", help="seconds: one target, tiny budgets (tests)"
     )
@@ -170,19 +178,24 @@ def main() -> None:
         args.chunk, args.seeds, args.episode_steps, args.search_trials = 512, 1, 20, 2
     if any(t <= 0.0 for t in args.targets) or min(args.gait_budget, args.joints_budget) < 1:
         parser.error("--targets must be > 0 cm/min and the budgets >= 1 step")
-    presets = load_gait_presets()
+    suffix = "" if args.robot == "ers210" else f"_{args.robot}"
+    args.out = args.out or Path(f"runs/benchmarks/learning_efficiency{suffix}.json")
+    presets = load_gait_presets(args.robot)
     if args.gait_preset is not None and args.gait_preset not in presets:
         parser.error(f"--gait-preset must be one of {sorted(presets)}, got {args.gait_preset!r}")
     if args.search_trials is not None and args.search_trials < 1:
         parser.error("--search-trials must be >= 1")
-    results: dict[str, Any] = {"targets_cm_per_min": args.targets}
+    results: dict[str, Any] = {"robot": args.robot, "targets_cm_per_min": args.targets}
+    on_robot = {"robot": args.robot}
     for name, key, budget in (
         ("gait", "QuadGait-Speed-v0", args.gait_budget),
         ("joints", "QuadGait-Speed-v0-joints", args.joints_budget),
     ):
         config = load_method_config("ppo", key)
         assert isinstance(config, RLConfig)
-        config = replace(config, env_id="QuadGait-Speed-v0")
+        config = replace(
+            config, env_id="QuadGait-Speed-v0", env_kwargs={**config.env_kwargs, **on_robot}
+        )
         if name == "gait" and args.gait_preset is not None:
             config = replace(config, env_kwargs={**config.env_kwargs, "preset": args.gait_preset})
         print(f"PPO on {name}", flush=True)
@@ -191,6 +204,7 @@ def main() -> None:
         )
     search = load_method_config("cmaes", "QuadGait-Speed-v0")
     assert isinstance(search, SearchConfig)
+    search = replace(search, env_kwargs={**search.env_kwargs, **on_robot})
     if args.search_trials is not None:
         search = replace(search, n_trials=args.search_trials)
     print(f"CMA-ES on gait parameters from {search.preset!r}", flush=True)

@@ -1,6 +1,6 @@
 """The premise of contextual gait learning, measured: the best fixed gait of each context band.
 
-    python benchmarks/premise.py [--seeds 5] [--smoke] [--out runs/benchmarks/premise.json]
+    python benchmarks/premise.py [--robot ers210 | go1] [--seeds 5] [--smoke] [--out FILE]
 
 Every hand-tuned preset walks QuadGait-Track-v0 with its gait held (no learning) in each band:
 a command held for the whole episode (zero, slow, fast, turning in place, an arc), and a mid
@@ -9,6 +9,10 @@ band and preset: the mean return per second with its 95 % interval over seeds, t
 error of the mean velocity over the last 8 s, and the leg power. A band's best gait is the one
 with the highest return; it is *distinct* when its interval lies above the runner-up's. If one
 gait is best in every band, a fixed gait suffices and the task is not contextual.
+
+The bands are the ERS-210's; on another robot (``--robot``) the commands scale component-wise
+with its transition programs' twist (`EnvScales.program_twist`), the payload with its mass and
+the bumps with its body length.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from agents.evaluation import aggregate
 from quadgait_env.envs.tasks.track import Command
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import preset_names
+from quadgait_env.robots import ERS210, get_robot
 
 #: band -> (held command (vx, vy, ω), extra env keywords).
 BANDS: dict[str, tuple[tuple[float, float, float], dict[str, Any]]] = {
@@ -42,11 +47,35 @@ BANDS: dict[str, tuple[tuple[float, float, float], dict[str, Any]]] = {
 }
 
 
-def episode(preset: str, band: str, seed: int, seconds: float) -> dict[str, float]:
-    """One episode of ``preset`` holding the band's command."""
+def scaled_band(band: str, robot: str) -> tuple[tuple[float, float, float], dict[str, Any]]:
+    """The band's command and env keywords on ``robot`` (the ERS-210's as they are)."""
     twist, kwargs = BANDS[band]
+    if robot == ERS210.name:
+        return twist, kwargs
+    r = get_robot(robot)
+    vx, vy, w = (
+        t * m / e
+        for t, m, e in zip(twist, r.env.program_twist, ERS210.env.program_twist, strict=True)
+    )
+    out = dict(kwargs)
+    if "payload_kg_range" in out:
+        out["payload_kg_range"] = [
+            v * r.total_mass / ERS210.total_mass for v in out["payload_kg_range"]
+        ]
+    if "terrain_height_m" in out:
+        out["terrain_height_m"] = out["terrain_height_m"] * r.body_length_m / ERS210.body_length_m
+    return (vx, vy, w), out
+
+
+def episode(
+    preset: str, band: str, seed: int, seconds: float, robot: str = "ers210"
+) -> dict[str, float]:
+    """One episode of ``preset`` holding the band's command."""
+    twist, kwargs = scaled_band(band, robot)
     steps = round(seconds / 0.032)
-    env = gym.make("QuadGait-Track-v0", preset=preset, max_episode_steps=steps, **kwargs)
+    env = gym.make(
+        "QuadGait-Track-v0", robot=robot, preset=preset, max_episode_steps=steps, **kwargs
+    )
     u: Any = env.unwrapped
     env.reset(seed=seed)
     u.task.program = [Command(0.0, twist, band)]
@@ -79,19 +108,29 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--seconds", type=float, default=12.0, help="episode length, s")
     parser.add_argument("--smoke", action="store_true", help="seconds: 2 bands, 2 presets")
-    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/premise.json"))
+    parser.add_argument("--robot", default="ers210", help="robot name (ers210, go1)")
+    parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
     args = parser.parse_args()
-    presets = preset_names()
+    suffix = "" if args.robot == "ers210" else f"_{args.robot}"
+    args.out = args.out or Path(f"runs/benchmarks/premise{suffix}.json")
+    presets = preset_names(args.robot)
     bands = list(BANDS)
     if args.smoke:
         presets, bands, args.seeds, args.seconds = presets[:2], bands[:2], 2, 9.0
     if args.seeds < 2 or args.seconds < 9.0:
         parser.error("--seeds must be >= 2 and --seconds >= 9")
-    results: dict[str, Any] = {"seeds": args.seeds, "seconds": args.seconds, "bands": {}}
+    results: dict[str, Any] = {
+        "robot": args.robot,
+        "seeds": args.seeds,
+        "seconds": args.seconds,
+        "bands": {},
+    }
     for band in bands:
         rows = {}
         for preset in presets:
-            runs = [episode(preset, band, seed, args.seconds) for seed in range(args.seeds)]
+            runs = [
+                episode(preset, band, seed, args.seconds, args.robot) for seed in range(args.seeds)
+            ]
             rows[preset] = {key: aggregate([r[key] for r in runs]) for key in runs[0]}
         ranked = sorted(rows, key=lambda p: rows[p]["return_per_s"]["mean"], reverse=True)
         best, second = rows[ranked[0]]["return_per_s"], rows[ranked[1]]["return_per_s"]

@@ -13,7 +13,9 @@ summed over program seeds; a fall ends a candidate's seeds early.
 2. Narrow: ``--narrow`` draws within `NARROW_WIDTH` of the per-field median of the stage-1 sets
    that survived both, on seeds 0 to 3.
 3. Held out: the best ``--finalists`` of stage 2, rounded to 3 decimals (as a preset file holds
-   them), on seeds 4 to 13; the one with the most survivals (then the longest total) wins.
+   them), on seeds 4 to 13; the one with the most survivals wins, ties going to the one that
+   turns most accurately (the largest relative error of the measured turning rate over
+   `TURNS`, the requests of ``walk_figures.py``'s turning figure), then to the longest total.
 
 Why a search and not CMA-ES on the speed: an open-loop crawl on a robot whose legs weigh 60 %
 of it tips onto the corner of the swinging leg unless stance, cycle and sway are right, and
@@ -63,6 +65,30 @@ NARROW_WIDTH: dict[str, float] = {
 }
 #: The program: a 20 s scripted tour, then this many seconds of random transitions.
 TOUR_S, PROGRAM_S = 20.0, 60.0
+#: The turning requests of the tie-break, as fractions of the robot's program twist: in place
+#: both ways at the program's largest ω, and an arc (``walk_figures.py``'s, scaled).
+TURNS: tuple[tuple[float, float, float], ...] = (
+    (0.0, 0.0, 1.0),
+    (0.0, 0.0, -1.0),
+    (5 / 7, 0.0, 5 / 12),
+)
+
+
+def turning_error(robot: str, preset: GaitPreset, seconds: float = 8.0) -> float:
+    """The largest relative error of the measured turning rate over `TURNS` (3 s to settle)."""
+    worst = 0.0
+    for fx, fy, fw in TURNS:
+        ws = WalkerSim(preset.params, WalkerSimOptions(walker=preset.walker), robot=robot)
+        tx, ty, tw = ws.sim.robot.env.program_twist
+        accepted = float(ws.walker.request(velocity=(fx * tx, fy * ty, fw * tw)).velocity_b[2])
+        ws.run(3.0)
+        yaws = []
+        for _ in range(round(seconds / ws.control_dt)):
+            ws.tick()
+            yaws.append(ws.sim.torso_yaw())
+        measured = float(np.unwrap(yaws)[-1] - np.unwrap(yaws)[0]) / (seconds - ws.control_dt)
+        worst = max(worst, abs(measured - accepted) / abs(accepted))
+    return worst
 
 
 def survival_s(robot: str, preset: GaitPreset, seed: int, program_s: float = PROGRAM_S) -> float:
@@ -138,20 +164,22 @@ def main() -> None:
     finals: list[dict[str, Any]] = []
     for r in narrow[: args.finalists]:
         ch = {n: round(v, 3) for n, v in r["changes"].items()}
-        held = [
-            survival_s(
-                args.robot,
-                GaitPreset(base.name, base.params.replace(**ch), base.walker),
-                s,
-                program_s,
-            )
-            for s in range(4, 14)
-        ]
+        preset = GaitPreset(base.name, base.params.replace(**ch), base.walker)
+        held = [survival_s(args.robot, preset, s, program_s) for s in range(4, 14)]
+        survived = sum(h >= full for h in held)
+        turn = turning_error(args.robot, preset, 1.0 if args.smoke else 8.0)
         finals.append(
-            {"changes": ch, "held_out_survival_s": held, "survived": sum(h >= full for h in held)}
+            {
+                "changes": ch,
+                "held_out_survival_s": held,
+                "survived": survived,
+                "turning_error": turn,
+            }
         )
-        print(f"finalist {ch}: {finals[-1]['survived']}/10 held-out programs", flush=True)
-    finals.sort(key=lambda r: (-r["survived"], -float(np.sum(r["held_out_survival_s"]))))
+        print(f"finalist {ch}: {survived}/10 held-out programs, turning error {100 * turn:.1f} %")
+    finals.sort(
+        key=lambda r: (-r["survived"], r["turning_error"], -float(np.sum(r["held_out_survival_s"])))
+    )
     results = {
         "robot": args.robot,
         "preset": args.preset,

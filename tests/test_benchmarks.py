@@ -25,7 +25,7 @@ KEYS = {
 }
 
 #: Benchmarks run once more on the second robot.
-ROBOT_RUNS = ["walk_figures.py", "env_throughput.py"]
+ROBOT_RUNS = ["walk_figures.py", "env_throughput.py", "premise.py", "learning_efficiency.py"]
 
 
 def test_every_benchmark_is_covered() -> None:

@@ -180,3 +180,19 @@ def test_train_and_evaluate_take_the_go1(tmp_path: Path) -> None:
         m = entry["metrics"]
         speed = m["speed_cm_per_min"]["mean"] / 6000.0
         assert m["body_lengths_per_s"]["mean"] == pytest.approx(speed / GO1.body_length_m)
+
+
+def test_rolling_paws_keep_turns_within_ten_percent() -> None:
+    """The Go1's 2.3 cm ball paws roll with the calf; the walker rolls them in its plan
+    (`WalkerConfig.ball_foot_rolling`), and an arc is walked within 10 % of its turning rate
+    (15 % over without: benchmarks/walk_figures.py --robot go1)."""
+    ws = _walker_sim("crawl")
+    assert ws.walker.config.ball_foot_rolling
+    accepted = ws.walker.request(velocity=(0.25, 0.0, 0.417)).velocity_b[2]
+    ws.run(2.0)
+    yaws = []
+    for _ in range(round(4.0 / ws.control_dt)):
+        ws.tick()
+        yaws.append(ws.sim.torso_yaw())
+    measured = (np.unwrap(yaws)[-1] - yaws[0]) / (4.0 - ws.control_dt)
+    assert abs(measured - accepted) < 0.1 * accepted

@@ -208,3 +208,32 @@ def test_compiled_stance_rates_are_the_inverse_jacobian_or_the_clamped_ik_deriva
             step = h * directions[:, j]
             fd = (KIN.inverse(targets + step).q - KIN.inverse(targets - step).q) / (2 * h)
             np.testing.assert_allclose(out[clamped, :, j], fd[clamped], rtol=1e-6, atol=1e-6)
+
+
+@BOTH
+def test_rolling_kernel_moves_stance_paws_by_the_calf_rotation(kin: LegKinematics) -> None:
+    """The paw centre of a ball rolling without slip moves by ``r (φ × z)``: ``φ`` from the
+    kernel's calf orientations matches how the calf (paw minus knee) turns between two poses."""
+    import copy
+
+    from quadgait_env.gait._kernel import pack_leg_constants, rolling_kernel
+
+    consts = pack_leg_constants(kin)
+    half = copy.copy(kin)
+    half._L = kin._L * 0.5  # the calf's direction: full minus half-length lower leg
+
+    def calf(q: np.ndarray) -> np.ndarray:
+        return 2.0 * (kin.forward(q.reshape(4, 3)) - half.forward(q.reshape(4, 3)))
+
+    rng = np.random.default_rng(3)
+    for q in _branch_angles(rng, 20, kin):
+        q = q.reshape(-1)
+        dq = rng.normal(size=12) * 1e-5
+        feet = np.zeros((4, 3))
+        down = np.array([True, True, False, True])
+        rolling_kernel(q, q + dq, consts, down, down, 0.0, 0.0, 1.0, feet)
+        assert np.all(feet[2] == 0.0) and np.all(feet[:, 2] == 0.0)  # only stance legs, level
+        phi_y, phi_x = feet[:, 0], -feet[:, 1]
+        c0, c1 = calf(q), calf(q + dq)
+        predicted = phi_x * c0[:, 1] - phi_y * c0[:, 0]  # z of φ × c
+        np.testing.assert_allclose((c1 - c0)[down, 2], predicted[down], rtol=1e-3, atol=1e-9)

@@ -11,8 +11,7 @@ QuadGait-Speed-v0:
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
 
 # The Go1-scale robot (train.py --method cmaes --variant go1): from the trot opened to 2.2 m/s,
-# which falls from some starts; the result is presets/go1.yaml's trot_tuned (at 60 trials the
-# best walked 1.47 m/s).
+# which falls from some starts; the result is presets/go1.yaml's trot_tuned.
 QuadGait-Speed-v0-go1:
   n_trials: 150
   episodes: 10          # a gait that falls from one start in ten must lose

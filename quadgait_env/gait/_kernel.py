@@ -311,3 +311,79 @@ def tick_kernel(
     for i in range(4):
         out[_PHASE + i] = psi[i] - math.floor(psi[i])
     return n_clamped, n_limited, finite
+
+
+@numba.njit(cache=True, nogil=True)
+def _calf_rotation(
+    r: float, e: float, k: float, roll_first: bool
+) -> tuple[float, float, float, float, float, float, float, float, float]:
+    """The calf's orientation in the canonical leg frame, row by row: ``Ry(-r) Rx(e) Ry(-k)``
+    (the AIBO's chain) or ``Rx(e) Ry(-r-k)`` (abduction first)."""
+    ce, se = math.cos(e), math.sin(e)
+    if roll_first:
+        ca, sa = math.cos(-(r + k)), math.sin(-(r + k))
+        return ca, 0.0, sa, se * sa, ce, -se * ca, -ce * sa, se, ce * ca
+    cr, sr = math.cos(-r), math.sin(-r)
+    ck, sk = math.cos(-k), math.sin(-k)
+    # Ry(-r) Rx(e), then times Ry(-k).
+    m00, m01, m02 = cr, sr * se, sr * ce
+    m11, m12 = ce, -se
+    m20, m21, m22 = -sr, cr * se, cr * ce
+    return (
+        m00 * ck - m02 * sk,
+        m01,
+        m00 * sk + m02 * ck,
+        -m12 * sk,
+        m11,
+        m12 * ck,
+        m20 * ck - m22 * sk,
+        m21,
+        m20 * sk + m22 * ck,
+    )
+
+
+@numba.njit(cache=True, nogil=True)
+def rolling_kernel(
+    q_before: npt.NDArray[np.float64],
+    q_after: npt.NDArray[np.float64],
+    consts: npt.NDArray[np.float64],
+    down_before: npt.NDArray[np.bool_],
+    down_now: npt.NDArray[np.bool_],
+    yaw: float,
+    pitch: float,
+    radius: float,
+    feet_w: npt.NDArray[np.float64],
+) -> None:
+    """Moves the paw centre (``feet_w``, odometry frame, in place) of each leg down before and
+    now as a ball of ``radius`` rolling without slip would: by ``radius (φ × z)`` for the calf's
+    rotation ``φ`` between the joint targets ``q_before`` and ``q_after`` (12,), so that the
+    paw's contact point, not its centre, stays where it landed. Rotation vectors mirror as axial
+    vectors: ``φ_body = det(D) D φ_canonical``."""
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    c, s = math.cos(yaw), math.sin(yaw)
+    for i in range(4):
+        if not (down_before[i] and down_now[i]):
+            continue
+        k_ = consts[i]
+        roll_first = k_[_LC_ROLL_FIRST] > 0.5
+        a = _calf_rotation(q_before[3 * i], q_before[3 * i + 1], q_before[3 * i + 2], roll_first)
+        b = _calf_rotation(q_after[3 * i], q_after[3 * i + 1], q_after[3 * i + 2], roll_first)
+        # dR = b a^T: its small-angle rotation vector from the skew part (d21 - d12, ...) / 2.
+        d21 = b[6] * a[3] + b[7] * a[4] + b[8] * a[5]
+        d12 = b[3] * a[6] + b[4] * a[7] + b[5] * a[8]
+        d02 = b[0] * a[6] + b[1] * a[7] + b[2] * a[8]
+        d20 = b[6] * a[0] + b[7] * a[1] + b[8] * a[2]
+        d10 = b[3] * a[0] + b[4] * a[1] + b[5] * a[2]
+        d01 = b[0] * a[3] + b[1] * a[4] + b[2] * a[5]
+        mx, my = k_[_LC_MIRROR], k_[_LC_MIRROR + 1]
+        det = mx * my
+        px = det * mx * 0.5 * (d21 - d12)
+        py = det * my * 0.5 * (d02 - d20)
+        pz = det * 0.5 * (d10 - d01)
+        # Body (pitched) frame to the level heading frame, then to the odometry frame; only
+        # the horizontal components roll the ball.
+        lx = cp * px + sp * pz
+        wx, wy = c * lx - s * py, s * lx + c * py
+        # The centre's velocity is r (ω × z) = (r ω_y, -r ω_x).
+        feet_w[i, 0] += radius * wy
+        feet_w[i, 1] -= radius * wx

@@ -116,6 +116,7 @@ class Walker:
         self._rate_limited = 0
         self._clamped_placements = 0
         self._q = np.zeros(12)
+        self._q_before = np.zeros(12)
         self._has_q = False
         return self._output(psi)
 
@@ -351,6 +352,9 @@ class Walker:
             self._step_dt = dt
             self._step_max = self.robot.servo_step_max(dt)[: 3 * N_LEGS]
         buf = np.empty(OUT_SIZE)
+        rolling = limit and self.config.ball_foot_rolling
+        if rolling:
+            self._q_before[:] = self._q
         clamped, limited, finite = tick_kernel(
             self._legs.feet_w,
             pose_velocity,
@@ -367,6 +371,10 @@ class Walker:
         )
         if not finite:
             raise QuadGaitError(f"non-finite joint targets at t={t:.4f} s: {buf[_Q].tolist()}")
+        if rolling:
+            self._legs.roll_stance_paws(
+                self._q_before, buf[_Q], self._leg_constants, pose_velocity[2], pitch, self.robot
+            )
         self._has_q = True
         self._clamped_ik += clamped
         self._rate_limited += limited

@@ -9,7 +9,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.errors import check_choice, check_in_range
+from quadgait_env.errors import ConfigError, check_choice, check_in_range
 from quadgait_env.gait.body_path import BodyPathLimits
 from quadgait_env.robots import RobotDescription, get_robot
 from quadgait_env.schema import from_mapping
@@ -39,6 +39,12 @@ class WalkerConfig:
             to ``schedule_cycle_time_s[0]`` for the fastest, β the gait's while walking and 1
             when stopped.
         schedule_cycle_time_s: (fastest, slowest) cycle time of the seed's schedule, s.
+        ball_foot_rolling: keep each stance paw's *contact point* still instead of its centre:
+            the planned centre moves as a ball of the paw's radius rolls with the calf's
+            planned rotation (`_kernel.rolling_kernel`), so that the ground, not the servos,
+            decides where a rolling paw is. Off by default (the seed's and the ERS-210's: a
+            1.4 cm paw); on for the Go1's 2.3 cm paws, whose rolling otherwise moves the trunk
+            by up to a tenth of a stride.
         swing_speed_margin: the gait speed limit (`Walker.gait_speed_scale`) keeps the air
             path's peak foot speed at this fraction of what the servos allow at the neutral
             stance (the rest is headroom for the lift and for poses away from neutral).
@@ -52,6 +58,7 @@ class WalkerConfig:
     swing_speed_margin: float = 0.8
     schedule: str = "fixed"
     schedule_cycle_time_s: tuple[float, float] = (1.2, 1.5)
+    ball_foot_rolling: bool = False
 
     def __post_init__(self) -> None:
         check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
@@ -60,6 +67,10 @@ class WalkerConfig:
         check_in_range("min_swing_fraction", self.min_swing_fraction, 0.0, 0.5)
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
         check_choice("walker schedule", self.schedule, ("fixed", "seed"))
+        if not isinstance(self.ball_foot_rolling, bool):
+            raise ConfigError(
+                f"ball_foot_rolling must be True or False, got {self.ball_foot_rolling!r}"
+            )
         fastest, slowest = (float(v) for v in self.schedule_cycle_time_s)
         check_in_range("schedule_cycle_time_s (fastest)", fastest, 0.3, 2.5)
         check_in_range("schedule_cycle_time_s (slowest)", slowest, fastest, 2.5)

@@ -10,20 +10,21 @@ crawl:
   description: >-
     The seed's crawl (β 0.75, cycle 0.6 s) found by benchmarks/tune_program_preset.py (the
     stance, cycle, sway and swing that survive the transition program: 10 of 10 held-out
-    programs; results/tune_program_preset_go1.json). The default of the walker on this robot.
+    programs, and turn most accurately of those; results/tune_program_preset_go1.json). The
+    default of the walker on this robot.
   params:
     pattern: crawl
     beta: 0.75
-    cycle_time_s: 0.599
+    cycle_time_s: 0.603
     step_height_m: 0.051
     body_height_m: 0.269
-    neutral_front_x_m: 0.207
+    neutral_front_x_m: 0.218
     neutral_hind_x_m: -0.203
-    neutral_front_y_m: 0.148
-    neutral_hind_y_m: 0.146
-    sway_m: 0.015
+    neutral_front_y_m: 0.147
+    neutral_hind_y_m: 0.143
+    sway_m: 0.016
     lift_velocity_mps: 0.224
-    touchdown_velocity_mps: 0.113
+    touchdown_velocity_mps: 0.096
   walker: {swing_speed_margin: 0.8}
 
 trot:
@@ -51,7 +52,7 @@ trot:
 trot_fast:
   description: >-
     The hand-tuned trot with its body path opened to 2.2 m/s: it walks 1.8 m/s from some
-    starts and falls from others (2 of 5 seeds of QuadGait-Speed-v0). The start of the CMA-ES
+    starts and falls from others (2 of 10 seeds of QuadGait-Speed-v0). The start of the CMA-ES
     search of configs/search.yml's QuadGait-Speed-v0-go1, whose result is trot_tuned.
   params:
     pattern: trot
@@ -74,17 +75,16 @@ trot_fast:
 trot_tuned:
   description: >-
     CMA-ES from trot_fast on QuadGait-Speed-v0 (150 trials of ten 20 s episodes:
-    python scripts/train.py --method cmaes --variant go1), as best_params.json has it (rounded
-    to 4 decimals it falls once in 5 seeds: the ridge is narrow): walks
-    1.7 m/s without a fall on held-out seeds.
+    python scripts/train.py --method cmaes --variant go1), unrounded, as best_params.json has
+    it: walks 1.66 m/s without a fall on 10 held-out seeds.
   params:
     pattern: trot
-    beta: 0.536137838627033
-    cycle_time_s: 0.4956939556109209
-    step_height_m: 0.08512598215324581
-    spread_m: -0.008907176355881969
-    body_height_m: 0.30595110353471555
-    body_pitch_rad: 0.04052623219278284
+    beta: 0.5343501085457166
+    cycle_time_s: 0.4954497600915039
+    step_height_m: 0.07623529580360074
+    spread_m: -0.012078486565863317
+    body_height_m: 0.3074960098148133
+    body_pitch_rad: 0.049888727295900714
     sway_m: 0.0
     neutral_front_x_m: 0.1881
     neutral_hind_x_m: -0.1881

@@ -74,8 +74,8 @@ GO1 = RobotDescription(
     # Unitree's torque limits; the armature, friction loss and joint damping of the published
     # description. The stiffness is not the menagerie model's kp 100 (made for torque-level
     # policies): a position servo without gravity feed-forward, as the walker's servos are,
-    # needs the AIBO's stiffness relative to weight and leg length (kp / (m g L): 0.25 /
-    # 8 N·m/rad on the ERS-210, 200 N·m/rad here). At kp 100 the stance legs sag 17 mm, every
+    # needs the AIBO's stiffness relative to weight and leg length (m g L / kp: 0.26 rad on the
+    # ERS-210 at 8 N·m/rad, 0.27 here at 200, 0.53 at 100). At kp 100 the stance legs sag 17 mm, every
     # touchdown lands short and the crawl turns in place 17 % and the trot 29 % slower than
     # planned (benchmarks/walk_figures.py --robot go1 at 200: within 10 %).
     servo=ServoModel(
@@ -112,21 +112,24 @@ GO1 = RobotDescription(
     # The crawl of presets/go1.yaml (benchmarks/tune_program_preset.py): the walker's default.
     gait_defaults={
         "beta": 0.75,
-        "cycle_time_s": 0.599,
+        "cycle_time_s": 0.603,
         "step_height_m": 0.051,
         "body_height_m": 0.269,
-        "neutral_front_x_m": 0.207,
+        "neutral_front_x_m": 0.218,
         "neutral_hind_x_m": -0.203,
-        "neutral_front_y_m": 0.148,
-        "neutral_hind_y_m": 0.146,
-        "sway_m": 0.015,
+        "neutral_front_y_m": 0.147,
+        "neutral_hind_y_m": 0.143,
+        "sway_m": 0.016,
         "lift_velocity_mps": 0.224,
-        "touchdown_velocity_mps": 0.113,
+        "touchdown_velocity_mps": 0.096,
     },
     walker_defaults={
         # Accelerations an open-loop trot follows without pitching over (3 m/s² tips it); turns
         # up to 2 rad/s (MuJoCo Playground's Go1 joystick commands 1.2).
         "path": {"max_velocity": (2.5, 1.0, 2.0), "max_acceleration": (1.5, 1.5, 4.5)},
         "max_reach_m": 0.22,
+        # The 2.3 cm ball paws roll with the calf: without this the crawl over-turns an arc by
+        # 15 % (WalkerConfig.ball_foot_rolling).
+        "ball_foot_rolling": True,
     },
 )
