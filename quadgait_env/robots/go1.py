@@ -75,9 +75,9 @@ GO1 = RobotDescription(
     # description. The stiffness is not the menagerie model's kp 100 (made for torque-level
     # policies): a position servo without gravity feed-forward, as the walker's servos are,
     # needs the AIBO's stiffness relative to weight and leg length (m g L / kp: 0.26 rad on the
-    # ERS-210 at 8 N·m/rad, 0.27 here at 200, 0.53 at 100). At kp 100 the stance legs sag 17 mm, every
-    # touchdown lands short and the crawl turns in place 17 % and the trot 29 % slower than
-    # planned (benchmarks/walk_figures.py --robot go1 at 200: within 10 %).
+    # ERS-210 at 8 N·m/rad, 0.27 here at 200, 0.53 at 100). At kp 100 the stance legs sag
+    # 17 mm, every touchdown lands short and the crawl turns in place 17 % and the trot 29 %
+    # slower than planned (benchmarks/walk_figures.py --robot go1 at 200: within 10 %).
     servo=ServoModel(
         kp=200.0,
         kv=1.0,
