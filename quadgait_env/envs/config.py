@@ -44,7 +44,7 @@ class TaskName(StrEnum):
 @dataclass(frozen=True)
 class CommandRanges:
     """Ranges of the commands a task draws (body frame). The defaults are the ERS-210's; every
-    robot has its own (`EnvScales.command_ranges`, `for_robot`).
+    robot has its own (`EnvScales.command_ranges`; `from_value` puts overrides over them).
 
     Attributes:
         vx_mps, vy_mps, omega_radps: largest |command| of each component.

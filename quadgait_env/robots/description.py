@@ -32,7 +32,7 @@ import numpy.typing as npt
 from quadgait_env.constants import LEGS
 from quadgait_env.errors import ConfigError, check_choice, check_in_range
 
-__all__ = ["TOPOLOGIES", "EnvScales", "RobotDescription", "ServoModel"]
+__all__ = ["TOPOLOGIES", "EnvScales", "RobotDescription", "ServoModel", "legs_rows", "mirror_rows"]
 
 FloatArray = npt.NDArray[np.float64]
 
