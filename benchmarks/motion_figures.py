@@ -28,7 +28,7 @@ import numpy as np
 from quadgait_env.envs.robot import SimOptions
 from quadgait_env.envs.runner import MotionSim, WalkerSimOptions
 from quadgait_env.gait.motion import BALL_SPOTS, KICK_DIRECTIONS_DEG, MotionState
-from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.io import write_json_atomic
 from quadgait_env.robots.mjcf import MjcfOptions
 
@@ -161,10 +161,7 @@ def false_falls(seed: int, program_s: float = 60.0) -> dict[str, Any]:
     ms.tick()
     walker = ms.engine.walker
     t0 = walker.t
-    tour = scripted_tour(walker.params, t0)
-    program = random_transition_program(
-        np.random.default_rng(seed), walker.params, program_s, t0 + 20.0
-    )
+    tour, program = walker_program(walker, np.random.default_rng(seed), program_s)
     player = ProgramPlayer(tour + program)
     upright = 1.0
     max_tilt = 0.0

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
-from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import GaitPreset, load_gait_presets
 from quadgait_env.robots import get_robot
@@ -82,11 +82,7 @@ def turning_error(robot: str, preset: GaitPreset, seconds: float = 8.0) -> float
         tx, ty, tw = ws.sim.robot.env.program_twist
         accepted = float(ws.walker.request(velocity=(fx * tx, fy * ty, fw * tw)).velocity_b[2])
         ws.run(3.0)
-        yaws = []
-        for _ in range(round(seconds / ws.control_dt)):
-            ws.tick()
-            yaws.append(ws.sim.torso_yaw())
-        measured = float(np.unwrap(yaws)[-1] - np.unwrap(yaws)[0]) / (seconds - ws.control_dt)
+        measured = ws.turn_rate(seconds)
         worst = max(worst, abs(measured - accepted) / abs(accepted))
     return worst
 
@@ -95,11 +91,9 @@ def survival_s(robot: str, preset: GaitPreset, seed: int, program_s: float = PRO
     """Seconds of the program walked before a fall (the whole program: no fall)."""
     ws = WalkerSim(preset.params, WalkerSimOptions(walker=preset.walker), robot=robot)
     walker = ws.walker
-    t0, twist = walker.t, ws.sim.robot.env.program_twist
-    events = scripted_tour(walker.params, t0, twist) + random_transition_program(
-        np.random.default_rng(seed), walker.params, program_s, t0 + TOUR_S, max_twist=twist
-    )
-    player = ProgramPlayer(events)
+    t0 = walker.t
+    tour, program = walker_program(walker, np.random.default_rng(seed), program_s, TOUR_S)
+    player = ProgramPlayer(tour + program)
     end = TOUR_S + program_s + 1.0
     while walker.t < t0 + end:
         player(walker)

@@ -26,7 +26,7 @@ import numpy as np
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
 from quadgait_env.frames import to_body
-from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import GaitPreset, load_gait_presets
 from quadgait_env.robots import RobotDescription, get_robot
@@ -75,11 +75,7 @@ def transition_program(
     ws = _sim(preset)
     walker = ws.walker
     t0 = walker.t
-    twist = ROBOT.env.program_twist
-    tour = scripted_tour(walker.params, t0, twist)
-    program = random_transition_program(
-        np.random.default_rng(seed), walker.params, program_s, t0 + 20.0, max_twist=twist
-    )
+    tour, program = walker_program(walker, np.random.default_rng(seed), program_s)
     player = ProgramPlayer(tour + program)
     meter, upright, jumps = FootSlipMeter(), 1.0, [0.0]
     walker.on_stitch = lambda event: jumps.append(event.velocity_jump)
@@ -104,11 +100,7 @@ def turning(
     ws = _sim(preset)
     accepted = ws.walker.request(velocity=twist).velocity_b
     ws.run(3.0)
-    yaws = []
-    for _ in range(round(seconds / ws.control_dt)):
-        ws.tick()
-        yaws.append(ws.sim.torso_yaw())
-    measured = float(np.unwrap(yaws)[-1] - np.unwrap(yaws)[0]) / (seconds - ws.control_dt)
+    measured = ws.turn_rate(seconds)
     return {
         "requested_omega": float(twist[2]),
         "accepted_omega": float(accepted[2]),

@@ -21,7 +21,7 @@ from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.envs.robot import RobotSim
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
 from quadgait_env.errors import ConfigError
-from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.presets import load_gait_presets
 from quadgait_env.robots import GO1
 from quadgait_env.robots.go1 import GO1_HOME_Q
@@ -88,13 +88,10 @@ def test_transition_program_without_a_fall_with_c1_stitches_and_no_slip() -> Non
     ws = _walker_sim("crawl")
     walker = ws.walker
     t0 = walker.t
-    twist = GO1.env.program_twist
-    program = random_transition_program(
-        np.random.default_rng(0), walker.params, 30.0, t0 + 20.0, max_twist=twist
-    )
+    tour, program = walker_program(walker, np.random.default_rng(0), 30.0)
     labels = {e.label for e in program}
     assert {"every tick", "crawl -> trot", "trot -> crawl", "timing"} <= labels
-    player = ProgramPlayer(scripted_tour(walker.params, t0, twist) + program)
+    player = ProgramPlayer(tour + program)
     meter, jumps = FootSlipMeter(), [0.0]
     walker.on_stitch = lambda event: jumps.append(event.velocity_jump)
     while walker.t < t0 + 51.0:
@@ -190,9 +187,5 @@ def test_rolling_paws_keep_turns_within_ten_percent() -> None:
     assert ws.walker.config.ball_foot_rolling
     accepted = ws.walker.request(velocity=(0.25, 0.0, 0.417)).velocity_b[2]
     ws.run(2.0)
-    yaws = []
-    for _ in range(round(4.0 / ws.control_dt)):
-        ws.tick()
-        yaws.append(ws.sim.torso_yaw())
-    measured = (np.unwrap(yaws)[-1] - yaws[0]) / (4.0 - ws.control_dt)
+    measured = ws.turn_rate(4.0)
     assert abs(measured - accepted) < 0.1 * accepted

@@ -96,6 +96,16 @@ class ControlLoop(Generic[_Out]):
         """Ticks for ``seconds`` of simulated time."""
         self.run_ticks(round(seconds / self.control_dt), on_tick=on_tick)
 
+    def turn_rate(self, seconds: float) -> float:
+        """Ticks for ``seconds`` and returns the trunk's measured mean turning rate over them
+        (its unwrapped heading, first tick to last), rad/s."""
+        yaws = []
+        for _ in range(round(seconds / self.control_dt)):
+            self.tick()
+            yaws.append(self.sim.torso_yaw())
+        unwrapped = np.unwrap(yaws)
+        return float(unwrapped[-1] - unwrapped[0]) / (seconds - self.control_dt)
+
 
 @dataclass(frozen=True)
 class WalkerSimOptions:

@@ -60,7 +60,7 @@ class Legs:
         self.feet_w = np.array(feet_w, dtype=np.float64).reshape(N_LEGS, 3)
         # One flag per leg (a list: read for each leg every tick); AIR is `not down`.
         self._down = [True] * N_LEGS
-        # The down flags as arrays, before and after the last `step` (for the rolling kernel).
+        # The down flags as arrays: now, and at the last rolling of the stance paws.
         self._down_now = np.ones(N_LEGS, dtype=bool)
         self._down_before = np.ones(N_LEGS, dtype=bool)
         self._cycle = list(cycles)
@@ -93,7 +93,6 @@ class Legs:
             plan: plans a leg's air path at lift-off.
         """
         down, cycle = self._down, self._cycle
-        self._down_before[:] = self._down_now
         for i in range(N_LEGS):
             if down[i]:
                 n = math.floor(psi[i])
@@ -124,9 +123,10 @@ class Legs:
         pitch: float,
         robot: RobotDescription,
     ) -> None:
-        """Rolls the paws of the legs that stayed down through the last `step` with the calf's
-        rotation from the joint targets ``q_before`` to ``q_after`` (`_kernel.rolling_kernel`):
-        their contact points, not their centres, stay where they landed."""
+        """Rolls the paws of the legs that stayed down since the last call (once a tick, after
+        `step`) with the calf's rotation from the joint targets ``q_before`` to ``q_after``
+        (`_kernel.rolling_kernel`): their contact points, not their centres, stay where they
+        landed."""
         rolling_kernel(
             q_before,
             q_after,
@@ -138,6 +138,7 @@ class Legs:
             robot.paw_radius,
             self.feet_w,
         )
+        self._down_before[:] = self._down_now
 
     def _lift_off(self, i: int, path: AirPath, t: float) -> None:
         self._down[i] = False

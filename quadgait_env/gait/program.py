@@ -22,6 +22,7 @@ __all__ = [
     "ProgramPlayer",
     "random_transition_program",
     "scripted_tour",
+    "walker_program",
 ]
 
 
@@ -152,6 +153,19 @@ def random_transition_program(
         out.append(Event(ts, EventKind.PARAMS, params=params, label=label))
     out.sort(key=lambda e: e.t)
     return out
+
+
+def walker_program(
+    walker: Walker, rng: np.random.Generator, program_s: float, tour_s: float = 20.0
+) -> tuple[list[Event], list[Event]]:
+    """The scripted tour from now, then ``program_s`` of random transitions after ``tour_s``,
+    for ``walker``'s gait and scaled to its robot (`EnvScales.program_twist`): (tour,
+    program)."""
+    twist = walker.robot.env.program_twist
+    t0, base = walker.t, walker.params
+    tour = scripted_tour(base, t0, twist)
+    program = random_transition_program(rng, base, program_s, t0 + tour_s, max_twist=twist)
+    return tour, program
 
 
 class ProgramPlayer:

@@ -24,7 +24,7 @@ from quadgait_env.envs.robot import SimOptions
 from quadgait_env.envs.runner import MotionSim, WalkerSim, WalkerSimOptions
 from quadgait_env.frames import to_world
 from quadgait_env.gait.motion import BALL_SPOTS, MotionState
-from quadgait_env.gait.program import ProgramPlayer, random_transition_program, scripted_tour
+from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.presets import load_gait_presets
 from quadgait_env.robots.mjcf import MjcfOptions
 from quadgait_env.viz.plots import plot_body_path, plot_footfalls, plot_velocity_tracking
@@ -45,11 +45,7 @@ def walk_demo(
     ws = WalkerSim(crawl.params, WalkerSimOptions(walker=crawl.walker), robot=robot)
     base = ws.walker.params
     t0 = ws.walker.t
-    twist = ws.sim.robot.env.program_twist
-    tour = scripted_tour(base, t0, twist)
-    program = random_transition_program(
-        np.random.default_rng(seed), base, program_s, t0 + 20.0, max_twist=twist
-    )
+    tour, program = walker_program(ws.walker, np.random.default_rng(seed), program_s)
     player = ProgramPlayer(tour + program)
     recorder = Recorder()
     meter = FootSlipMeter()
