@@ -83,9 +83,10 @@ def env_rate(
 def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
     """(physics, everything else) per agent step, µs, measured inside the same env steps: the
     simulated robot's ``step`` (the servos' targets and ``mj_step``) is timed apart from the
-    rest of the env and the controller."""
+    rest of the env and the controller. Resets (and their settling physics) count in neither:
+    a gait that falls more often is not charged for its restarts."""
     sim = env.unwrapped.sim  # type: ignore[attr-defined]
-    inner = sim.step
+    inner, inner_reset = sim.step, env.reset
     spent = [0.0]
 
     def timed(*args: Any, **kwargs: Any) -> None:
@@ -93,13 +94,18 @@ def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
         inner(*args, **kwargs)
         spent[0] += time.perf_counter() - start
 
-    sim.step = timed
+    def reset(*args: Any, **kwargs: Any) -> Any:
+        before = spent[0]
+        try:
+            return inner_reset(*args, **kwargs)
+        finally:
+            spent[0] = before
+
+    sim.step, env.reset = timed, reset  # type: ignore[method-assign]
     try:
-        start = time.perf_counter()
-        env_rate(env, steps, policy, 1)
-        total = time.perf_counter() - start
+        total = steps / env_rate(env, steps, policy, 1)  # the time inside env.step only
     finally:
-        del sim.step
+        del sim.step, env.reset
     return 1e6 * spent[0] / steps, 1e6 * (total - spent[0]) / steps
 
 

@@ -11,6 +11,7 @@ from typing import Final
 from quadgait_env.errors import check_choice
 
 __all__ = [
+    "GRAVITY",
     "JOINT_NAMES",
     "LEGS",
     "LEG_JOINTS",
@@ -20,6 +21,8 @@ __all__ = [
     "leg_index",
 ]
 
+#: Standard gravity, m/s² (the MuJoCo models' and the G-sensor's scale).
+GRAVITY: Final = 9.81
 LEGS: Final[tuple[str, str, str, str]] = ("LF", "RF", "LH", "RH")
 LEG_JOINTS: Final[tuple[str, str, str]] = ("rotator", "elevator", "knee")
 NECK_JOINTS: Final[tuple[str, str, str]] = ("neck_tilt", "neck_pan", "neck_roll")

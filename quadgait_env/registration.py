@@ -32,15 +32,16 @@ ENV_IDS: Final[dict[str, tuple[str, int]]] = {
 _ID_KWARGS: Final[dict[str, dict[str, Any]]] = {
     "QuadGait-Kick-v0": {"action_mode": "command"},
     # Track's command program on rough ground, with the robot's properties drawn per episode
-    # (paw friction, a load up to a tenth of its mass, servos ±10 %) and a gentle push every 4 s.
+    # (paw friction, a load up to a tenth of its mass, servos ±10 %) and a push of half its
+    # weight every 4 s: relative to the robot, so that the id serves every robot.
     "QuadGait-Rough-v0": {
         "terrain": "rough",
         # Lists, not tuples: the spec round-trips through JSON unchanged.
         "friction_range": [0.6, 1.2],
-        "payload_kg_range": [0.0, 0.16],
+        "payload_mass_fraction_range": [0.0, 0.1],
         "servo_speed_scale_range": [0.9, 1.1],
         "push_interval_s": 4.0,
-        "push_force_n": 8.0,
+        "push_force_body_weights": 0.5,
     },
 }
 

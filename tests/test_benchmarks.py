@@ -22,6 +22,7 @@ KEYS = {
     "seed_schedule.py": {"crawl", "crawl_seed"},
     "premise.py": {"bands", "distinct_best_gaits"},
     "tune_program_preset.py": {"wide", "narrow", "finalists", "best"},
+    "robot_costs.py": {"walker_tick", "env_overhead"},
 }
 
 #: Benchmarks run once more on the second robot.

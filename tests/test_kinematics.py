@@ -168,6 +168,7 @@ def test_compiled_tick_kernel_ik_equals_the_array_ik(kin: LegKinematics) -> None
             clamped, limited, finite = tick_kernel(
                 targets[n], (0.0,) * 6, 0.0, 0.0, 0.0, 0.0, (0.0,) * 4,
                 pack_leg_constants(KIN), prev, np.zeros(12), False, out,
+                0.0, np.ones(4, dtype=bool), np.ones(4, dtype=bool),
             )  # fmt: skip
             assert finite and limited == 0
             np.testing.assert_allclose(
@@ -237,3 +238,36 @@ def test_rolling_kernel_moves_stance_paws_by_the_calf_rotation(kin: LegKinematic
         c0, c1 = calf(q), calf(q + dq)
         predicted = phi_x * c0[:, 1] - phi_y * c0[:, 0]  # z of φ × c
         np.testing.assert_allclose((c1 - c0)[down, 2], predicted[down], rtol=1e-3, atol=1e-9)
+
+
+@BOTH
+def test_the_tick_kernel_rolls_the_stance_paws_from_the_last_targets(kin: LegKinematics) -> None:
+    from quadgait_env.gait._kernel import (
+        OUT,
+        OUT_SIZE,
+        pack_leg_constants,
+        rolling_kernel,
+        tick_kernel,
+    )
+
+    consts = pack_leg_constants(kin)
+    rng = np.random.default_rng(5)
+    q_last = _branch_angles(rng, 1, kin)[0]
+    feet = kin.forward(q_last + rng.normal(size=(4, 3)) * 1e-3)
+    before, now = np.array([True, True, False, True]), np.array([True, False, False, True])
+    prev, out, rolled = q_last.reshape(-1).copy(), np.empty(OUT_SIZE), feet.copy()
+    pose = (0.01, -0.02, 0.3, 0.0, 0.0, 0.0)
+    args = (pose, 0.0, 0.0, 0.0, 0.0, (0.0,) * 4, consts, prev, np.full(12, 9.0), True, out)
+    tick_kernel(rolled, *args, 0.011, before, now)  # type: ignore[arg-type]
+    np.testing.assert_array_equal(before, now)  # the flags move on with the rolling
+    # The output was filled before the rolling, from the un-rolled feet ...
+    np.testing.assert_array_equal(out[OUT["feet_w"]], feet.reshape(-1))
+    # ... and the feet roll by the calf's turn from the last targets to this tick's.
+    expected = feet.copy()
+    rolling_kernel(
+        q_last.reshape(-1), out[OUT["joint_targets"]], consts,
+        np.array([True, True, False, True]), now, 0.3, 0.0, 0.011, expected,
+    )  # fmt: skip
+    np.testing.assert_array_equal(rolled, expected)
+    assert np.any(rolled[0] != feet[0]) and np.all(rolled[1] == feet[1])
+    np.testing.assert_array_equal(prev, out[OUT["joint_targets"]])

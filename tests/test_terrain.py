@@ -77,6 +77,25 @@ def test_pushes_move_the_trunk_and_are_reproducible() -> None:
     assert np.linalg.norm(pushed[:2] - run()[:2]) > 0.005
 
 
+@pytest.mark.parametrize("robot", ["ers210", "go1"])
+def test_the_rough_id_loads_and_pushes_each_robot_in_its_own_scale(robot: str) -> None:
+    from quadgait_env.robots import get_robot
+
+    mass = get_robot(robot).total_mass
+    env = gym.make("QuadGait-Rough-v0", robot=robot)
+    config = env.unwrapped.config
+    assert config.payload_range_kg == pytest.approx((0.0, 0.1 * mass))
+    assert config.push_newtons == pytest.approx(0.5 * mass * 9.81)
+    payloads = []
+    for seed in range(4):
+        env.reset(seed=seed)
+        payloads.append(env.unwrapped.randomization.payload_kg)
+    assert all(0.0 <= p <= 0.1 * mass for p in payloads) and max(payloads) > 0.02 * mass
+    # The absolute forms still work and win where the relative ones are not given.
+    plain = gym.make("QuadGait-Track-v0", robot=robot, payload_kg_range=(0.1, 0.2))
+    assert plain.unwrapped.config.payload_range_kg == (0.1, 0.2)
+
+
 def test_check_env_passes_for_the_rough_task() -> None:
     from gymnasium.utils.env_checker import check_env as gym_check
     from stable_baselines3.common.env_checker import check_env as sb3_check
@@ -95,6 +114,12 @@ def test_check_env_passes_for_the_rough_task() -> None:
         ({"terrain": "lava"}, "unknown terrain 'lava'"),
         ({"terrain_height_m": 0.2}, "terrain_height_m"),
         ({"push_force_n": -1.0}, "push_force_n"),
+        ({"payload_mass_fraction_range": (0.0, 1.5)}, "payload_mass_fraction_range high"),
+        (
+            {"payload_kg_range": (0.0, 0.1), "payload_mass_fraction_range": (0.0, 0.1)},
+            "payload_kg_range .absolute. or payload_mass_fraction_range .relative",
+        ),
+        ({"push_force_n": 5.0, "push_force_body_weights": 0.5}, "not both"),
     ],
 )
 def test_bad_ranges_name_the_field(kwargs: dict, message: str) -> None:

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
+from quadgait_env.constants import GRAVITY
 from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
 from quadgait_env.gait.motion import ROBOTS_WITH_MOTIONS
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
@@ -156,12 +157,15 @@ class EnvConfig:
         slope_grade: rise over run of the ``"slope"`` ground.
         friction_range: (low, high) paw and floor friction drawn at each reset (None: the
             model's 1.0).
-        payload_kg_range: (low, high) mass added to the trunk at each reset, kg.
+        payload_kg_range: (low, high) mass added to the trunk at each reset, kg ...
+        payload_mass_fraction_range: ... or as fractions of the robot's total mass (one set of
+            kwargs for every robot; not both).
         servo_speed_scale_range: (low, high) the simulated servos' speed as a multiple of the
             robot's, drawn at each reset (the walker plans with the nominal speed).
         push_interval_s: a push every this many seconds (None: no pushes) ...
         push_force_n: ... of this horizontal force on the trunk, in a random direction, for one
-            agent step.
+            agent step ...
+        push_force_body_weights: ... or of this many times the robot's weight (not both).
         width, height: rendered frame size, pixels.
     """
 
@@ -190,9 +194,11 @@ class EnvConfig:
     slope_grade: float = 0.05
     friction_range: tuple[float, float] | None = None
     payload_kg_range: tuple[float, float] | None = None
+    payload_mass_fraction_range: tuple[float, float] | None = None
     servo_speed_scale_range: tuple[float, float] | None = None
     push_interval_s: float | None = None
     push_force_n: float = 0.0
+    push_force_body_weights: float = 0.0
     width: int = 480
     height: int = 480
 
@@ -253,13 +259,23 @@ class EnvConfig:
         check_in_range("slope_grade", self.slope_grade, 1e-3, 0.5)
         for name, low, high in (
             ("friction_range", 0.0, 5.0),
-            ("payload_kg_range", 0.0, 5.0),
+            ("payload_kg_range", 0.0, 50.0),
+            ("payload_mass_fraction_range", 0.0, 1.0),
             ("servo_speed_scale_range", 1e-3, 10.0),
         ):
             object.__setattr__(self, name, _check_range(name, getattr(self, name), low, high))
         if self.push_interval_s is not None:
             check_in_range("push_interval_s", self.push_interval_s, 0.05, 1e4)
-        check_in_range("push_force_n", self.push_force_n, 0.0, 1e3)
+        check_in_range("push_force_n", self.push_force_n, 0.0, 1e4)
+        check_in_range("push_force_body_weights", self.push_force_body_weights, 0.0, 20.0)
+        for absolute, relative, given in (
+            ("payload_kg_range", "payload_mass_fraction_range", self.payload_kg_range),
+            ("push_force_n", "push_force_body_weights", self.push_force_n or None),
+        ):
+            if given is not None and getattr(self, relative):
+                raise ConfigError(
+                    f"give {absolute} (absolute) or {relative} (relative to the robot), not both"
+                )
         kick = self.task is TaskName.KICK
         for name in ("motion_requests", "recover"):
             value = getattr(self, name)
@@ -282,6 +298,22 @@ class EnvConfig:
     def agent_dt_s(self) -> float:
         """Length of one agent step, s."""
         return self.agent_step_ticks * self.control_dt_s
+
+    @property
+    def payload_range_kg(self) -> tuple[float, float] | None:
+        """The payload range in kg: ``payload_kg_range``, or the fractions of the robot's mass."""
+        fractions = self.payload_mass_fraction_range
+        if fractions is None:
+            return self.payload_kg_range
+        mass = get_robot(self.robot).total_mass
+        return (fractions[0] * mass, fractions[1] * mass)
+
+    @property
+    def push_newtons(self) -> float:
+        """The push force in N: ``push_force_n``, or the body weights times the robot's weight."""
+        if self.push_force_body_weights:
+            return self.push_force_body_weights * get_robot(self.robot).total_mass * GRAVITY
+        return self.push_force_n
 
     @property
     def uses_motions(self) -> bool:

@@ -18,6 +18,7 @@ import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
 
+from quadgait_env.constants import GRAVITY
 from quadgait_env.envs.actions import MOTION_REQUESTS, ActionLayout
 from quadgait_env.envs.config import ActionMode, CommandRanges, EnvConfig, TaskName
 from quadgait_env.envs.controllers import (
@@ -266,7 +267,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
                 length_scale=self._length_scale,
             )
             write_terrain(self.model, heights)
-        ranges = (cfg.friction_range, cfg.payload_kg_range, cfg.servo_speed_scale_range)
+        ranges = (cfg.friction_range, cfg.payload_range_kg, cfg.servo_speed_scale_range)
         if any(r is not None for r in ranges):
             self.randomization = draw_randomization(rng, *ranges)
             apply_randomization(self.sim, self._nominal, self.randomization)
@@ -295,7 +296,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         pushed = self._episode_t >= self._next_push_t
         if pushed:
             angle = float(self.np_random.uniform(0.0, 2.0 * math.pi))
-            force = cfg.push_force_n
+            force = cfg.push_newtons
             sim.push_trunk((force * math.cos(angle), force * math.sin(angle), 0.0))
             self._next_push_t += cfg.push_interval_s or math.inf
         power = self.loop.run_ticks(ticks, self.on_substep)
@@ -339,7 +340,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     def _observe(self) -> npt.NDArray[np.float32]:
         cfg, sim, t = self.config, self.sim, self._episode_t
         values: dict[str, FloatArray] = {
-            "accelerometer": sim.accelerometer() / 9.81,
+            "accelerometer": sim.accelerometer() / GRAVITY,
             "gyro": sim.gyro(),
             "joint_angles": sim.joint_angles(),
             "paw_contacts": sim.paw_contacts().astype(np.float64),

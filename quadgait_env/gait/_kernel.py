@@ -1,10 +1,9 @@
-"""The walker's per-tick numeric kernel, compiled with Numba.
+"""The walker's per-tick numeric kernel, compiled with Numba (once per machine, ``cache=True``).
 
 One call per tick does what would otherwise be some three hundred interpreted float operations:
 express the feet in the body frame, solve the closed-form IK of all four legs (the solution and
-clamping of `LegKinematics.inverse`, which is its test oracle), limit each joint target's change
-to the servo speed, and pack the tick's outputs into one buffer. Compiled once per machine
-(``cache=True``) on the first walker's first tick.
+clamping of `LegKinematics.inverse`, its test oracle), limit each joint target's change to the
+servo speed, pack the tick's outputs into one buffer, and roll the stance paws (ball feet).
 """
 
 from __future__ import annotations
@@ -19,14 +18,7 @@ import numpy.typing as npt
 if TYPE_CHECKING:
     from quadgait_env.gait.kinematics import LegKinematics
 
-__all__ = [
-    "LC_SIZE",
-    "OUT",
-    "OUT_SIZE",
-    "pack_leg_constants",
-    "stance_rates_kernel",
-    "tick_kernel",
-]
+__all__ = ["LC_SIZE", "OUT", "OUT_SIZE", "pack_leg_constants", "stance_rates_kernel", "tick_kernel"]
 
 # ---------------------------------------------------------------- the buffers, named once
 # Output buffer (one per tick, float64): the start of each field. `OUT` gives them as slices.
@@ -256,12 +248,20 @@ def tick_kernel(
     step_max: npt.NDArray[np.float64],
     limit_rate: bool,
     out: npt.NDArray[np.float64],
+    roll_radius: float,
+    down_before: npt.NDArray[np.bool_],
+    down_now: npt.NDArray[np.bool_],
 ) -> tuple[int, int, bool]:
     """Fills ``out`` (`OUT_SIZE`, fields `OUT`) and updates ``prev_q`` in place.
 
     ``consts`` is `pack_leg_constants` of the robot's kinematics; ``step_max`` (12,) the most each
     joint target may change this tick (`RobotDescription.servo_step_max`), applied when
-    ``limit_rate``.
+    ``limit_rate`` (which also means that ``prev_q`` holds the last tick's targets).
+
+    With ``roll_radius`` > 0 and ``limit_rate``, the paws down at the last tick
+    (``down_before``) and now (``down_now``) then roll by the calf's turn from ``prev_q`` to
+    this tick's targets (`rolling_kernel`, on ``feet_w`` after ``out`` is filled: the next tick
+    sees it), and ``down_before`` becomes ``down_now``.
 
     Returns:
         (legs whose IK target was clamped, joints whose change was rate-limited, all finite).
@@ -304,6 +304,12 @@ def tick_kernel(
     for idx in range(12):
         if not math.isfinite(out[_Q + idx]):
             finite = False
+    if finite and limit_rate and roll_radius > 0.0:
+        rolling_kernel(
+            prev_q, out[_Q : _Q + 12], consts, down_before, down_now, th, pitch, roll_radius, feet_w
+        )
+        down_before[:] = down_now
+    for idx in range(12):
         prev_q[idx] = out[_Q + idx]
     out[_POSE], out[_POSE + 1], out[_POSE + 2] = x, y, th
     out[_VEL], out[_VEL + 1], out[_VEL + 2] = vx, vy, w

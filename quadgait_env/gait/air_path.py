@@ -76,8 +76,7 @@ def plan_air_path(
         start_velocity_w: (2,) (x, y) velocity at lift-off (0 for a foot on the ground).
         end_velocity_w: (2,) (x, y) velocity at set-down (0: no slip at touchdown).
     """
-    p0 = [float(v) for v in np.asarray(start_w, dtype=np.float64).reshape(3)]
-    p1 = [float(v) for v in np.asarray(target_w, dtype=np.float64).reshape(3)]
+    p0, p1 = _floats(start_w, 3), _floats(target_w, 3)
     if not all(map(math.isfinite, (*p0, *p1))):
         raise QuadGaitError("air path ends must be finite")
     if not math.isfinite(duration_s) or duration_s <= 0.0:
@@ -85,9 +84,22 @@ def plan_air_path(
     apex = [(a + b) / 2.0 for a, b in zip(p0, p1, strict=True)]
     apex[2] += step_height_m
     v_apex = [(b - a) / duration_s for a, b in zip(p0, p1, strict=True)]
-    sx, sy = (float(v) for v in np.asarray(start_velocity_w, dtype=np.float64).reshape(2))
-    ex, ey = (float(v) for v in np.asarray(end_velocity_w, dtype=np.float64).reshape(2))
+    sx, sy = _floats(start_velocity_w, 2)
+    ex, ey = _floats(end_velocity_w, 2)
     half = duration_s / 2.0
     first = cubic_hermite_fast(0.0, half, p0, apex, [sx, sy, lift_velocity_mps], v_apex)
     second = cubic_hermite_fast(half, half, apex, p1, v_apex, [ex, ey, -touchdown_velocity_mps])
     return AirPath(first, second, float(duration_s), np.array(p0), np.array(apex), np.array(p1))
+
+
+def _floats(value: npt.ArrayLike, n: int) -> list[float]:
+    """``value`` as ``n`` plain floats. Planned at every lift-off: a flat NumPy vector or a
+    sequence of numbers takes the short way, anything else goes through NumPy."""
+    if isinstance(value, np.ndarray) and value.shape == (n,):
+        return value.astype(np.float64, copy=False).tolist()  # type: ignore[no-any-return]
+    if isinstance(value, list | tuple) and len(value) == n:
+        try:
+            return [float(v) for v in value]
+        except (TypeError, ValueError):
+            pass
+    return [float(v) for v in np.asarray(value, dtype=np.float64).reshape(n)]

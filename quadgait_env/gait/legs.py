@@ -18,9 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
-from quadgait_env.gait._kernel import rolling_kernel
 from quadgait_env.gait.air_path import AirPath
-from quadgait_env.robots import RobotDescription
 
 __all__ = ["LegState", "Legs", "LegsSnapshot", "PlanSwing"]
 
@@ -60,9 +58,11 @@ class Legs:
         self.feet_w = np.array(feet_w, dtype=np.float64).reshape(N_LEGS, 3)
         # One flag per leg (a list: read for each leg every tick); AIR is `not down`.
         self._down = [True] * N_LEGS
-        # The down flags as arrays: now, and at the last rolling of the stance paws.
-        self._down_now = np.ones(N_LEGS, dtype=bool)
-        self._down_before = np.ones(N_LEGS, dtype=bool)
+        #: (4,) the down flags as an array, now (read and written by the tick kernel's ball-foot
+        #: rolling, `_kernel.tick_kernel`) ...
+        self.down_now = np.ones(N_LEGS, dtype=bool)
+        #: ... and at the kernel's last rolling of the stance paws.
+        self.down_before = np.ones(N_LEGS, dtype=bool)
         self._cycle = list(cycles)
         self._air: list[AirPath | None] = [None] * N_LEGS
         self._swing = [0.0] * N_LEGS
@@ -114,35 +114,9 @@ class Legs:
                 self._swing[i] = u
                 self.feet_w[i] = path.values(u)
 
-    def roll_stance_paws(
-        self,
-        q_before: FloatArray,
-        q_after: FloatArray,
-        leg_constants: FloatArray,
-        yaw: float,
-        pitch: float,
-        robot: RobotDescription,
-    ) -> None:
-        """Rolls the paws of the legs that stayed down since the last call (once a tick, after
-        `step`) with the calf's rotation from the joint targets ``q_before`` to ``q_after``
-        (`_kernel.rolling_kernel`): their contact points, not their centres, stay where they
-        landed."""
-        rolling_kernel(
-            q_before,
-            q_after,
-            leg_constants,
-            self._down_before,
-            self._down_now,
-            yaw,
-            pitch,
-            robot.paw_radius,
-            self.feet_w,
-        )
-        self._down_before[:] = self._down_now
-
     def _lift_off(self, i: int, path: AirPath, t: float) -> None:
         self._down[i] = False
-        self._down_now[i] = False
+        self.down_now[i] = False
         self._air[i] = path
         self._swing[i] = 0.0
         self._lift_t[i] = t
@@ -151,7 +125,7 @@ class Legs:
     def _touch_down(self, i: int, path: AirPath) -> None:
         self.feet_w[i] = path.target_w
         self._down[i] = True
-        self._down_now[i] = True
+        self.down_now[i] = True
         self._air[i] = None
         self._swing[i] = 0.0
         self.touch_downs += 1

@@ -55,7 +55,10 @@ def place_foot(
         max_reach_m: the farthest the foot may land from its neutral point, measured in the body
             frame at ``t1``; a target beyond is pulled back toward neutral.
     """
-    nx, ny = (float(v) for v in np.asarray(neutral_b, dtype=np.float64).reshape(2))
+    if isinstance(neutral_b, tuple) and len(neutral_b) == 2:  # the walker's, at every lift-off
+        nx, ny = float(neutral_b[0]), float(neutral_b[1])
+    else:
+        nx, ny = (float(v) for v in np.asarray(neutral_b, dtype=np.float64).reshape(2))
     x2, y2, th2 = path.pose_velocity(t2)[:3]
     dx, dy = to_world_xy(nx, ny, math.cos(th2), math.sin(th2))
     tx, ty = x2 + dx, y2 + dy

@@ -95,11 +95,19 @@ class PolySegment:
         return seg
 
     def _init(self, t0: float, duration: float, rows: list[list[float]]) -> None:
-        r1 = _derivative_rows(rows)
         self.t0 = t0
         self.duration = duration
-        self._rows = (rows, r1, _derivative_rows(r1))
+        # The value's rows, then the derivatives' on first use (an air path is planned at every
+        # lift-off and mostly evaluated for its value).
+        self._rows: list[list[list[float]] | None] = [rows, None, None]
         self._scale = (1.0, 1.0 / duration, 1.0 / (duration * duration))
+
+    def _rows_of(self, nu: int) -> list[list[float]]:
+        rows = self._rows[nu]
+        if rows is None:
+            rows = _derivative_rows(self._rows_of(nu - 1))
+            self._rows[nu] = rows
+        return rows
 
     @property
     def t1(self) -> float:
@@ -109,12 +117,12 @@ class PolySegment:
     @property
     def dim(self) -> int:
         """Number of components."""
-        return len(self._rows[0][0])
+        return len(self._rows_of(0)[0])
 
     @property
     def coeffs(self) -> FloatArray:
         """``(degree + 1, dim)`` coefficients in normalised time, highest power first."""
-        return np.array(self._rows[0])
+        return np.array(self._rows_of(0))
 
     def __call__(self, t: float, nu: int = 0) -> FloatArray:
         """Value (``nu=0``), first or second time derivative at time ``t``; shape ``(dim,)``."""
@@ -125,7 +133,7 @@ class PolySegment:
     def values(self, t: float, nu: int = 0) -> list[float]:
         """Like calling the segment, as a list of floats: cheaper for a few components."""
         s = (t - self.t0) / self.duration
-        rows = self._rows[nu]
+        rows = self._rows[nu] or self._rows_of(nu)
         out = rows[0]
         for row in rows[1:]:
             out = [o * s + r for o, r in zip(out, row, strict=True)]

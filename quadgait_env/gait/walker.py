@@ -116,8 +116,9 @@ class Walker:
         self._rate_limited = 0
         self._clamped_placements = 0
         self._q = np.zeros(12)
-        self._q_before = np.zeros(12)
         self._has_q = False
+        # The ball-foot rolling's paw radius, 0 when off (the tick kernel rolls when > 0).
+        self._roll_radius = self.robot.paw_radius if self.config.ball_foot_rolling else 0.0
         return self._output(psi)
 
     @property
@@ -352,11 +353,9 @@ class Walker:
             self._step_dt = dt
             self._step_max = self.robot.servo_step_max(dt)[: 3 * N_LEGS]
         buf = np.empty(OUT_SIZE)
-        rolling = limit and self.config.ball_foot_rolling
-        if rolling:
-            self._q_before[:] = self._q
+        legs = self._legs
         clamped, limited, finite = tick_kernel(
-            self._legs.feet_w,
+            legs.feet_w,
             pose_velocity,
             shift_x,
             shift_y,
@@ -368,13 +367,12 @@ class Walker:
             self._step_max,
             limit,
             buf,
+            self._roll_radius,
+            legs.down_before,
+            legs.down_now,
         )
         if not finite:
             raise QuadGaitError(f"non-finite joint targets at t={t:.4f} s: {buf[_Q].tolist()}")
-        if rolling:
-            self._legs.roll_stance_paws(
-                self._q_before, buf[_Q], self._leg_constants, pose_velocity[2], pitch, self.robot
-            )
         self._has_q = True
         self._clamped_ik += clamped
         self._rate_limited += limited

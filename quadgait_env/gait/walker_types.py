@@ -41,10 +41,10 @@ class WalkerConfig:
         schedule_cycle_time_s: (fastest, slowest) cycle time of the seed's schedule, s.
         ball_foot_rolling: keep each stance paw's *contact point* still instead of its centre:
             the planned centre moves as a ball of the paw's radius rolls with the calf's
-            planned rotation (`_kernel.rolling_kernel`), so that the ground, not the servos,
-            decides where a rolling paw is. Off by default (the seed's and the ERS-210's: a
-            1.4 cm paw); on for the Go1's 2.3 cm paws, whose rolling otherwise moves the trunk
-            by up to a tenth of a stride.
+            planned rotation (`_kernel.rolling_kernel`, inside the tick kernel), so that the
+            ground, not the servos, decides where a rolling paw is. Off by default (the seed's
+            and the ERS-210's: a 1.4 cm paw); on for the Go1's 2.3 cm paws, whose rolling
+            otherwise moves the trunk by up to a tenth of a stride.
         swing_speed_margin: the gait speed limit (`Walker.gait_speed_scale`) keeps the air
             path's peak foot speed at this fraction of what the servos allow at the neutral
             stance (the rest is headroom for the lift and for poses away from neutral).
