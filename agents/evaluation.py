@@ -42,6 +42,7 @@ FloatArray = npt.NDArray[np.float64]
 
 #: The report's metric names (fixed, so that other tools can read them).
 METRICS = (
+    "episode_return",
     "speed_cm_per_min",
     "body_lengths_per_s",
     "fall_rate",
@@ -57,6 +58,9 @@ METRICS = (
     "tracking_rmse_vx_normal",
     "tracking_rmse_vy_normal",
     "tracking_rmse_omega_normal",
+    "tracking_rmse_vx_window",
+    "tracking_rmse_vy_window",
+    "tracking_rmse_omega_window",
     "cost_of_transport",
     "max_planned_velocity_jump",
     "foot_slip_mm_per_stance",
@@ -218,6 +222,8 @@ class EpisodeLog:
     contacts: list[npt.NDArray[np.bool_]] = field(default_factory=list)
     gait_params: list[FloatArray] = field(default_factory=list)
     gait_fields: tuple[str, ...] = ()
+    #: Track and Rough: the mean twist error over the last gait cycle (`TrackTask.window_error`).
+    window_error: list[FloatArray] = field(default_factory=list)
 
 
 def run_episode(
@@ -248,10 +254,11 @@ def run_episode(
     heading = u.sim.torso_yaw()
     mass = float(u.sim.model.body_subtreemass[u.sim.model.body("torso").id])
     powers, angles, path_length, prev = [], [], 0.0, start.copy()
-    fell, done, steps = False, False, 0
+    fell, done, steps, total = False, False, 0, 0.0
     while not done:
-        obs, _, terminated, truncated, info = env.step(policy.act(obs))
+        obs, reward, terminated, truncated, info = env.step(policy.act(obs))
         steps += 1
+        total += float(reward)
         fell |= bool(info["fell"])
         done = terminated or truncated
         pos = u.sim.torso_position()[:2].copy()
@@ -263,6 +270,8 @@ def run_episode(
         log.command.append(np.asarray(info["command"], dtype=np.float64))
         log.velocity.append(np.asarray(info["trunk_velocity"], dtype=np.float64))
         log.kind.append(str(info.get("command_kind", "normal")))
+        if "window_error" in info:
+            log.window_error.append(np.asarray(info["window_error"], dtype=np.float64))
         log.position.append(pos)
         log.contacts.append(u.sim.paw_contacts())
         if walker is not None:
@@ -276,6 +285,7 @@ def run_episode(
     dx, dy = log.position[-1] - start
     forward = c * dx + s * dy
     metrics: dict[str, float] = {
+        "episode_return": total,
         "speed_cm_per_min": 6000.0 * forward / t_end,
         "body_lengths_per_s": forward / t_end / u.sim.robot.body_length_m,
         "fall_rate": float(fell),
@@ -319,6 +329,11 @@ def _tracking(log: EpisodeLog) -> dict[str, float]:
             out[f"tracking_rmse_{comp}{suffix}"] = (
                 float(np.sqrt(np.mean(err[mask, i] ** 2))) if mask.any() else math.nan
             )
+    window = np.array(log.window_error).reshape(-1, 3)
+    for i, comp in enumerate(("vx", "vy", "omega")):
+        out[f"tracking_rmse_{comp}_window"] = (
+            float(np.sqrt(np.mean(window[:, i] ** 2))) if len(window) else math.nan
+        )
     return out
 
 

@@ -7,8 +7,10 @@ a command held for the whole episode (zero, slow, fast, turning in place, an arc
 command on a changed robot or ground (low or high paw friction, a payload, rough ground). Per
 band and preset: the mean return per second with its 95 % interval over seeds, the tracking
 error of the mean velocity over the last 8 s, and the leg power. A band's best gait is the one
-with the highest return; it is *distinct* when its interval lies above the runner-up's. If one
-gait is best in every band, a fixed gait suffices and the task is not contextual.
+with the highest return; it is *distinct* when its interval lies above the runner-up's. Two
+bands' best gaits form a *reversal* when each beats the other, beyond both intervals, in its own
+band (the crawl on a zero command, the trot on a fast one): then no fixed gait is best in both.
+If one gait is best in every band, a fixed gait suffices and the task is not contextual.
 
 The bands are the ERS-210's; on another robot (``--robot``) the commands scale component-wise
 with its transition programs' twist (`EnvScales.program_twist`), the payload with its mass and
@@ -101,6 +103,33 @@ def episode(
     }
 
 
+def _beats(rows: dict[str, Any], a: str, b: str) -> bool:
+    """``a``'s return lies above ``b``'s, beyond both 95 % intervals."""
+    ra, rb = rows[a]["return_per_s"], rows[b]["return_per_s"]
+    return bool(ra["mean"] - ra["ci95"] > rb["mean"] + rb["ci95"])
+
+
+def reversals(bands: dict[str, Any]) -> list[dict[str, Any]]:
+    """Pairs of band-best gaits of which each beats the other in some band of its own."""
+    out = []
+    bests = sorted({b["best"] for b in bands.values()})
+    for i, a in enumerate(bests):
+        for b in bests[i + 1 :]:
+            first = [
+                n
+                for n, band in bands.items()
+                if band["best"] == a and _beats(band["presets"], a, b)
+            ]
+            second = [
+                n
+                for n, band in bands.items()
+                if band["best"] == b and _beats(band["presets"], b, a)
+            ]
+            if first and second:
+                out.append({"gaits": [a, b], "first_wins_in": first, "second_wins_in": second})
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -144,6 +173,11 @@ def main() -> None:
     bests = {b["best"] for b in results["bands"].values() if b["distinct"]}
     results["distinct_best_gaits"] = sorted(bests)
     print(f"distinct best gaits over the bands: {sorted(bests)}")
+    results["reversals"] = reversals(results["bands"])
+    for r in results["reversals"]:
+        a, b = r["gaits"]
+        first, second = r["first_wins_in"], r["second_wins_in"]
+        print(f"reversal: {a} beats {b} in {first}, {b} beats {a} in {second}")
     write_json_atomic(args.out, results, default=lambda v: None if v != v else v)
     print(f"written {args.out}")
 

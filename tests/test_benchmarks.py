@@ -20,9 +20,11 @@ KEYS = {
     "motion_figures.py": {"knock_overs", "kicks", "false_falls"},
     "walk_figures.py": {"straight", "program", "turning", "spread", "tick_cost"},
     "seed_schedule.py": {"crawl", "crawl_seed"},
-    "premise.py": {"bands", "distinct_best_gaits"},
+    "premise.py": {"bands", "distinct_best_gaits", "reversals"},
     "tune_program_preset.py": {"wide", "narrow", "finalists", "best"},
     "robot_costs.py": {"walker_tick", "env_overhead"},
+    "contextual_gait.py": {"task", "budget", "methods", "preset_ranking"},
+    "tune_motions.py": {"shipped_score", "best_score", "best_table", "curve"},
 }
 
 #: Benchmarks run once more on the second robot.

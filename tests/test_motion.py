@@ -168,6 +168,23 @@ def test_mirrored_motions_are_mirror_images() -> None:
         default_motions("spot")
 
 
+def test_a_table_becomes_the_engines_motion_with_its_mirror_image() -> None:
+    from quadgait_env.gait.motion.library import RETURN_S, motion_of
+    from quadgait_env.robots import ers210_motions
+
+    table = ers210_motions.GETUP_LEFT[:2]
+    motions = motion_of(S.GETUP_LEFT, table)
+    assert set(motions) == {S.GETUP_LEFT, S.GETUP_RIGHT}
+    left = motions[S.GETUP_LEFT]
+    assert [k.duration_s for k in left.keyframes[:2]] == [row[0] for row in table]
+    assert left.keyframes[2].duration_s == RETURN_S and left.keyframes[-1].legs is None
+    np.testing.assert_allclose(np.degrees(left.keyframes[0].legs), np.ravel(table[0][1]))
+    assert left.max_tilt_deg == default_motions()[S.GETUP_LEFT].max_tilt_deg
+    assert set(motion_of(S.DIVE_KICK, ers210_motions.DIVE_KICK)) == {S.DIVE_KICK}
+    with pytest.raises(ConfigError, match="not a tabled motion"):
+        motion_of(S.WALK, table)
+
+
 def _ball_sim() -> MotionSim:
     return MotionSim(options=WalkerSimOptions(sim=SimOptions(mjcf=MjcfOptions(ball=True))))
 

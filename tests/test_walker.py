@@ -208,6 +208,10 @@ def test_seed_schedule_stands_on_all_feet_for_a_zero_request() -> None:
     for _ in range(round(3.0 / DT)):
         out = walker.tick(DT)
     assert walker.params.beta == 1.0 and walker.counters.lift_offs == lifted and out.down.all()
+    # Nor does the trunk sway when nothing lifts: it stands still over its feet.
+    assert walker.params.sway_m == 0.0
+    offsets = [walker.tick(DT).trunk_offset_b.copy() for _ in range(round(1.5 / DT))]
+    np.testing.assert_allclose(offsets, 0.0, atol=1e-12)
 
 
 def test_seed_schedule_lengthens_the_cycle_for_slow_requests() -> None:

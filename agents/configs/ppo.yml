@@ -25,9 +25,9 @@ QuadGait-Track-v0:
   n_timesteps: 5.0e4
   n_envs: 2
   normalize: true
-  # From the trot (the hand-tuned set-up that tracks best), gait parameters only: the requests
-  # go to the walker as commanded (a learned velocity residual only added noise to ω).
-  env_kwargs: {action_mode: gait, preset: trot, reward_weights: {track_ang: 1.0}}
+  # From the trot, gait parameters only: the requests go to the walker as commanded (a learned
+  # velocity residual only added noise to ω).
+  env_kwargs: {action_mode: gait, preset: trot}
   n_steps: 512
   batch_size: 128
   learning_rate: 3.0e-4
@@ -89,3 +89,66 @@ QuadGait-Rough-v0:
   use_sde: true
   sde_sample_freq: -1
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-3.0)"
+
+# Contextual gait policies (benchmarks/contextual_gait.py, --variant contextual): residuals of
+# beta, cycle time, body height and the gait pattern (crawl -> trot) on the crawl (the benchmark
+# puts them on a searched gait, gait_overrides), so that one policy can stand (beta 1) on a zero
+# command, crawl slow ones and trot fast ones.
+QuadGait-Track-v0-contextual:
+  policy: MlpPolicy
+  n_timesteps: 3.0e5
+  n_envs: 2
+  normalize: true
+  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m]}
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 3.0e-4
+  gamma: 0.98
+  gae_lambda: 0.95
+  use_sde: true
+  sde_sample_freq: 32
+  # Small exploration: a gait perturbed by more than a few percent of its range falls.
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-3.0)"
+
+QuadGait-Rough-v0-contextual:
+  policy: MlpPolicy
+  n_timesteps: 3.0e5
+  n_envs: 2
+  normalize: true
+  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m]}
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 3.0e-4
+  gamma: 0.98
+  gae_lambda: 0.95
+  use_sde: true
+  sde_sample_freq: 32
+  # Small exploration: a gait perturbed by more than a few percent of its range falls.
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-3.0)"
+
+# The end-to-end baselines of the contextual benchmark: PPO on raw joint targets.
+QuadGait-Track-v0-joints:
+  policy: MlpPolicy
+  n_timesteps: 3.0e5
+  n_envs: 2
+  normalize: true
+  env_kwargs: {action_mode: joints}
+  n_steps: 512
+  batch_size: 256
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-0.5)"
+
+QuadGait-Rough-v0-joints:
+  policy: MlpPolicy
+  n_timesteps: 3.0e5
+  n_envs: 2
+  normalize: true
+  env_kwargs: {action_mode: joints}
+  n_steps: 512
+  batch_size: 256
+  learning_rate: 3.0e-4
+  gamma: 0.99
+  policy_kwargs: "dict(net_arch=[128, 128], activation_fn=nn.Tanh, log_std_init=-0.5)"

@@ -4,17 +4,22 @@ controllers take.
 
 | mode | entries, in order |
 |---|---|
-| ``gait`` | the ``gait_fields`` |
+| ``gait`` | the ``gait_fields`` (then the gait pattern, with ``pattern_action``) |
 | ``command`` | (vx, vy, ω) residual on the task's command |
-| ``full`` | the gait fields, then the (vx, vy, ω) residual |
+| ``full`` | the gait fields (and pattern), then the (vx, vy, ω) residual |
 | ``joints`` | 12 leg joint offsets from the neutral stance |
 
-With ``motion_requests`` one more entry comes last: the motion state, binned into
-`MOTION_REQUESTS`.
+With ``pattern_action`` the gait pattern is one more continuous entry: -1 the crawl, +1 the
+trot (`PATTERN_ENDS`), each leg's lift-off phase moving linearly between them the shorter way
+round the cycle (`blend_pattern`; the walker moves its phase offsets there over a cycle); as a
+residual (``gait_action="residual"``) ±1 spans the whole line, from the preset's pattern. With
+``motion_requests`` one more entry comes last: the motion state, binned into `MOTION_REQUESTS`.
 """
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,11 +27,24 @@ import numpy.typing as npt
 
 from quadgait_env.constants import N_LEG_JOINTS
 from quadgait_env.envs.config import ActionMode, EnvConfig
-from quadgait_env.errors import QuadGaitError
+from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.gait.motion import MotionState
-from quadgait_env.gait.params import GaitParams, from_normalized, param_bounds, to_normalized
+from quadgait_env.gait.params import (
+    GAIT_PATTERNS,
+    GaitParams,
+    from_normalized,
+    param_bounds,
+    to_normalized,
+)
 
-__all__ = ["MOTION_REQUESTS", "ActionLayout", "DecodedAction"]
+__all__ = [
+    "MOTION_REQUESTS",
+    "PATTERN_ENDS",
+    "ActionLayout",
+    "DecodedAction",
+    "blend_pattern",
+    "pattern_position",
+]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -42,6 +60,36 @@ MOTION_REQUESTS: tuple[MotionState, ...] = (
 )
 
 
+#: The gait patterns at -1 and +1 of the pattern entry (`GAIT_PATTERNS` names).
+PATTERN_ENDS = ("crawl", "trot")
+
+
+def _pattern_steps() -> tuple[tuple[float, ...], tuple[float, ...]]:
+    start, end = (GAIT_PATTERNS[name] for name in PATTERN_ENDS)
+    return start, tuple((b - a + 0.5) % 1.0 - 0.5 for a, b in zip(start, end, strict=True))
+
+
+def blend_pattern(y: float) -> tuple[float, float, float, float]:
+    """The phase offsets at position ``y`` in [-1, 1] between the `PATTERN_ENDS`."""
+    start, step = _pattern_steps()
+    w = 0.5 * (min(1.0, max(-1.0, y)) + 1.0)
+    a, b, c, d = ((o + w * s) % 1.0 for o, s in zip(start, step, strict=True))
+    return (a, b, c, d)
+
+
+def pattern_position(offsets: Sequence[float]) -> float | None:
+    """The position in [-1, 1] whose `blend_pattern` is ``offsets`` (within 1e-9), or None
+    when ``offsets`` is no blend of the `PATTERN_ENDS`."""
+    start, step = _pattern_steps()
+    moved = [(o - a + 0.5) % 1.0 - 0.5 for o, a in zip(offsets, start, strict=True)]
+    w = sum(m * s for m, s in zip(moved, step, strict=True)) / sum(s * s for s in step)
+    y = 2.0 * min(1.0, max(0.0, w)) - 1.0
+    blended = blend_pattern(y)
+    if max(abs((b - o + 0.5) % 1.0 - 0.5) for b, o in zip(blended, offsets, strict=True)) > 1e-9:
+        return None
+    return y
+
+
 @dataclass(frozen=True)
 class DecodedAction:
     """One action in the controllers' terms (each part None where the action has none).
@@ -49,7 +97,8 @@ class DecodedAction:
     Attributes:
         gait: new gait parameters (None: the gait part is absent or unchanged since the last
             step).
-        gait_norm: the gait parameters normalised like the observation entry ``gait_params``.
+        gait_norm: the gait parameters normalised like the observation entry ``gait_params``
+            (then the pattern position, with ``pattern_action``).
         twist_residual: (3,) (vx, vy, ω) to add to the task's command, m/s and rad/s.
         joint_offsets: (12,) leg joint offsets from the neutral stance, rad.
         motion: the motion state requested.
@@ -85,7 +134,7 @@ class ActionLayout:
         mode, k = config.action_mode, len(config.gait_fields)
         entries: list[tuple[str, int]] = []
         if mode in (ActionMode.GAIT, ActionMode.FULL):
-            entries.append(("gait", k))
+            entries.append(("gait", k + int(config.pattern_action)))
         if mode in (ActionMode.COMMAND, ActionMode.FULL):
             entries.append(("command", 3))
         if mode is ActionMode.JOINTS:
@@ -99,8 +148,20 @@ class ActionLayout:
             self.slices[name] = slice(start, start + size)
             start += size
         self.size = start
-        #: The preset's gait parameters, normalised (a residual gait action of 0).
+        #: The preset's gait parameters, normalised (a residual gait action of 0), then the
+        #: position of its pattern with ``pattern_action``.
         self.gait_origin = to_normalized(base_params, config.gait_fields, self.bounds)
+        if config.pattern_action:
+            position = pattern_position(base_params.phase_offsets)
+            if position is None:
+                raise ConfigError(
+                    f"pattern_action blends the {' and the '.join(PATTERN_ENDS)}; the preset "
+                    f"{config.preset!r} walks another pattern {base_params.phase_offsets}"
+                )
+            self.gait_origin = np.append(self.gait_origin, position)
+        self._residual_scale = np.ones(len(self.gait_origin))
+        if config.pattern_action:
+            self._residual_scale[-1] = 2.0
         self.reset()
 
     def reset(self) -> None:
@@ -135,11 +196,20 @@ class ActionLayout:
             x = a[self.slices["gait"]]
             if self._last_gait is None or not np.array_equal(x, self._last_gait):
                 self._last_gait = x.copy()
-                y = x + self.gait_origin if cfg.gait_action == "residual" else x
-                gait = from_normalized(
-                    np.clip(y, -1.0, 1.0), self.base_params, cfg.gait_fields, self.bounds
-                )
+                k = len(cfg.gait_fields)
+                if cfg.gait_action == "residual":
+                    # The pattern's residual spans the whole line: ±1 goes from end to end.
+                    x = x * self._residual_scale + self.gait_origin
+                y = np.clip(x, -1.0, 1.0)
+                # Fields at the origin keep the base value exactly (no normalisation round trip).
+                moved = [i for i in range(k) if y[i] != self.gait_origin[i]]
+                fields = tuple(cfg.gait_fields[i] for i in moved)
+                gait = from_normalized(y[moved], self.base_params, fields, self.bounds)
                 gait_norm = to_normalized(gait, cfg.gait_fields, self.bounds)
+                if cfg.pattern_action:
+                    pattern = blend_pattern(float(y[k]))
+                    gait = dataclasses.replace(gait, phase_offsets=pattern)
+                    gait_norm = np.append(gait_norm, y[k])
         if "command" in self.slices:
             residual = a[self.slices["command"]] * self.max_velocity
         if "joints" in self.slices:

@@ -50,6 +50,8 @@ class CommandRanges:
     Attributes:
         vx_mps, vy_mps, omega_radps: largest |command| of each component.
         slow_mps: largest |linear command| of a "slow" command (a few cm/s).
+        fast_mps: largest forward speed of a "fast" command (about the hand-tuned trot's
+            limit: commands the crawl cannot walk).
         hold_s: (shortest, longest) time a command holds before the next one.
         waypoint_distance_m: (nearest, farthest) distance of a waypoint from the previous one.
         waypoint_radius_m: a waypoint is reached within this distance.
@@ -59,12 +61,14 @@ class CommandRanges:
     vy_mps: float = 0.025
     omega_radps: float = 0.4
     slow_mps: float = 0.02
+    fast_mps: float = 0.10
     hold_s: tuple[float, float] = (1.5, 4.0)
     waypoint_distance_m: tuple[float, float] = (0.15, 0.35)
     waypoint_radius_m: float = 0.05
 
     def __post_init__(self) -> None:
-        for name in ("vx_mps", "vy_mps", "omega_radps", "slow_mps", "waypoint_radius_m"):
+        names = ("vx_mps", "vy_mps", "omega_radps", "slow_mps", "fast_mps", "waypoint_radius_m")
+        for name in names:
             check_in_range(f"command_ranges.{name}", getattr(self, name), 0.0, 10.0)
         for name in ("hold_s", "waypoint_distance_m"):
             lo_hi = tuple(getattr(self, name))
@@ -117,6 +121,9 @@ class EnvConfig:
             are the robot's. Motions (kicks, get-ups: the kick task, ``motion_requests``,
             ``recover``) exist only for the robots in `ROBOTS_WITH_MOTIONS`.
         preset: the hand-tuned walker set-up (`quadgait_env.presets`) that actions modulate.
+        gait_overrides: gait parameters over the preset's (``{field: value}``, SI units; e.g. a
+            search's best): the gait a residual action of 0 walks. The terrain's default
+            height stays the preset's.
         servo_speed_scale: the robot's servo speed limits as a multiple of the recommended
             maxima (`RobotDescription.servo_speed_scale`: the walker, the motion engine and the
             simulated servos all move within them).
@@ -135,6 +142,10 @@ class EnvConfig:
             normalised space (0 = the hand-tuned walker, ±1 = the whole width of the bounds,
             clipped to them), so a fresh policy starts from a gait that walks; ``"absolute"``:
             the action is the normalised parameter itself (black-box search uses this).
+        pattern_action: add the gait pattern to a ``gait`` / ``full`` action: one continuous
+            entry after the gait fields, -1 the crawl and +1 the trot, the lift-off phases
+            blended between (`quadgait_env.envs.actions.blend_pattern`); the preset must walk
+            one of those patterns or a blend.
         joint_offset_rad: a ``joints`` action of ±1 moves a joint this far from neutral.
         reward_weights: overrides of the task's reward weights, by term name.
         command_ranges: overrides of the task's command ranges (over the robot's).
@@ -173,6 +184,7 @@ class EnvConfig:
     action_mode: ActionMode = ActionMode.GAIT
     robot: str = "ers210"
     preset: str = "crawl"
+    gait_overrides: Mapping[str, float] = field(default_factory=dict)
     servo_speed_scale: float = 1.0
     agent_step_ticks: int = 4
     decision: str = "fixed"
@@ -180,6 +192,7 @@ class EnvConfig:
     physics_dt_s: float = 0.002
     gait_fields: tuple[str, ...] = TUNABLE_FIELDS
     gait_action: str = "residual"
+    pattern_action: bool = False
     joint_offset_rad: float = 0.6
     reward_weights: Mapping[str, float] = field(default_factory=dict)
     command_ranges: CommandRanges | Mapping[str, Any] | None = None
@@ -231,6 +244,13 @@ class EnvConfig:
             raise ConfigError(f"gait_fields has duplicates: {fields}")
         object.__setattr__(self, "gait_fields", fields)
         check_choice("gait_action", self.gait_action, ("residual", "absolute"))
+        if not isinstance(self.pattern_action, bool):
+            raise ConfigError(f"pattern_action must be True or False, got {self.pattern_action!r}")
+        if self.pattern_action and self.action_mode not in (ActionMode.GAIT, ActionMode.FULL):
+            raise ConfigError(
+                "pattern_action needs a gait action (action_mode 'gait' or 'full'), got "
+                f"action_mode {self.action_mode.value!r}"
+            )
         check_in_range("joint_offset_rad", self.joint_offset_rad, 0.0, 3.0)
         check_in_range("servo_speed_scale", self.servo_speed_scale, 1e-3, 10.0)
         check_in_range("obs_noise_std", self.obs_noise_std, 0.0, 10.0)
@@ -248,6 +268,13 @@ class EnvConfig:
             )
         for name, weight in self.reward_weights.items():
             check_finite(f"reward_weights[{name!r}]", weight)
+        if not isinstance(self.gait_overrides, Mapping):
+            raise ConfigError(
+                f"gait_overrides must map gait parameters to values, got {self.gait_overrides!r}"
+            )
+        for name, value in self.gait_overrides.items():
+            check_choice("gait_overrides field", name, PARAM_BOUNDS)
+            check_finite(f"gait_overrides[{name!r}]", value)
         ranges = CommandRanges.from_value(self.command_ranges, self.robot)
         object.__setattr__(self, "command_ranges", ranges)
         if not isinstance(self.privileged_obs, bool):

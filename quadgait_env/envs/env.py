@@ -42,6 +42,7 @@ from quadgait_env.envs.terrain import height_map, peak_height, terrain_grid, wri
 from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.frames import to_body, wrap_angle
 from quadgait_env.gait.motion import MotionEngine
+from quadgait_env.gait.params import check_params
 from quadgait_env.gait.walker import Walker
 from quadgait_env.gl import check_window_display
 from quadgait_env.presets import load_gait_presets
@@ -133,7 +134,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         presets = load_gait_presets(cfg.robot)
         check_choice("preset", cfg.preset, presets)
         preset = presets[cfg.preset]
-        self.base_params = preset.params
+        self.base_params = preset.params.replace(**dict(cfg.gait_overrides))
+        check_params(self.base_params, robot)
         #: The terrain's height scale, m (bumps, the slope's top, a stair's rise).
         self.terrain_height_m = (
             cfg.terrain_height_m
@@ -153,8 +155,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self.randomization = Randomization()
         self.model, self.data = self.sim.model, self.sim.data
         max_velocity = np.array(preset.walker.path.max_velocity)
-        self.actions = ActionLayout(cfg, preset.params, max_velocity)
-        walker = Walker(robot, preset.params, preset.walker)
+        self.actions = ActionLayout(cfg, self.base_params, max_velocity)
+        walker = Walker(robot, self.base_params, preset.walker)
         self.walker: Walker | None = walker if cfg.uses_walker else None
         self.motion: MotionEngine | None = MotionEngine(walker) if cfg.uses_motions else None
         self.controller = self._controller(walker)
@@ -334,6 +336,9 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             power,
             bool(fell),
             action_rate,
+            self.walker.cycle_time_now()
+            if self.walker is not None
+            else self.base_params.cycle_time_s,
         )
 
     # ------------------------------------------------------------- observation

@@ -36,6 +36,8 @@ class StepState:
         fell: the trunk tilted or dropped outside the documented bounds.
         action_rate: ``Σ (a_t − a_{t−1})²`` over the action's entries (0 on an episode's first
             step): how much the agent changed its action since the last step.
+        cycle_s: the gait cycle in force at the end of the step, s (the walker's; the preset's
+            in the ``joints`` mode): the window of the windowed tracking terms.
     """
 
     t: float
@@ -48,6 +50,7 @@ class StepState:
     power_w: float
     fell: bool
     action_rate: float = 0.0
+    cycle_s: float = 1.2
 
 
 #: A reward term: a function of the step's state (and the task's command) to an unweighted value.

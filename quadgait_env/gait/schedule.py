@@ -8,7 +8,8 @@ The walk's speed is the request's fraction ``f`` of the fastest twist the gait w
 direction at the fastest cycle (so a turn, a curved path, counts by its turning rate as much as
 a straight walk by its speed); the cycle time goes linearly from the slowest (``f`` → 0) to the
 fastest (``f`` = 1); β is the gait's while walking and 1 for a zero request, so a stopped robot
-stands on all four feet instead of marching in place.
+stands on all four feet instead of marching in place, and without the trunk's sway (it shifts
+the weight off a leg about to lift, and none lifts).
 """
 
 from __future__ import annotations
@@ -54,5 +55,5 @@ def scheduled_params(
     fraction = walk_fraction(twist, base, limit, config)
     fastest, slowest = config.schedule_cycle_time_s
     if fraction <= 0.0:
-        return base.replace(beta=1.0, cycle_time_s=slowest)
+        return base.replace(beta=1.0, cycle_time_s=slowest, sway_m=0.0)
     return base.replace(cycle_time_s=slowest - (slowest - fastest) * fraction)

@@ -9,7 +9,9 @@ left-hand ones (legs swapped left for right, neck pan and roll negated).
 The rows were found by black-box search in MuJoCo (CMA-ES over the keyframes of each motion:
 get-ups scored on simulated falls from the state the engine is in when a get-up starts, kicks
 on noisy ball placements played through the engine); ``benchmarks/motion_figures.py`` measures
-them.
+them. ``benchmarks/tune_motions.py`` is that search as the project ships it (the exploratory
+scripts behind the first tables were not kept, so its scoring is defined anew there, and it
+scores the shipped tables on the same episodes as its candidates).
 
 - Get-up from the left side; from the front; from the back, which rolls the robot onto its left
   side and goes on as the side get-up does (the two searched as one).

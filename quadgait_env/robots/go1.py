@@ -92,6 +92,7 @@ GO1 = RobotDescription(
             "vy_mps": 0.4,
             "omega_radps": 1.2,
             "slow_mps": 0.3,
+            "fast_mps": 1.5,
             "waypoint_distance_m": (0.8, 2.0),
             "waypoint_radius_m": 0.25,
         },

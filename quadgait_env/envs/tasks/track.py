@@ -1,9 +1,19 @@
 """`TrackTask` (``QuadGait-Track-v0``): follow a program of body-twist commands that change at
-random instants: straight, sideways, arcs, turns in place, slow and zero commands."""
+random instants: straight, fast (up to the trot's limit), sideways, arcs, turns in place, slow
+and zero commands.
+
+Tracking is scored over a window of one gait cycle (the cycle time in force: a sway or a stride
+is periodic in it, whatever the gait): the error is that of the mean trunk twist over the window
+against the mean command, i.e. of the integrated command path, so a crawl's in-cycle sway is not
+counted as error while drifting off the commanded path is. The per-step terms (``track_lin``,
+``track_ang``: the instantaneous error) remain, with weight 0 by default, and the reports keep
+the per-step RMSE.
+"""
 
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,9 +39,10 @@ class Command:
     kind: str
 
 
-#: Kinds of command a tracking program draws, each once per block of six, in random order.
+#: Kinds of command a tracking program draws, each once per block of seven, in random order.
 COMMAND_KINDS = (
     ("straight", 1),
+    ("fast", 1),
     ("sideways", 1),
     ("arc", 1),
     ("turn", 1),
@@ -51,6 +62,8 @@ def draw_command(
             0.0,
             0.0,
         )
+    if kind == "fast":
+        return (float(rng.uniform(0.6, 1.0)) * ranges.fast_mps, 0.0, 0.0)
     if kind == "sideways":
         return (0.0, sign * float(rng.uniform(0.4, 1.0)) * ranges.vy_mps, 0.0)
     if kind == "arc":
@@ -83,25 +96,73 @@ class TrackTask(Task):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self.sigma_lin = self.scales.track_sigma_mps
+        self._clear_window()
 
     @staticmethod
     def default_weights() -> dict[str, float]:
+        # Energy at 0.1 per watt (ERS-210; per power scale on other robots): the crawl's 0.6 W
+        # against the trot's 1.9 W is worth 0.13 per step, so that a gait's cost competes with
+        # its tracking (at 0.02 it barely counted).
         return {
-            "track_lin": 1.0,
-            "track_ang": 0.5,
-            "energy": 0.02,
+            "track_lin_window": 1.0,
+            "track_ang_window": 0.5,
+            "track_lin": 0.0,
+            "track_ang": 0.0,
+            "energy": 0.1,
             "alive": 0.0,
             "fall": 5.0,
         }
 
     def reward_terms(self) -> dict[str, RewardTerm]:
         return {
+            "track_lin_window": self.track_lin_window,
+            "track_ang_window": self.track_ang_window,
             "track_lin": self.track_lin,
             "track_ang": self.track_ang,
             "energy": self.energy,
             "alive": alive,
             "fall": fall,
         }
+
+    def _clear_window(self) -> None:
+        self._window: deque[tuple[float, float, float, float]] = deque()
+        self._window_sum = [0.0, 0.0, 0.0, 0.0]  # Σ dt, Σ dt·(v − c) per component
+
+    def update(self, sim: RobotSim, state: StepState) -> None:
+        """Adds the step's twist error to the tracking window and drops what fell out of it (the
+        window is the gait cycle in force, ``state.cycle_s``)."""
+        c = self.current(state.t - state.dt).twist
+        v = state.velocity_b
+        entry = (
+            state.dt,
+            state.dt * (v[0] - c[0]),
+            state.dt * (v[1] - c[1]),
+            state.dt * (v[2] - c[2]),
+        )
+        window, total = self._window, self._window_sum
+        window.append(entry)
+        for k in range(4):
+            total[k] += entry[k]
+        while total[0] - window[0][0] >= state.cycle_s - 1e-9:
+            old = window.popleft()
+            for k in range(4):
+                total[k] -= old[k]
+
+    def window_error(self) -> tuple[float, float, float]:
+        """The mean twist error (vx, vy, ω) over the tracking window (0 before the first step)."""
+        dt, ex, ey, ew = self._window_sum
+        if dt <= 0.0:
+            return (0.0, 0.0, 0.0)
+        return (ex / dt, ey / dt, ew / dt)
+
+    def track_lin_window(self, s: StepState, c: FloatArray) -> float:
+        """Gaussian score (`sigma_lin`) of the mean linear velocity error over the window."""
+        ex, ey, _ = self.window_error()
+        return tracking(math.hypot(ex, ey), self.sigma_lin)
+
+    def track_ang_window(self, s: StepState, c: FloatArray) -> float:
+        """Gaussian score (`sigma_ang`) of the mean turning-rate error over the window."""
+        return tracking(self.window_error()[2], self.sigma_ang)
 
     def track_lin(self, s: StepState, c: FloatArray) -> float:
         """Gaussian score of the linear velocity error (`sigma_lin`)."""
@@ -125,6 +186,7 @@ class TrackTask(Task):
             t += float(rng.uniform(*self.ranges.hold_s))
         self.program = program
         self._starts = [c.t for c in program]
+        self._clear_window()
 
     def current(self, t: float) -> Command:
         """The command in force at time ``t`` (from the episode's start)."""
@@ -138,4 +200,4 @@ class TrackTask(Task):
         return {"command": self.command(sim, t)}
 
     def info(self, sim: RobotSim, t: float) -> dict[str, Any]:
-        return {"command_kind": self.current(t).kind}
+        return {"command_kind": self.current(t).kind, "window_error": self.window_error()}

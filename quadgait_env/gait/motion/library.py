@@ -21,8 +21,10 @@ __all__ = [
     "GETUP_HOLD_S",
     "KICK_DIRECTIONS_DEG",
     "KICK_HOLD_S",
+    "MOTION_TABLES",
     "RETURN_S",
     "default_motions",
+    "motion_of",
 ]
 
 #: The return to the stand pose at the end of a motion, and the holds there, s.
@@ -44,12 +46,30 @@ KICK_DIRECTIONS_DEG: Final[Mapping[MotionState, float]] = {
 ROBOTS_WITH_MOTIONS: Final = ("ers210",)
 
 
-def _motion(
-    table: KeyframeTable, hold_s: float, max_tilt_deg: float = 0.0, ends_fallen: bool = False
-) -> KeyframeMotion:
+#: Each tabled motion: its table in `quadgait_env.robots.ers210_motions`, its hold at the stand
+#: pose, the trunk tilt it may reach on purpose, and the state its mirror image plays.
+MOTION_TABLES: Final[Mapping[MotionState, tuple[str, float, float, MotionState | None]]] = {
+    MotionState.GETUP_LEFT: ("GETUP_LEFT", GETUP_HOLD_S, 180.0, MotionState.GETUP_RIGHT),
+    MotionState.GETUP_FRONT: ("GETUP_FRONT", GETUP_HOLD_S, 180.0, None),
+    MotionState.GETUP_BACK: ("GETUP_BACK", GETUP_HOLD_S, 180.0, None),
+    MotionState.HEAD_KICK_LEFT: ("HEAD_KICK_LEFT", KICK_HOLD_S, 60.0, MotionState.HEAD_KICK_RIGHT),
+    MotionState.DIVE_KICK: ("DIVE_KICK", KICK_HOLD_S, 80.0, None),
+}
+
+
+def motion_of(state: MotionState, table: KeyframeTable) -> dict[MotionState, KeyframeMotion]:
+    """The engine's motion of a tabled ``state`` (`MOTION_TABLES`) played from ``table``, with
+    its mirror image where it has one: what `default_motions` holds for the shipped tables, and
+    what a keyframe search (``benchmarks/tune_motions.py``) tries."""
+    if state not in MOTION_TABLES:
+        raise ConfigError(
+            f"{state.value!r} is not a tabled motion; allowed: {[s.value for s in MOTION_TABLES]}"
+        )
+    _, hold_s, max_tilt_deg, mirror = MOTION_TABLES[state]
     frames = [Keyframe.degrees(d, legs, neck) for d, legs, neck in table]
     frames += [Keyframe(RETURN_S), Keyframe(hold_s)]
-    return KeyframeMotion(tuple(frames), max_tilt_deg=max_tilt_deg, ends_fallen=ends_fallen)
+    motion = KeyframeMotion(tuple(frames), max_tilt_deg=max_tilt_deg)
+    return {state: motion} if mirror is None else {state: motion, mirror: mirrored(motion)}
 
 
 def default_motions(robot: str = "ers210") -> dict[MotionState, KeyframeMotion]:
@@ -58,15 +78,7 @@ def default_motions(robot: str = "ers210") -> dict[MotionState, KeyframeMotion]:
         raise ConfigError(
             f"no keyframe motions for robot {robot!r}; allowed: {list(ROBOTS_WITH_MOTIONS)}"
         )
-    t = ers210_motions
-    getup_left = _motion(t.GETUP_LEFT, GETUP_HOLD_S, max_tilt_deg=180.0)
-    head_left = _motion(t.HEAD_KICK_LEFT, KICK_HOLD_S, max_tilt_deg=60.0)
-    return {
-        MotionState.GETUP_LEFT: getup_left,
-        MotionState.GETUP_RIGHT: mirrored(getup_left),
-        MotionState.GETUP_FRONT: _motion(t.GETUP_FRONT, GETUP_HOLD_S, max_tilt_deg=180.0),
-        MotionState.GETUP_BACK: _motion(t.GETUP_BACK, GETUP_HOLD_S, max_tilt_deg=180.0),
-        MotionState.HEAD_KICK_LEFT: head_left,
-        MotionState.HEAD_KICK_RIGHT: mirrored(head_left),
-        MotionState.DIVE_KICK: _motion(t.DIVE_KICK, KICK_HOLD_S, max_tilt_deg=80.0),
-    }
+    motions: dict[MotionState, KeyframeMotion] = {}
+    for state, (name, *_) in MOTION_TABLES.items():
+        motions.update(motion_of(state, getattr(ers210_motions, name)))
+    return motions

@@ -1,0 +1,153 @@
+"""What makes the best gait depend on the situation: Track's windowed tracking and energy,
+its fast commands, and the gait pattern as an action."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import quadgait_env  # noqa: F401  (registers the ids)
+from quadgait_env.envs.actions import blend_pattern, pattern_position
+from quadgait_env.envs.tasks.track import Command
+from quadgait_env.errors import ConfigError, QuadGaitError
+from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
+
+
+def _held(env: gym.Env, twist: tuple[float, float, float]) -> None:
+    env.unwrapped.task.program = [Command(0.0, twist, "held")]
+    env.unwrapped.task._starts = [0.0]
+
+
+def test_the_window_error_is_the_mean_twist_error_over_the_window() -> None:
+    env = gym.make("QuadGait-Track-v0")
+    env.reset(seed=0)
+    _held(env, (0.03, 0.0, 0.1))
+    task = env.unwrapped.task
+    steps, errors = [], []
+    action = np.zeros(env.action_space.shape)
+    for _ in range(120):
+        _, _, _, _, info = env.step(action)
+        steps.append(info["trunk_velocity"] - np.array([0.03, 0.0, 0.1]))
+        errors.append(info["window_error"])
+    n = round(env.unwrapped.walker.cycle_time_now() / env.unwrapped.config.agent_dt_s)
+    np.testing.assert_allclose(errors[-1], np.mean(steps[-n:], axis=0), atol=1e-12)
+    expected = math.exp(-((math.hypot(*errors[-1][:2]) / task.sigma_lin) ** 2))
+    assert info["reward_track_lin_window"] == pytest.approx(expected)
+    # The crawl's sway is in each step's velocity but averages out over the window.
+    assert np.std(np.array(steps)[-n:, 1]) > 3.0 * abs(errors[-1][1])
+    # A reset empties the window.
+    env.reset(seed=1)
+    assert env.unwrapped.task.window_error() == (0.0, 0.0, 0.0)
+
+
+def test_track_draws_fast_commands_that_only_the_trot_walks() -> None:
+    env = gym.make("QuadGait-Track-v0")
+    env.reset(seed=0)
+    ranges = env.unwrapped.config.command_ranges
+    fast = [c for c in env.unwrapped.task.program if c.kind == "fast"]
+    assert len(fast) > 20
+    speeds = np.array([c.twist[0] for c in fast])
+    assert np.all(speeds >= 0.6 * ranges.fast_mps - 1e-12) and np.all(speeds <= ranges.fast_mps)
+    assert speeds.max() > 1.5 * ranges.vx_mps  # beyond the straight commands, to the trot's limit
+
+
+def test_energy_now_weighs_against_tracking() -> None:
+    env = gym.make("QuadGait-Track-v0")
+    weights = env.unwrapped.task.weights
+    assert weights["energy"] == 0.1 and weights["track_lin"] == 0.0
+    # Overrides still reach every term, the per-step ones included.
+    env = gym.make("QuadGait-Track-v0", reward_weights={"track_lin": 1.0, "energy": 0.0})
+    assert env.unwrapped.task.weights["track_lin"] == 1.0
+
+
+def test_blend_pattern_spans_crawl_to_trot_and_inverts() -> None:
+    assert blend_pattern(-1.0) == GAIT_PATTERNS["crawl"]
+    np.testing.assert_allclose(blend_pattern(1.0), GAIT_PATTERNS["trot"], atol=1e-15)
+    middle = blend_pattern(0.0)
+    np.testing.assert_allclose(middle, (0.0, 0.5, 0.625, 0.125))
+    for y in np.linspace(-1.0, 1.0, 9):
+        assert pattern_position(blend_pattern(float(y))) == pytest.approx(y, abs=1e-12)
+    assert pattern_position(GAIT_PATTERNS["pace"]) is None
+
+
+def test_the_pattern_action_moves_the_walker_between_crawl_and_trot() -> None:
+    env = gym.make("QuadGait-Track-v0", preset="crawl", pattern_action=True)
+    k = len(env.unwrapped.config.gait_fields)
+    assert env.action_space.shape == (k + 1,)
+    obs, _ = env.reset(seed=0)
+    layout = env.unwrapped.observation_structure
+    assert len(layout["gait_params"]) == k + 1
+    assert obs[layout["gait_params"][-1]] == pytest.approx(-1.0)  # the crawl preset
+    action = np.zeros(k + 1)
+    action[k] = 1.0  # a residual of +1 spans the line: from the crawl (-1) to the trot (+1)
+    for _ in range(80):
+        obs, _, terminated, _, info = env.step(action)
+        assert not terminated
+    walker = env.unwrapped.walker
+    np.testing.assert_allclose(walker.params.phase_offsets, GAIT_PATTERNS["trot"], atol=1e-12)
+    assert info["gait_params"][-1] == pytest.approx(1.0)
+    # The legs now move in diagonal pairs: LF with RH, RF with LH.
+    phase = walker.last.leg_phase
+    assert abs(phase[0] - phase[3]) < 1e-9 and abs(phase[1] - phase[2]) < 1e-9
+
+
+def test_the_pattern_action_passes_the_checkers() -> None:
+    env = gym.make("QuadGait-Rough-v0", preset="trot", pattern_action=True)
+    check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(gym.make("QuadGait-Track-v0", pattern_action=True, action_mode="full"))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"pattern_action": "yes"}, "pattern_action must be True or False"),
+        ({"pattern_action": True, "action_mode": "command"}, "needs a gait action"),
+        ({"pattern_action": True, "action_mode": "joints"}, "needs a gait action"),
+    ],
+)
+def test_bad_pattern_settings_name_the_field(kwargs: dict, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        gym.make("QuadGait-Track-v0", **kwargs)
+
+
+def test_a_preset_off_the_crawl_trot_line_is_refused_for_the_pattern_action() -> None:
+    from quadgait_env.envs.actions import ActionLayout
+    from quadgait_env.envs.config import EnvConfig
+    from quadgait_env.gait.params import GaitParams
+
+    config = EnvConfig(task="track", pattern_action=True)
+    with pytest.raises(ConfigError, match="blends the crawl and the trot"):
+        ActionLayout(config, GaitParams.for_pattern("pace"), np.ones(3))
+
+
+def test_gait_overrides_set_the_origin_of_residual_gait_actions() -> None:
+    overrides = {"beta": 0.65, "cycle_time_s": 0.8, "step_height_m": 0.004}
+    env = gym.make("QuadGait-Rough-v0", preset="crawl", gait_overrides=overrides)
+    env.reset(seed=0)
+    u = env.unwrapped
+    assert (u.base_params.beta, u.base_params.cycle_time_s) == (0.65, 0.8)
+    env.step(np.zeros(env.action_space.shape))
+    assert u.walker.params == u.base_params
+    # The ground stays the preset's: a third of the crawl's step height, not of the override.
+    assert u.terrain_height_m == pytest.approx(GaitParams().step_height_m / 3.0)
+    # The spec round-trips through JSON with them.
+    again = gym.make(env.spec)
+    assert again.unwrapped.base_params == u.base_params
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        ({"gait": 1.0}, "unknown gait_overrides field 'gait'"),
+        ({"beta": math.nan}, "gait_overrides\\['beta'\\]"),
+        ({"beta": 0.2}, "beta must be in \\[0.5, 1.0\\]"),
+    ],
+)
+def test_bad_gait_overrides_name_the_field(overrides: dict, message: str) -> None:
+    with pytest.raises(QuadGaitError, match=message):
+        gym.make("QuadGait-Track-v0", gait_overrides=overrides)
