@@ -1,8 +1,11 @@
-"""Training callbacks: reward terms and gait parameters to TensorBoard; atomic checkpoints."""
+"""Training callbacks: reward terms and gait parameters to TensorBoard; atomic checkpoints; a
+wall-clock limit."""
 
 from __future__ import annotations
 
+import time
 from collections import defaultdict
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -11,7 +14,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 from agents.factory import atomic_save_model
 
-__all__ = ["CheckpointCallback", "InfoLoggerCallback"]
+__all__ = ["CheckpointCallback", "InfoLoggerCallback", "WallClockLimit"]
 
 
 class InfoLoggerCallback(BaseCallback):
@@ -57,11 +60,19 @@ class CheckpointCallback(BaseCallback):
         normalize_path: where the VecNormalize statistics go.
     """
 
-    def __init__(self, every: int, model_path: Path, normalize_path: Path) -> None:
+    def __init__(
+        self,
+        every: int,
+        model_path: Path,
+        normalize_path: Path,
+        on_save: Callable[[int], None] | None = None,
+    ) -> None:
         super().__init__()
         self.every = max(1, every)
         self.model_path = model_path
         self.normalize_path = normalize_path
+        #: Called with the env steps after each checkpoint (the run's partial result).
+        self.on_save = on_save
         self._last = 0
 
     def _on_step(self) -> bool:
@@ -74,3 +85,25 @@ class CheckpointCallback(BaseCallback):
         """Writes the checkpoint now."""
         venv: Any = self.model.get_vec_normalize_env()
         atomic_save_model(self.model, self.model_path, venv, self.normalize_path)
+        if self.on_save is not None:
+            self.on_save(int(self.num_timesteps))
+
+
+class WallClockLimit(BaseCallback):
+    """Stops training once ``seconds`` of wall time have passed in this call (a learner's time
+    budget, as the benchmarks give one); `stopped` tells whether it did."""
+
+    def __init__(self, seconds: float) -> None:
+        super().__init__()
+        self.seconds = seconds
+        self.stopped = False
+        self._start = 0.0
+
+    def _on_training_start(self) -> None:
+        self._start = time.perf_counter()
+
+    def _on_step(self) -> bool:
+        if time.perf_counter() - self._start >= self.seconds:
+            self.stopped = True
+            return False
+        return True

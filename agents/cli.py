@@ -72,7 +72,14 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
     parser.add_argument(
         "--robot", help="robot name (ers210, go1; default: the config's, else ers210)"
     )
+    parser.add_argument(
+        "--time-limit-min",
+        type=float,
+        help="RL: stop after this many minutes of training, reruns included (default: none)",
+    )
     ns = parser.parse_args(argv)
+    if ns.time_limit_min is not None and not ns.time_limit_min > 0:
+        parser.error(f"--time-limit-min must be > 0, got {ns.time_limit_min}")
     for name in ("total_timesteps", "n_trials"):
         value = getattr(ns, name)
         if value is not None and value < 1:
@@ -94,6 +101,7 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         n_jobs=ns.n_jobs,
         population=ns.population,
         robot=ns.robot,
+        time_limit_s=None if ns.time_limit_min is None else 60.0 * ns.time_limit_min,
     )
 
 

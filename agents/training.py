@@ -41,6 +41,9 @@ class TrainRequest:
         n_jobs: search: parallel trials in this process.
         population: search: the CMA-ES population size (overrides the config).
         robot: the robot (sets the config's ``env_kwargs`` ``robot``; None: the config's).
+        time_limit_s: RL: stop training after this much wall time, all runs of the command
+            together (None: train all of ``total_timesteps``); the result then records the
+            steps reached.
     """
 
     method: str
@@ -56,6 +59,7 @@ class TrainRequest:
     n_jobs: int = 1
     population: int | None = None
     robot: str | None = None
+    time_limit_s: float | None = None
 
 
 def check_env_id(env_id: str) -> None:
@@ -103,7 +107,7 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
     """Trains (or resumes) an SB3 agent; writes the model, checkpoints and result."""
     from stable_baselines3.common.logger import configure
 
-    from agents.callbacks import CheckpointCallback, InfoLoggerCallback
+    from agents.callbacks import CheckpointCallback, InfoLoggerCallback, WallClockLimit
     from agents.factory import atomic_save_model, load_model, make_model, make_vec_env
     from quadgait_env.gait.params import TUNABLE_FIELDS
 
@@ -112,6 +116,7 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
     resolved = {"method": request.method, "seed": request.seed, **config.to_dict()}
     resume = _continues(run, resolved, request.resume)
     previous = run.result() if resume else {}
+    spent = float(previous.get("wall_time_s", 0.0))
     run.write_config(resolved)
     venv = make_vec_env(
         config,
@@ -127,14 +132,25 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
     else:
         model = make_model(config, venv, request.seed, run.tensorboard_dir)
     fields = tuple(config.env_kwargs.get("gait_fields", ())) or TUNABLE_FIELDS
-    saver = CheckpointCallback(config.checkpoint_freq, checkpoint, normalize)
-    remaining = config.n_timesteps - int(model.num_timesteps)
     started = time.perf_counter()
+
+    def partial(steps: int) -> None:
+        # What a checkpoint holds, so that a killed run resumes its clock where it stopped.
+        wall = spent + time.perf_counter() - started
+        run.write_result({"env_steps": steps, "wall_time_s": wall, "partial": True})
+
+    saver = CheckpointCallback(config.checkpoint_freq, checkpoint, normalize, partial)
+    callbacks: list[Any] = [InfoLoggerCallback(fields), saver]
+    limit = None
+    if request.time_limit_s is not None:
+        limit = WallClockLimit(request.time_limit_s - spent)
+        callbacks.append(limit)
+    remaining = config.n_timesteps - int(model.num_timesteps)
     try:
-        if remaining > 0:
+        if remaining > 0 and (limit is None or limit.seconds > 0):
             model.learn(
                 remaining,
-                callback=[InfoLoggerCallback(fields), saver],
+                callback=callbacks,
                 progress_bar=sys.stderr.isatty(),
                 reset_num_timesteps=not resume,
                 tb_log_name="run",
@@ -145,10 +161,15 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
         raise SystemExit(130) from None
     atomic_save_model(model, checkpoint, model.get_vec_normalize_env(), normalize)
     atomic_save_model(model, run.model_path, model.get_vec_normalize_env(), normalize)
-    wall = float(previous.get("wall_time_s", 0.0)) + time.perf_counter() - started
-    run.write_result(
-        {"env_steps": int(model.num_timesteps), "wall_time_s": wall, "model": "model.zip"}
-    )
+    wall = spent + time.perf_counter() - started
+    result: dict[str, Any] = {
+        "env_steps": int(model.num_timesteps),
+        "wall_time_s": wall,
+        "model": "model.zip",
+    }
+    if limit is not None and (limit.stopped or limit.seconds <= 0):
+        result["stopped_by_time_limit_s"] = request.time_limit_s
+    run.write_result(result)
     print(f"trained {config.algo} for {model.num_timesteps} steps: {run.model_path}")
 
 

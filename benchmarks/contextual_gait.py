@@ -3,7 +3,9 @@
     python benchmarks/contextual_gait.py --task track|rough [--budget STEPS] [--seeds N]
         [--seed-base K] [--methods a,b,...] [--out DIR] [--smoke]
 
-Every method gets the same environment-step budget on the task (``QuadGait-Track-v0`` or
+Every method gets the same environment-step budget (and a learner at most ``--time-limit-min``
+minutes of training, the issue's 30: one stopped by it is evaluated where it stopped, its steps
+reported) on the task (``QuadGait-Track-v0`` or
 ``QuadGait-Rough-v0``) and is evaluated on the same held-out seeds ``K .. K+N-1`` (training and
 search episodes use seeds from 0), whole episodes of the id's length:
 
@@ -12,6 +14,9 @@ search episodes use seeds from 0), whole episodes of the id's length:
   preset with a fixed schedule;
 - ``seed_schedule``: the paper's schedule, hand-designed (preset ``crawl_seed``);
 - ``hand_tuned_best``: the preset with the highest return on the training seeds 0..2;
+- ``scripted_switch``: a hand-written contextual policy, the ceiling a learner should reach
+  with the same gaits: standing (β 1, no sway) on a zero command, the trot_fast gait on a
+  command beyond the crawl's reach, the crawl_fast gait otherwise (`SWITCH_*`);
 - ``ppo_gait``, ``sac_gait``, ``tqc_gait``, ``ars_gait``: learned parameter policies (``train.py
   --method ppo|sac|tqc|ars --variant contextual``: residuals of the tunable fields and of the
   gait pattern, crawl to trot) on top of a CMA-ES gait found with half the budget (the same
@@ -38,11 +43,13 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import numpy.typing as npt
 import yaml
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.config import CONFIG_DIR
 from agents.evaluation import Policy, aggregate, load_run, preset_policy, run_episode
+from agents.runs import RunDir
 from agents.training import TrainRequest, train
 from quadgait_env.envs.actions import pattern_position
 from quadgait_env.io import write_json_atomic
@@ -57,7 +64,16 @@ LEARNERS = {
     "sac_gait": ("sac", "contextual"),
     "tqc_gait": ("tqc", "contextual"),
 }
-METHODS = ("constant_cmaes", "seed_schedule", "hand_tuned_best", *LEARNERS)
+METHODS = ("constant_cmaes", "seed_schedule", "hand_tuned_best", "scripted_switch", *LEARNERS)
+#: The scripted switch: slower commands (m/s, rad/s) stand, faster linear ones trot.
+SWITCH_STAND_MPS, SWITCH_STAND_RADPS, SWITCH_TROT_MPS = 0.004, 0.02, 0.065
+#: ... the gait fields it sets (absolute), and its three gaits (presets, then overrides).
+SWITCH_FIELDS = ("beta", "cycle_time_s", "step_height_m", "body_height_m", "sway_m")
+SWITCH_GAITS = {
+    "stand": ("crawl_fast", {"beta": 1.0, "sway_m": 0.0, "cycle_time_s": 1.5}),
+    "crawl": ("crawl_fast", {}),
+    "trot": ("trot_fast", {}),
+}
 #: Episodes a search trial plays (the config's 2 let through gaits that fall from one start in a
 #: few: such a Track gait fell on 1 of 5 held-out seeds, a Rough one on 3 of 5).
 SEARCH_EPISODES = 4
@@ -156,6 +172,38 @@ def evaluate(policy: Policy, env_id: str, seeds: list[int], steps: int) -> dict[
     return out
 
 
+def scripted_switch(env_id: str) -> Policy:
+    """The hand-written contextual policy (``scripted_switch``) on the crawl_fast walker."""
+    from quadgait_env.gait.params import param_bounds, to_normalized
+
+    kwargs: dict[str, Any] = {
+        "action_mode": "gait",
+        "preset": "crawl_fast",
+        "gait_action": "absolute",
+        "gait_fields": SWITCH_FIELDS,
+        "pattern_action": True,
+    }
+    probe: Any = gym.make(env_id, **kwargs).unwrapped
+    command = probe.observation_structure["command"]
+    probe.close()
+    presets, bounds = load_gait_presets("ers210"), param_bounds("ers210")
+    actions = {}
+    for name, (preset, changes) in SWITCH_GAITS.items():
+        params = presets[preset].params.replace(**changes)
+        position = pattern_position(params.phase_offsets)
+        assert position is not None
+        actions[name] = np.append(to_normalized(params, SWITCH_FIELDS, bounds), position)
+
+    def act(obs: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
+        vx, vy, w = (float(obs[i]) for i in command)
+        speed = math.hypot(vx, vy)
+        if speed < SWITCH_STAND_MPS and abs(w) < SWITCH_STAND_RADPS:
+            return actions["stand"].astype(np.float32)
+        return actions["trot" if speed > SWITCH_TROT_MPS else "crawl"].astype(np.float32)
+
+    return Policy("scripted switch", "scripted", kwargs, act)
+
+
 def rank_presets(env_id: str, steps: int) -> tuple[list[tuple[str, float]], int]:
     """Every preset's mean return on the training seeds, best first, and the env steps spent."""
     scores, spent = [], 0
@@ -207,6 +255,7 @@ def plot_schedules(path: Path, traces: dict[str, dict[str, list[float]]]) -> Non
             ax.scatter(trace["speed"], trace[key], s=4, alpha=0.5, label=name)
         ax.set_xlabel("commanded speed, m/s")
         ax.set_ylabel(label)
+        ax.ticklabel_format(axis="y", useOffset=False)
     axes[0].legend(markerscale=4)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -227,6 +276,9 @@ def main() -> None:
         type=Path,
         default=None,
         help="the folder (default runs/contextual/<task>), or a .json file in it for the results",
+    )
+    parser.add_argument(
+        "--time-limit-min", type=float, default=30.0, help="training minutes per learner at most"
     )
     parser.add_argument("--smoke", action="store_true", help="seconds: tiny budgets (tests)")
     args = parser.parse_args()
@@ -273,7 +325,9 @@ def main() -> None:
     for method in methods:
         started = time.perf_counter()
         run_dir = out / "runs" / method
-        if method == "seed_schedule":
+        if method == "scripted_switch":
+            policy = scripted_switch(env_id)
+        elif method == "seed_schedule":
             policy = preset_policy("crawl_seed")
         elif method == "hand_tuned_best":
             policy = preset_policy(ranking[0][0])
@@ -287,6 +341,7 @@ def main() -> None:
             request = TrainRequest(
                 algo, env_id, run_dir, config=configs[algo], variant=variant,
                 total_timesteps=max(args.budget - spent, 100),
+                time_limit_s=60.0 * args.time_limit_min,
             )  # fmt: skip
             train(request)
             policy = load_run(run_dir)
@@ -295,6 +350,9 @@ def main() -> None:
         entry["env_steps"] = policy.env_steps
         entry["wall_time_s"] = policy.wall_time_s or time.perf_counter() - started
         entry["policy"] = policy.name
+        if method in LEARNERS:
+            stopped = RunDir(run_dir).result().get("stopped_by_time_limit_s")
+            entry["stopped_by_time_limit"] = stopped is not None
         results["methods"][method] = entry
         policies[method] = policy
         print(

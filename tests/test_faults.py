@@ -108,6 +108,25 @@ def test_killed_ppo_continues_from_its_checkpoint(tmp_path: Path) -> None:
     assert rows >= 3072 // 625
 
 
+def test_a_time_limit_stops_training_and_counts_across_reruns(tmp_path: Path) -> None:
+    from agents.training import TrainRequest, train
+
+    config = tmp_path / "ppo.yml"
+    config.write_text(PPO.replace("n_timesteps: 3072", "n_timesteps: 1000000"))
+    run = tmp_path / "run"
+    request = TrainRequest("ppo", "QuadGait-Speed-v0", run, config=config, time_limit_s=3.0)
+    train(request)
+    result = json.loads((run / "result.json").read_text())
+    assert 0 < result["env_steps"] < 1_000_000
+    assert result["stopped_by_time_limit_s"] == 3.0 and 3.0 <= result["wall_time_s"] < 30.0
+    # The same command again: the time is spent, so no more steps.
+    train(request)
+    again = json.loads((run / "result.json").read_text())
+    assert again["env_steps"] == result["env_steps"] and "stopped_by_time_limit_s" in again
+    # A checkpoint records the steps and time so far, so that a killed run keeps its clock.
+    assert (run / "checkpoint.zip").exists()
+
+
 def _saved(run: Path) -> int:
     """Checkpoints written so far (each replaces the last: count by the log's saves)."""
     path = run / "checkpoint.zip"

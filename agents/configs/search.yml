@@ -24,7 +24,11 @@ QuadGait-Speed-v0-go1:
 
 QuadGait-Track-v0:
   n_trials: 30
-  episodes: 2
-  episode_steps: 938          # whole 30 s programs: a gait that drifts into a fall late is caught
-  preset: trot                # the hand-tuned set-up that tracks best (the crawl sways ±5 cm/s)
+  # Whole 30 s programs: a gait that drifts into a fall late is caught; 4 of them, since with 2
+  # the search kept gaits that fell from one start in a few (benchmarks/contextual_gait.py).
+  episodes: 4
+  episode_steps: 938
+  # The best fixed-schedule preset on Track's windowed tracking and energy (contextual_gait's
+  # ranking; with the per-step tracking of before it was the trot).
+  preset: crawl_fast
   sigma0: 0.3
