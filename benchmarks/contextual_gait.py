@@ -18,12 +18,14 @@ search episodes use seeds from 0), whole episodes of the id's length:
   with the same gaits: standing (β 1, no sway) on a zero command, the trot_fast gait on a
   command beyond the crawl's reach, the crawl_fast gait otherwise (`SWITCH_*`);
 - ``ppo_gait``, ``sac_gait``, ``tqc_gait``, ``ars_gait``: learned parameter policies (``train.py
-  --method ppo|sac|tqc|ars --variant contextual``: residuals of the tunable fields and of the
-  gait pattern, crawl to trot) on top of a CMA-ES gait found with half the budget (the same
+  --method ppo|sac|tqc|ars --variant contextual``: residuals of β, cycle time, body height and
+  the gait pattern, crawl to trot) on top of a CMA-ES gait found with half the budget (the same
   search as ``constant_cmaes``'s; they learn with the other half and are charged both);
 - ``ppo_joints``: PPO on raw joint targets (``--variant joints``), the end-to-end baseline.
 
-It writes ``DIR/contextual_gait.json`` (``{"task", "budget", "methods": {name: {"return_mean",
+With ``--flat-run`` (on rough) a flat-ground search's gait is evaluated too, as
+``constant_cmaes_flat``: the fixed gait tuned on flat ground. It writes
+``DIR/contextual_gait.json`` (``{"task", "budget", "methods": {name: {"return_mean",
 "return_ci95", "tracking_rmse_vx", "tracking_rmse_vy", "tracking_rmse_omega", "fall_rate",
 "cost_of_transport", "env_steps", "wall_time_s", ...}}}``) and ``DIR/schedule.png``: the gait
 the best learned policy walks (β, cycle time, step height, pattern) over the commanded speed,
@@ -280,6 +282,13 @@ def main() -> None:
     parser.add_argument(
         "--time-limit-min", type=float, default=30.0, help="training minutes per learner at most"
     )
+    parser.add_argument(
+        "--flat-run",
+        type=Path,
+        default=None,
+        help="rough: a flat-ground search run (track's runs/constant_cmaes) to evaluate here too, "
+        "as constant_cmaes_flat",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: tiny budgets (tests)")
     args = parser.parse_args()
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
@@ -363,6 +372,15 @@ def main() -> None:
             f"{entry['tracking_rmse_omega_window']:.3f}), falls {entry['fall_rate']:.2f}, "
             f"{entry['env_steps']} steps, {entry['wall_time_s']:.0f} s",
             flush=True,
+        )
+        write_json_atomic(result_path, results, default=_json_default)
+    if args.flat_run is not None:
+        flat = load_run(args.flat_run)
+        entry = evaluate(flat, env_id, seeds, steps)
+        entry.update(env_steps=flat.env_steps, wall_time_s=flat.wall_time_s, policy=flat.name)
+        results["methods"]["constant_cmaes_flat"] = entry
+        print(
+            f"constant_cmaes_flat return {entry['return_mean']:8.2f} ± {entry['return_ci95']:.2f}"
         )
         write_json_atomic(result_path, results, default=_json_default)
     learned = [m for m in methods if m in LEARNERS and m != "ppo_joints"]
