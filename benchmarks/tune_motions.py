@@ -22,12 +22,15 @@ scores compare exactly:
   fall.
 
 It writes the best table (rows in the shipped format, rounded as shipped), the shipped table's
-score under the same episodes, and the search's curve. ``--smoke``: 3 trials of 2 episodes.
+score under the same episodes, and the search's curve. ``--evaluate FILE`` scores a result
+file's best table against the shipped one on other episodes (``--seed``, ``--episodes``): the
+held-out check before a table is shipped. ``--smoke``: 3 trials of 2 episodes.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 import time
@@ -76,7 +79,7 @@ def decode(x: FloatArray) -> KeyframeTable:
     for r in np.asarray(x, dtype=np.float64).reshape(-1, ROW):
         d = round(float(np.clip(r[0], *DURATION_RANGE_S)), 3)
         q = np.round(np.clip(r[1:], lower, upper), 1)
-        legs = tuple(tuple(float(v) for v in q[3 * i : 3 * i + 3]) for i in range(4))
+        legs = tuple((float(q[3 * i]), float(q[3 * i + 1]), float(q[3 * i + 2])) for i in range(4))
         neck = (float(q[12]), float(q[13]), float(q[14]))
         rows.append((d, legs, neck))
     return tuple(rows)
@@ -120,6 +123,22 @@ class Scorer:
         return score, detail
 
 
+def evaluate_result(args: argparse.Namespace, score: Scorer, shipped: KeyframeTable) -> None:
+    """``--evaluate``: the result file's best table against the shipped one, on this run's
+    episodes; writes ``{"shipped", "tuned"}`` (score, detail) to ``--out``."""
+    found = json.loads(args.evaluate.read_text())
+    best = decode(np.array([[d, *np.ravel(legs), *neck] for d, legs, neck in found["best_table"]]))
+    results: dict[str, Any] = {"evaluated": str(args.evaluate), "seed": args.seed}
+    results["episodes"] = args.episodes
+    for name, table in (("shipped", shipped), ("tuned", best)):
+        value, detail = score(table)
+        results[name] = {"score": value, **detail}
+        print(f"{name}: score {value:.3f} {detail}", flush=True)
+    out = args.out or Path(f"runs/benchmarks/tune_motions_{args.motion}_heldout.json")
+    write_json_atomic(out, results, default=float)
+    print(f"written {out}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -131,6 +150,9 @@ def main() -> None:
     parser.add_argument("--sigma", type=float, default=0.15, help="CMA-ES step, scaled units")
     parser.add_argument("--start", choices=("shipped", "stand"), default="shipped")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--evaluate", type=Path, default=None, help="a result file: score its best table held out"
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: 3 trials of 2 episodes")
     parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
     args = parser.parse_args()
@@ -138,7 +160,7 @@ def main() -> None:
         args.trials, args.episodes = 3, 2
     if args.trials < 1 or args.episodes < 1 or not 0.0 < args.sigma < 5.0:
         parser.error("--trials and --episodes must be >= 1 and --sigma in (0, 5)")
-    from cmaes import CMA
+    from cmaes import CMA  # type: ignore[import-untyped]
 
     state = MOTIONS[args.motion]
     shipped: KeyframeTable = getattr(ers210_motions, MOTION_TABLES[state][0])
@@ -147,6 +169,9 @@ def main() -> None:
     origin = encode(start)
     score = Scorer(state, args.episodes, args.pushes, args.seed)
     wall = time.perf_counter()
+    if args.evaluate is not None:
+        evaluate_result(args, score, shipped)
+        return
     shipped_score, shipped_detail = score(shipped)
     print(f"shipped {args.motion}: score {shipped_score:.3f} {shipped_detail}", flush=True)
     best_table, best_score, best_detail = start, *score(start)

@@ -53,3 +53,18 @@ def test_benchmark_smoke_run_on_the_go1(name: str, tmp_path: Path) -> None:
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
     result = json.loads(out.read_text())
     assert KEYS[name] <= set(result) and result["robot"] == "go1"
+
+
+def test_a_motion_search_result_is_scored_held_out(tmp_path: Path) -> None:
+    script = str(ROOT / "benchmarks" / "tune_motions.py")
+    found, held = tmp_path / "found.json", tmp_path / "held.json"
+    base = [sys.executable, script, "--motion", "dive_kick"]
+    for extra in (["--smoke", "--out", str(found)], ["--evaluate", str(found), "--episodes", "1"]):
+        command = [*base, *extra] if extra[0] == "--smoke" else [*base, *extra, "--out", str(held)]
+        done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
+        assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
+    result = json.loads(held.read_text())
+    assert set(result) >= {"shipped", "tuned"} and result["episodes"] == 1
+    # The search's trial 0 is the shipped table, so its best scores at least the shipped one.
+    search = json.loads(found.read_text())
+    assert search["best_score"] >= search["shipped_score"]
