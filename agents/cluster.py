@@ -22,7 +22,7 @@ from pathlib import Path
 
 from agents.config import SearchConfig
 from agents.postgres import ThrowawayPostgres
-from agents.search import prepare_study
+from agents.search import opened_storage, prepare_study
 from agents.training import TrainRequest, resolve_config
 from quadgait_env.errors import ConfigError, QuadGaitError
 
@@ -70,7 +70,8 @@ def _run_workers(
     url: str,
     population: int | None,
 ) -> list[Path]:
-    prepare_study(replace(config, population=population), url)
+    with opened_storage(url) as store:
+        prepare_study(replace(config, population=population), store)
     outs = [request.out / f"worker_{k}" for k in range(workers)]
     processes = []
     for k, out in enumerate(outs):

@@ -19,6 +19,7 @@ import os
 import socket
 import time
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -39,6 +40,7 @@ __all__ = [
     "HEARTBEAT_S",
     "TrialResult",
     "evaluate_params",
+    "opened_storage",
     "prepare_study",
     "run_search",
     "study_name",
@@ -203,6 +205,19 @@ def _sampler(config: SearchConfig, x0: dict[str, float], seed: int) -> optuna.sa
     if config.method == "tpe":
         return optuna.samplers.TPESampler(seed=seed)
     return optuna.samplers.RandomSampler(seed=seed)
+
+
+@contextlib.contextmanager
+def opened_storage(url: str) -> Iterator[optuna.storages.BaseStorage]:
+    """The storage at ``url`` (as the workers open it), its pooled database connections closed
+    on exit: a process that outlives a server (a throwaway one) leaves none to be collected."""
+    store = _storage(url)
+    try:
+        yield store
+    finally:
+        engine = getattr(store, "engine", None)
+        if engine is not None:
+            engine.dispose()
 
 
 def prepare_study(config: SearchConfig, storage: str | optuna.storages.BaseStorage) -> optuna.Study:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import gc
 import json
+import warnings
 from pathlib import Path
 
 import optuna
@@ -10,7 +12,7 @@ import optuna
 from agents.cluster import cma_population, run_cluster
 from agents.config import load_method_config
 from agents.postgres import ThrowawayPostgres, find_server_binaries
-from agents.search import study_name
+from agents.search import opened_storage, study_name
 from agents.training import TrainRequest
 
 CONFIG = """QuadGait-Speed-v0:
@@ -37,8 +39,16 @@ def test_two_workers_share_one_study_without_repeating_a_point(tmp_path: Path) -
     with ThrowawayPostgres() as server:
         outs = run_cluster(request, workers=2, storage=server.url)
         config = load_method_config("cmaes", "QuadGait-Speed-v0", config_path)
-        study = optuna.load_study(study_name=study_name(config), storage=server.url)
-        trials = study.get_trials(states=(optuna.trial.TrialState.COMPLETE,))
+        # Closed before the server stops: no connection is left for a later test to collect.
+        with opened_storage(server.url) as storage:
+            study = optuna.load_study(study_name=study_name(config), storage=storage)
+            trials = study.get_trials(states=(optuna.trial.TrialState.COMPLETE,))
+    # Nothing of the server is left open in this process: a connection collected later would
+    # warn inside whichever test happens to run then.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        gc.collect()
+    assert not [w for w in caught if "still open" in str(w.message)]
     assert len(trials) == 8
     points = {tuple(sorted(t.params.items())) for t in trials}
     assert len(points) == len(trials), "a parameter set was evaluated twice"
