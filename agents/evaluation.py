@@ -22,6 +22,7 @@ import quadgait_env  # noqa: F401  (registers the ids)
 from agents.config import SEARCH_METHODS
 from agents.factory import load_model
 from agents.runs import RunDir
+from quadgait_env.constants import GRAVITY
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.errors import QuadGaitError
 from quadgait_env.gait.params import TUNABLE_FIELDS, GaitParams, param_bounds, to_normalized
@@ -70,8 +71,6 @@ METRICS = (
     "env_steps",
     "wall_time_s",
 )
-
-_GRAVITY = 9.81
 
 
 @dataclass
@@ -298,7 +297,7 @@ def run_episode(
     }
     speed = path_length / t_end
     metrics["cost_of_transport"] = (
-        float(np.mean(powers)) / (mass * _GRAVITY * speed) if speed > 1e-3 else math.nan
+        float(np.mean(powers)) / (mass * GRAVITY * speed) if speed > 1e-3 else math.nan
     )
     metrics.update(_tracking(log))
     q = np.array(angles)

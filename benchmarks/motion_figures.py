@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from quadgait_env.constants import GRAVITY
 from quadgait_env.envs.robot import SimOptions
 from quadgait_env.envs.runner import MotionSim, WalkerSimOptions
 from quadgait_env.gait.motion import BALL_SPOTS, KICK_DIRECTIONS_DEG, MotionState
@@ -66,7 +67,7 @@ def _push_once(
     ms.run(float(rng.uniform(0.8, 1.6)))
     angle = float(rng.uniform(0.0, 2.0 * math.pi))
     (low, high), duration, (up_low, up_high) = PUSHES[push]
-    weight = float(ms.sim.model.body_subtreemass[ms.sim.model.body("torso").id]) * 9.81
+    weight = float(ms.sim.model.body_subtreemass[ms.sim.model.body("torso").id]) * GRAVITY
     if push == "standard":
         force = float(rng.uniform(25.0, 50.0))  # the historical draw, in N
     else:

@@ -28,6 +28,7 @@ import numpy.typing as npt
 from quadgait_env.constants import N_LEG_JOINTS
 from quadgait_env.envs.config import ActionMode, EnvConfig
 from quadgait_env.errors import ConfigError, QuadGaitError
+from quadgait_env.gait.clock import phase_step
 from quadgait_env.gait.motion import MotionState
 from quadgait_env.gait.params import (
     GAIT_PATTERNS,
@@ -66,7 +67,7 @@ PATTERN_ENDS = ("crawl", "trot")
 
 def _pattern_steps() -> tuple[tuple[float, ...], tuple[float, ...]]:
     start, end = (GAIT_PATTERNS[name] for name in PATTERN_ENDS)
-    return start, tuple((b - a + 0.5) % 1.0 - 0.5 for a, b in zip(start, end, strict=True))
+    return start, tuple(phase_step(a, b) for a, b in zip(start, end, strict=True))
 
 
 def blend_pattern(y: float) -> tuple[float, float, float, float]:
@@ -81,11 +82,11 @@ def pattern_position(offsets: Sequence[float]) -> float | None:
     """The position in [-1, 1] whose `blend_pattern` is ``offsets`` (within 1e-9), or None
     when ``offsets`` is no blend of the `PATTERN_ENDS`."""
     start, step = _pattern_steps()
-    moved = [(o - a + 0.5) % 1.0 - 0.5 for o, a in zip(offsets, start, strict=True)]
+    moved = [phase_step(a, o) for o, a in zip(offsets, start, strict=True)]
     w = sum(m * s for m, s in zip(moved, step, strict=True)) / sum(s * s for s in step)
     y = 2.0 * min(1.0, max(0.0, w)) - 1.0
     blended = blend_pattern(y)
-    if max(abs((b - o + 0.5) % 1.0 - 0.5) for b, o in zip(blended, offsets, strict=True)) > 1e-9:
+    if max(abs(phase_step(o, b)) for b, o in zip(blended, offsets, strict=True)) > 1e-9:
         return None
     return y
 
@@ -151,6 +152,7 @@ class ActionLayout:
         #: The preset's gait parameters, normalised (a residual gait action of 0), then the
         #: position of its pattern with ``pattern_action``.
         self.gait_origin = to_normalized(base_params, config.gait_fields, self.bounds)
+        self._residual_scale = np.ones(len(self.gait_origin))
         if config.pattern_action:
             position = pattern_position(base_params.phase_offsets)
             if position is None:
@@ -159,9 +161,8 @@ class ActionLayout:
                     f"{config.preset!r} walks another pattern {base_params.phase_offsets}"
                 )
             self.gait_origin = np.append(self.gait_origin, position)
-        self._residual_scale = np.ones(len(self.gait_origin))
-        if config.pattern_action:
-            self._residual_scale[-1] = 2.0
+            # The pattern's residual spans the whole line: ±1 goes from end to end.
+            self._residual_scale = np.append(self._residual_scale, 2.0)
         self.reset()
 
     def reset(self) -> None:
@@ -198,7 +199,6 @@ class ActionLayout:
                 self._last_gait = x.copy()
                 k = len(cfg.gait_fields)
                 if cfg.gait_action == "residual":
-                    # The pattern's residual spans the whole line: ±1 goes from end to end.
                     x = x * self._residual_scale + self.gait_origin
                 y = np.clip(x, -1.0, 1.0)
                 # Fields at the origin keep the base value exactly (no normalisation round trip).

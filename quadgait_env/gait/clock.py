@@ -14,7 +14,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["GaitClock", "Ramp"]
+__all__ = ["GaitClock", "Ramp", "phase_step"]
+
+
+def phase_step(start: float, end: float) -> float:
+    """The signed change from phase ``start`` to ``end`` (cycles) the shorter way round the
+    cycle, in [-0.5, 0.5)."""
+    return (end - start + 0.5) % 1.0 - 0.5
 
 
 class Ramp:
@@ -99,8 +105,7 @@ class GaitClock:
         self.cycle_time.retarget(t, cycle_time_s, duration_s)
         for ramp, new in zip(self.offsets, phase_offsets, strict=True):
             now = ramp(t)
-            step = (new - now + 0.5) % 1.0 - 0.5
-            ramp.retarget(t, now + step, offsets_duration_s)
+            ramp.retarget(t, now + phase_step(now, new), offsets_duration_s)
 
     def advance(self, t: float) -> None:
         """Move the clock to time ``t`` (>= its time), integrating the phase exactly."""
