@@ -127,7 +127,7 @@ HEARTBEAT_S = 2
 GRACE_PERIOD_S = 10
 
 
-def _storage(url: str, attempts: int = 8) -> optuna.storages.BaseStorage:
+def _storage(url: str, attempts: int = 8) -> optuna.storages.RDBStorage:
     """The RDB storage at ``url``, with heartbeats. Workers started together may race to create a
     new database's schema; the loser sees an integrity or locking error and connects again."""
     from sqlalchemy.exc import IntegrityError, OperationalError
@@ -244,8 +244,8 @@ def _x0(config: SearchConfig) -> dict[str, float]:
 
 
 _COUNTED = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.RUNNING)
-#: The user attribute a worker's objective sets first: a running trial without it whose worker
-#: died never had a heartbeat either.
+#: The user attribute a worker's objective sets first, right after it records the trial's first
+#: heartbeat: a running trial without it whose worker died never had a heartbeat either.
 _STARTED = "started_by"
 
 
@@ -326,6 +326,10 @@ def run_search(
     name = study.study_name
 
     def objective(trial: optuna.Trial) -> float:
+        # Its first heartbeat before the mark: Optuna's heartbeat thread may not have written
+        # one yet, and a worker killed between the two would leave a marked trial that no
+        # check could ever find dead (the resumed search would wait on it for good).
+        store.record_heartbeat(trial._trial_id)
         trial.set_user_attr(_STARTED, f"{socket.gethostname()}:{os.getpid()}")
         x = [trial.suggest_float(f, -1.0, 1.0) for f in config.fields]
         if not _within_budget(study, trial, config.n_trials):

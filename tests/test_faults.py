@@ -216,3 +216,50 @@ def test_a_trial_killed_before_its_first_heartbeat_is_failed(
     states = {t.number: t.state for t in study.trials}
     assert states[orphan.number] is optuna.trial.TrialState.FAIL
     assert states[started.number] is optuna.trial.TrialState.RUNNING  # its heartbeat decides
+
+
+#: A worker that dies right after it marks its third trial as started, while Optuna's heartbeat
+#: thread is held back (a loaded machine): the trial must still be found dead.
+_DIES_AFTER_THE_MARK = """
+import os, runpy, sys, threading, time
+import optuna
+from agents import search
+
+record = optuna.storages.RDBStorage.record_heartbeat
+def late_from_the_thread(self, trial_id):
+    if threading.current_thread() is not threading.main_thread():
+        time.sleep(5)
+    record(self, trial_id)
+optuna.storages.RDBStorage.record_heartbeat = late_from_the_thread
+
+mark = optuna.Trial.set_user_attr
+def dying(self, key, value):
+    mark(self, key, value)
+    if key == search._STARTED and self.number == 2:
+        os._exit(9)
+optuna.Trial.set_user_attr = dying
+
+sys.argv = sys.argv[1:]
+runpy.run_path(sys.argv[0], run_name="__main__")
+"""
+
+
+def test_a_worker_killed_right_after_marking_its_trial_does_not_stall_the_resumed_search(
+    tmp_path: Path,
+) -> None:
+    config = tmp_path / "search.yml"
+    config.write_text(SEARCH)
+    run = tmp_path / "run"
+    args = ["--method", "cmaes", "--config", str(config), "--out", str(run)]
+    dead = subprocess.run(
+        [sys.executable, "-c", _DIES_AFTER_THE_MARK, *TRAIN[1:], *args],
+        env={**ENV, "PYTHONPATH": str(ROOT)},
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert dead.returncode == 9, dead.stderr[-2000:]
+    assert len(_complete(run)) == 2
+    again = subprocess.run([*TRAIN, *args], env=ENV, capture_output=True, text=True, timeout=120)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert len(_complete(run)) == 10
