@@ -161,7 +161,15 @@ def test_interrupted_training_leaves_a_resumable_run(tmp_path: Path) -> None:
         "--out",
         str(out),
     ]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Ctrl-C's default action in the run even where the suite itself ignores SIGINT (a suite
+    # started in the background by a shell inherits SIG_IGN, and so would the run).
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.monotonic() + 240
     while not (out / "tb").exists() and time.monotonic() < deadline:
         time.sleep(0.5)
