@@ -25,10 +25,17 @@ KEYS = {
     "robot_costs.py": {"walker_tick", "env_overhead"},
     "contextual_gait.py": {"task", "budget", "methods", "preset_ranking"},
     "tune_motions.py": {"shipped_score", "best_score", "best_table", "curve"},
+    "servo_figures.py": {"robot", "presets"},
 }
 
 #: Benchmarks run once more on the second robot.
-ROBOT_RUNS = ["walk_figures.py", "env_throughput.py", "premise.py", "learning_efficiency.py"]
+ROBOT_RUNS = [
+    "walk_figures.py",
+    "env_throughput.py",
+    "premise.py",
+    "learning_efficiency.py",
+    "servo_figures.py",
+]
 
 
 def test_every_benchmark_is_covered() -> None:

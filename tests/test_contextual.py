@@ -16,6 +16,7 @@ from quadgait_env.envs.actions import blend_pattern, pattern_position
 from quadgait_env.envs.tasks.track import Command
 from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
+from quadgait_env.presets import load_gait_presets
 
 
 def _held(env: gym.Env, twist: tuple[float, float, float]) -> None:
@@ -151,3 +152,33 @@ def test_gait_overrides_set_the_origin_of_residual_gait_actions() -> None:
 def test_bad_gait_overrides_name_the_field(overrides: dict, message: str) -> None:
     with pytest.raises(QuadGaitError, match=message):
         gym.make("QuadGait-Track-v0", gait_overrides=overrides)
+
+
+def test_walker_overrides_change_the_preset_s_walker_settings() -> None:
+    overrides = {
+        "air_path": "held",
+        "swing_speed_margin": 0.9,
+        "path": {"max_velocity": [0.2, 0.1, 1.0]},
+    }
+    env = gym.make("QuadGait-Speed-v0", preset="trot", walker_overrides=overrides)
+    env.reset(seed=0)
+    config = env.unwrapped.walker.config
+    assert (config.air_path, config.swing_speed_margin) == ("held", 0.9)
+    assert config.path.max_velocity == (0.2, 0.1, 1.0)
+    # The rest of the path limits stay the preset's.
+    preset = load_gait_presets("ers210")["trot"].walker
+    assert config.path.max_acceleration == preset.path.max_acceleration
+    env.step(np.zeros(env.action_space.shape))
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        ({"airpath": "held"}, "unknown walker_overrides field\\(s\\) \\['airpath'\\]"),
+        ({"air_path": "fast"}, "air path"),
+        ({"swing_speed_margin": -1.0}, "swing_speed_margin"),
+    ],
+)
+def test_bad_walker_overrides_name_the_field(overrides: dict, message: str) -> None:
+    with pytest.raises(QuadGaitError, match=message):
+        gym.make("QuadGait-Speed-v0", walker_overrides=overrides)

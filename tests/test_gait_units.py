@@ -8,12 +8,17 @@ import numpy as np
 import pytest
 
 from quadgait_env.constants import LEGS
-from quadgait_env.gait.air_path import plan_air_path
+from quadgait_env.errors import ConfigError, QuadGaitError
+from quadgait_env.gait.air_path import peak_speed_factor, plan_air_path
 from quadgait_env.gait.body_path import BodyPath
 from quadgait_env.gait.clock import GaitClock, Ramp
+from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
 from quadgait_env.gait.placement import place_foot, spread_factor
+from quadgait_env.gait.speed_limit import GaitSpeedLimit
 from quadgait_env.gait.walker import Walker
+from quadgait_env.gait.walker_types import WalkerConfig
+from quadgait_env.robots import ERS210
 
 DT = 0.008
 
@@ -107,6 +112,56 @@ def test_air_path_endpoints_apex_and_velocities() -> None:
     assert max(zs) == pytest.approx(0.02, abs=2e-3) and min(zs) >= -1e-12
 
 
+@pytest.mark.parametrize("ramp", [0.05, 0.3, 1.0])
+@pytest.mark.parametrize("ends", [((0.0, 0.0), (0.0, 0.0)), ((0.02, -0.01), (0.01, 0.03))])
+def test_the_held_air_path_is_c1_keeps_the_seed_s_apex_and_z_and_stays_within_its_peak(
+    ramp: float, ends: tuple[tuple[float, float], tuple[float, float]]
+) -> None:
+    start, target = np.array([0.1, 0.05, 0.0]), np.array([0.18, 0.07, 0.004])
+    u0, u1 = ends
+    seed = plan_air_path(start, target, 0.3, 0.02, 0.08, 0.06, u0, u1)
+    held = plan_air_path(start, target, 0.3, 0.02, 0.08, 0.06, u0, u1, ramp=ramp)
+    for u, at in ((0.0, start), (0.5, seed(0.5)), (1.0, target)):
+        np.testing.assert_allclose(held(u), at, atol=1e-15)
+    np.testing.assert_allclose(held(0.0, 1), seed(0.0, 1), atol=1e-12)
+    np.testing.assert_allclose(held(1.0, 1), seed(1.0, 1), atol=1e-12)
+    # C¹ at every joint of its pieces (the ramps' ends and the apex).
+    for a, b in zip(held.pieces[:-1], held.pieces[1:], strict=True):
+        assert a.t1 == pytest.approx(b.t0)
+        np.testing.assert_allclose(a(a.t1), b(b.t0), atol=1e-15)
+        np.testing.assert_allclose(a(a.t1, 1), b(b.t0, 1), atol=1e-12)
+    us = np.linspace(0.0, 1.0, 3001)
+    # z is the seed's.
+    np.testing.assert_allclose([held(u)[2] for u in us], [seed(u)[2] for u in us], atol=1e-15)
+    # With the foot at rest at both ends the (x, y) speed peaks at the derived factor of the
+    # mean, through the apex; the seed's halves at 4/3.
+    if ends[0] == (0.0, 0.0):
+        mean = float(np.hypot(*(target - start)[:2])) / 0.3
+        speeds = [float(np.hypot(*held(u, 1)[:2])) for u in us]
+        assert max(speeds) <= peak_speed_factor(ramp) * mean * (1 + 1e-12)
+        assert max(speeds) == pytest.approx(peak_speed_factor(ramp) * mean, rel=1e-6)
+        assert float(np.hypot(*held(0.5, 1)[:2])) == pytest.approx(max(speeds))
+        seed_peak = max(float(np.hypot(*seed(u, 1)[:2])) for u in us)
+        assert seed_peak == pytest.approx(peak_speed_factor() * mean, rel=1e-6)
+
+
+@pytest.mark.parametrize("ramp", [0.0, 1.5, float("nan")])
+def test_a_held_air_path_refuses_a_ramp_out_of_range(ramp: float) -> None:
+    with pytest.raises(QuadGaitError, match="ramp must be in"):
+        plan_air_path(np.zeros(3), np.ones(3), 0.3, 0.02, 0.08, 0.06, ramp=ramp)
+
+
+def test_the_gait_speed_limit_follows_the_air_path_s_peak() -> None:
+    """Servo-bound (the crawl), the accepted speed grows by the ratio of the relative peaks."""
+    params = GaitParams(beta=0.75, air_ramp=0.3)
+    seed = Walker(params=params).max_velocity()
+    held = Walker(params=params, config=WalkerConfig(air_path="held")).max_velocity()
+    ratio = (peak_speed_factor() / 0.25 - 1.0) / (peak_speed_factor(0.3) / 0.25 - 1.0)
+    assert held[0] / seed[0] == pytest.approx(ratio, rel=1e-9)
+    with pytest.raises(ConfigError, match="air path"):
+        WalkerConfig(air_path="fast")
+
+
 def test_placement_puts_the_foot_at_neutral_at_t2() -> None:
     path = BodyPath()
     path.request_velocity(0.0, (0.05, 0.01, 0.3))
@@ -144,3 +199,49 @@ def test_walker_feet_pass_neutral_mid_stance_on_a_steady_walk() -> None:
     assert len(errs) > 10
     # Within the distance of one tick of walking (the pitch is zero here).
     assert max(errs) < 0.03 * DT + 1e-6
+
+
+def test_the_lift_speed_peak_is_the_air_path_s_largest_vertical_speed() -> None:
+    from quadgait_env.gait.speed_limit import _lift_speed_peak
+
+    for air_s, height, lift, down in ((0.16, 0.012, 0.05, 0.07), (0.4, 0.03, 0.4, 0.0)):
+        path = plan_air_path(np.zeros(3), np.zeros(3), air_s, height, lift, down)
+        sampled = max(abs(path(u, 1)[2]) for u in np.linspace(0.0, 1.0, 20001))
+        assert _lift_speed_peak(air_s, height, lift, down) == pytest.approx(sampled, rel=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("pattern", "beta", "cycle_s", "twist"),
+    [
+        ("crawl", 0.75, 1.2, (10.0, 0.0, 0.0)),
+        ("crawl", 0.9, 1.6, (0.0, 0.0, 10.0)),
+        ("trot", 0.55, 0.5, (10.0, 0.0, 0.0)),
+        ("trot", 0.75, 1.0, (0.0, 10.0, 0.0)),
+    ],
+)
+def test_a_lift_planned_within_the_servos_leaves_the_rate_limit_almost_idle(
+    pattern: str, beta: float, cycle_s: float, twist: tuple[float, float, float]
+) -> None:
+    """At the fastest walk the gait accepts, over a sweep of β and cycle time: the servo-rate
+    limit clips a few percent of joint-ticks or more when the lift is the gait's, under 1 %
+    when it is planned within half the servos' speed (the step height lowered to fit)."""
+    params = GaitParams.for_pattern(pattern, beta=beta, cycle_time_s=cycle_s, sway_m=0.0)
+    shares = {}
+    for share in (None, 0.5):
+        walker = Walker(params=params, config=WalkerConfig(lift_servo_share=share))
+        walker.request(velocity=twist)
+        _run(walker, 2.0)
+        before = walker.counters.rate_limited
+        _run(walker, 8.0)
+        shares[share] = (walker.counters.rate_limited - before) / (12 * round(8.0 / DT))
+    assert shares[None] > 0.02
+    assert shares[0.5] < 0.01
+    limit = GaitSpeedLimit(LegKinematics(ERS210), WalkerConfig(lift_servo_share=0.5))
+    limit.update(params)
+    k, used = limit.lift(params)
+    assert 0.0 < k < 1.0 and used == pytest.approx(0.5)
+
+
+def test_lift_servo_share_is_checked() -> None:
+    with pytest.raises(ConfigError, match="lift_servo_share"):
+        WalkerConfig(lift_servo_share=1.5)

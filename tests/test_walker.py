@@ -117,13 +117,15 @@ def test_a_request_faster_than_the_gait_walks_is_clamped_and_reported() -> None:
     assert walker.target_twist()[0] > report.velocity_b[0]
 
 
-def test_turning_spreads_the_stance_at_the_next_placements() -> None:
+@pytest.mark.parametrize("fraction", [1.0, 0.5])
+def test_turning_spreads_the_stance_at_the_next_placements(fraction: float) -> None:
+    """The seed's spread: 20 % at the fastest turn the gait accepts, in proportion below it."""
     params = GaitParams(turn_spread=0.2)
     walker = Walker(params=params)
-    walker.request(velocity=(0.0, 0.0, 2.0))
-    omega = walker.target_twist()[2]
-    factor = 1.0 + 0.2 * min(1.0, abs(omega) / walker.config.path.max_velocity[2])
-    assert factor > 1.01
+    fastest = walker.max_velocity()[2]
+    walker.request(velocity=(0.0, 0.0, fraction * (2.0 if fraction == 1.0 else fastest)))
+    assert walker.target_twist()[2] == pytest.approx(fraction * fastest)
+    factor = 1.0 + 0.2 * fraction
     neutral = params.neutral_b()
     radii: dict[int, list[float]] = {i: [] for i in range(4)}
     for _ in range(round(4 * params.cycle_time_s / DT)):

@@ -16,8 +16,12 @@ from quadgait_env.constants import GRAVITY
 from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
 from quadgait_env.gait.motion import ROBOTS_WITH_MOTIONS
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
+from quadgait_env.gait.walker_types import WalkerConfig
 from quadgait_env.robots import ROBOTS, get_robot
 from quadgait_env.schema import check_keys, from_mapping
+
+#: The fields `EnvConfig.walker_overrides` may set.
+WALKER_SETTINGS = tuple(f.name for f in dataclasses.fields(WalkerConfig))
 
 __all__ = ["ActionMode", "CommandRanges", "EnvConfig", "TaskName"]
 
@@ -124,6 +128,8 @@ class EnvConfig:
         gait_overrides: gait parameters over the preset's (``{field: value}``, SI units; e.g. a
             search's best): the gait a residual action of 0 walks. The terrain's default
             height stays the preset's.
+        walker_overrides: walker settings over the preset's (`WalkerConfig` fields, e.g.
+            ``{"air_path": "held"}``; ``path`` merged key by key).
         servo_speed_scale: the robot's servo speed limits as a multiple of the recommended
             maxima (`RobotDescription.servo_speed_scale`: the walker, the motion engine and the
             simulated servos all move within them).
@@ -185,6 +191,7 @@ class EnvConfig:
     robot: str = "ers210"
     preset: str = "crawl"
     gait_overrides: Mapping[str, float] = field(default_factory=dict)
+    walker_overrides: Mapping[str, Any] = field(default_factory=dict)
     servo_speed_scale: float = 1.0
     agent_step_ticks: int = 4
     decision: str = "fixed"
@@ -275,6 +282,7 @@ class EnvConfig:
         for name, value in self.gait_overrides.items():
             check_choice("gait_overrides field", name, PARAM_BOUNDS)
             check_finite(f"gait_overrides[{name!r}]", value)
+        check_keys("walker_overrides field", self.walker_overrides, WALKER_SETTINGS)
         ranges = CommandRanges.from_value(self.command_ranges, self.robot)
         object.__setattr__(self, "command_ranges", ranges)
         if not isinstance(self.privileged_obs, bool):

@@ -154,9 +154,10 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         #: This episode's draw of the randomised properties.
         self.randomization = Randomization()
         self.model, self.data = self.sim.model, self.sim.data
-        max_velocity = np.array(preset.walker.path.max_velocity)
+        walker_config = preset.walker.updated(cfg.walker_overrides)
+        max_velocity = np.array(walker_config.path.max_velocity)
         self.actions = ActionLayout(cfg, self.base_params, max_velocity)
-        walker = Walker(robot, self.base_params, preset.walker)
+        walker = Walker(robot, self.base_params, walker_config)
         self.walker: Walker | None = walker if cfg.uses_walker else None
         self.motion: MotionEngine | None = MotionEngine(walker) if cfg.uses_motions else None
         self.controller = self._controller(walker)

@@ -183,8 +183,8 @@ def stance_rates_kernel(
     consts: npt.NDArray[np.float64],
     out: npt.NDArray[np.float64],
 ) -> int:
-    """Fills ``out`` (4, 3, 2) with the joint rates per unit paw velocity along each of the two
-    body-frame ``directions`` (3, 2) at the paw targets ``feet_b`` (4, 3): ``J⁻¹ d`` from the
+    """Fills ``out`` (4, 3, n) with the joint rates per unit paw velocity along each of the
+    body-frame ``directions`` (3, n) at the paw targets ``feet_b`` (4, 3): ``J⁻¹ d`` from the
     analytic Jacobian where the IK reaches the target; where it clamps (the map then projects
     onto the workspace), central differences of the clamped IK. Returns the clamped legs."""
     J = np.empty((3, 3))
@@ -206,7 +206,7 @@ def stance_rates_kernel(
                 scale = max(scale, abs(J[a, b]))
         singular = abs(det) < 1e-9 * scale * scale * scale
         n_clamped += clamped
-        for j in range(2):
+        for j in range(directions.shape[1]):
             dx, dy, dz = directions[0, j], directions[1, j], directions[2, j]
             if clamped or singular:
                 rp, ep, kp, _ = _leg_ik(bx + h * dx, by + h * dy, bz + h * dz, k_)

@@ -116,6 +116,9 @@ class GaitParams:
             the air (the crawl's centre-of-mass shift; cancels out for the trot).
         lift_velocity_mps, touchdown_velocity_mps: constant z speeds at pickup and set-down.
         neutral_phase: fraction of the stance at which the foot passes neutral (time t2).
+        air_ramp: with the held air path (`WalkerConfig.air_path` ``"held"``), the fraction of
+            each half of the swing spent accelerating to (or from) the held foot speed
+            (`gait.air_path`); unused by the seed's air path.
         phase_offsets: lift-off phase of each leg (LF, RF, LH, RH) in [0, 1).
     """
 
@@ -134,6 +137,7 @@ class GaitParams:
     lift_velocity_mps: float = 0.05
     touchdown_velocity_mps: float = 0.05
     neutral_phase: float = 0.5
+    air_ramp: float = 0.3
     phase_offsets: tuple[float, float, float, float] = GAIT_PATTERNS["crawl"]
 
     def __post_init__(self) -> None:

@@ -24,7 +24,13 @@ FloatArray = npt.NDArray[np.float64]
 
 
 def spread_factor(turn_spread: float, omega: float, omega_max: float) -> float:
-    """Lateral stance scale ``1 + turn_spread · min(1, |ω| / ω_max)`` (seed: up to +20 %)."""
+    """Lateral stance scale ``1 + turn_spread · min(1, |ω| / ω_max)`` (seed: up to +20 %);
+    ``omega_max`` is the fastest turn the gait accepts (a gait that accepts none, standing,
+    spreads fully for any turn)."""
+    if omega == 0.0:
+        return 1.0
+    if omega_max <= 0.0:
+        return 1.0 + turn_spread
     return 1.0 + turn_spread * min(1.0, abs(omega) / omega_max)
 
 

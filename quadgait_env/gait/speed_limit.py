@@ -3,7 +3,9 @@
 Each foot's stance velocity relative to the body is ``-(v + ω × n_i)`` at its neutral point
 ``n_i``. The air path must undo a stance of ``β T`` in ``(1 - β) T``; with the seed's
 two-segment Hermite path (feet at rest relative to the ground at both ends, apex velocity the
-mean velocity) its peak relative speed is ``|u| (4 / (3 (1 - β)) - 1)``, which must stay within
+mean velocity) its peak relative speed is ``|u| (4 / (3 (1 - β)) - 1)``, with the held profile
+``|u| (1 / ((1 - r/3) (1 - β)) - 1)`` for a ramp fraction ``r`` (`air_path.peak_speed_factor`:
+its foot holds ``1 / (1 - r/3)`` times the mean speed over the ground), which must stay within
 ``swing_speed_margin`` of what the servos allow in that direction at the neutral stance; and
 half a stance must stay within ``max_reach_m`` of neutral. The joint rates per unit foot velocity
 come from the analytic leg Jacobian at the neutral stance (`LegKinematics.jacobian`), in the
@@ -12,6 +14,12 @@ trunk frame of the gait's body height and pitch, divided by the servo speed limi
 lowered so far that the IK clamps), the rates are those of the clamped IK, by central
 differences (the projection onto the workspace has no simple closed-form derivative). Both are
 compiled (`gait._kernel.stance_rates_kernel`): a gait action may change the stance every step.
+
+The seed widens the stance in fast turns (§2.3, `placement.spread_factor`), by ``turn_spread``
+at the fastest turn the gait accepts, so a turn's lateral lever arms here are the spread ones:
+``ω*`` is the fastest turn in place with the stance widened by the whole ``turn_spread``, and a
+twist turning at ``ω`` is limited with the stance widened by ``turn_spread · min(1, |ω| / ω*)``
+at the requested ``ω`` (at least the spread it will walk with once scaled: never optimistic).
 """
 
 from __future__ import annotations
@@ -23,8 +31,10 @@ import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
 from quadgait_env.gait._kernel import pack_leg_constants, stance_rates_kernel
+from quadgait_env.gait.air_path import peak_speed_factor
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.params import GaitParams
+from quadgait_env.gait.placement import spread_factor
 from quadgait_env.gait.walker_types import WalkerConfig
 
 __all__ = ["GaitSpeedLimit"]
@@ -58,6 +68,13 @@ class GaitSpeedLimit:
         # trunk-level x and y axes.
         self._rates_x: list[tuple[float, ...]] = []
         self._rates_y: list[tuple[float, ...]] = []
+        # ... and along the vertical, and the largest of those over the legs and joints.
+        self._rates_z: list[tuple[float, ...]] = []
+        self._lift_load = 0.0
+        # `lift` by (air time, step height, pickup and set-down speeds).
+        self._lift: dict[tuple[float, float, float, float], tuple[float, float]] = {}
+        # `fastest_turn` by (β, cycle time, turn spread, air ramp), for the stance of `_key`.
+        self._fastest_turn: dict[tuple[float, float, float, float], float] = {}
 
     def update(self, params: GaitParams) -> None:
         """Re-derives the joint rates at the neutral stance of ``params`` if it changed."""
@@ -66,6 +83,7 @@ class GaitSpeedLimit:
         if key == self._key:
             return
         self._key = key
+        self._fastest_turn.clear()
         self.neutral = [(float(a), float(b)) for a, b in neutral_b]
         # The feet at neutral on the ground, in the trunk frame (the tick's transform of height
         # and pitch): level (x, y, paw radius - height) pitched nose down by the body pitch.
@@ -75,13 +93,53 @@ class GaitSpeedLimit:
         feet_b[:, 0] = cp * neutral_b[:, 0] - sp * lz
         feet_b[:, 1] = neutral_b[:, 1]
         feet_b[:, 2] = sp * neutral_b[:, 0] + cp * lz
-        # A foot velocity along the level x axis is (cos p, 0, sin p) in the trunk frame.
-        directions = np.array([[cp, 0.0], [0.0, 1.0], [sp, 0.0]])
-        rates = np.empty((N_LEGS, 3, 2))
+        # A foot velocity along the level x axis is (cos p, 0, sin p) in the trunk frame, along
+        # the vertical (-sin p, 0, cos p).
+        directions = np.array([[cp, 0.0, -sp], [0.0, 1.0, 0.0], [sp, 0.0, cp]])
+        rates = np.empty((N_LEGS, 3, 3))
         stance_rates_kernel(feet_b, directions, self._consts, rates)
         rates /= self._speed_max.reshape(N_LEGS, 3, 1)
         self._rates_x = [tuple(rates[i, :, 0].tolist()) for i in range(N_LEGS)]
         self._rates_y = [tuple(rates[i, :, 1].tolist()) for i in range(N_LEGS)]
+        self._rates_z = [tuple(rates[i, :, 2].tolist()) for i in range(N_LEGS)]
+        self._lift_load = float(np.max(np.abs(rates[:, :, 2])))
+        self._lift.clear()
+
+    def lift(self, params: GaitParams, air_s: float | None = None) -> tuple[float, float]:
+        """``(k, share)``: the factor on the step height and the pickup / set-down speeds that
+        keeps the air path's vertical motion within `WalkerConfig.lift_servo_share` of the
+        servos at the neutral stance (1 where it already is, or where the setting is off), and
+        the share of the most loaded servo the lift then takes (0 when off). ``air_s``: the air
+        time (default the gait's ``(1 - β) T``). Call `update` with ``params`` first."""
+        share = self._config.lift_servo_share
+        if share is None:
+            return 1.0, 0.0
+        if air_s is None:
+            air_s = (1.0 - params.beta) * params.cycle_time_s
+        key = (air_s, params.step_height_m, params.lift_velocity_mps, params.touchdown_velocity_mps)
+        cached = self._lift.get(key)
+        if cached is None:
+            peak = _lift_speed_peak(air_s, *key[1:]) if air_s > 0.0 else 0.0
+            need = self._lift_load * peak
+            k = 1.0 if need <= share else share / need
+            if len(self._lift) > 64:
+                self._lift.clear()
+            cached = self._lift[key] = (k, k * need)
+        return cached
+
+    def fastest_turn(self, params: GaitParams) -> float:
+        """``ω*``, rad/s: the fastest turn in place the gait walks (within the body path's limit),
+        its stance widened by the whole ``turn_spread``; 0 for a gait whose feet do not lift.
+        Call `update` with ``params`` first."""
+        key = (params.beta, params.cycle_time_s, params.turn_spread, params.air_ramp)
+        cached = self._fastest_turn.get(key)
+        if cached is None:
+            limit = self._config.path.max_velocity[2]
+            cached = limit * self._scale(0.0, 0.0, limit, params, 1.0 + params.turn_spread)
+            if len(self._fastest_turn) > 64:  # a gait action may change β every step
+                self._fastest_turn.clear()
+            self._fastest_turn[key] = cached
+        return cached
 
     def scale(
         self,
@@ -96,17 +154,27 @@ class GaitSpeedLimit:
         vx, vy, w = (float(v) for v in np.asarray(twist, dtype=np.float64).reshape(3))
         if vx == 0.0 and vy == 0.0 and w == 0.0:
             return 1.0
+        spread = 1.0
+        if w != 0.0 and params.turn_spread != 0.0:
+            spread = spread_factor(params.turn_spread, w, self.fastest_turn(params))
+        return self._scale(vx, vy, w, params, spread)
+
+    def _scale(self, vx: float, vy: float, w: float, params: GaitParams, spread: float) -> float:
+        """`scale` with the neutral points' lateral lever arm for the turn widened by ``spread``."""
         cfg = self._config
         swing = 1.0 - params.beta
         if swing < cfg.min_swing_fraction:
             return 0.0
-        peak = 4.0 / (3.0 * swing) - 1.0
+        if cfg.lift_servo_share is not None:
+            return self._scale_within_servos(vx, vy, w, params, spread)
+        ramp = params.air_ramp if cfg.air_path == "held" else None
+        peak = peak_speed_factor(ramp) / swing - 1.0
         stance_s = params.beta * params.cycle_time_s
         scale = 1.0
         for (nx, ny), rates_x, rates_y in zip(
             self.neutral, self._rates_x, self._rates_y, strict=True
         ):
-            ux, uy = vx - w * ny, vy + w * nx
+            ux, uy = vx - w * ny * spread, vy + w * nx
             speed = math.hypot(ux, uy)
             if speed < 1e-12:
                 continue
@@ -117,3 +185,58 @@ class GaitSpeedLimit:
                 scale = min(scale, cfg.swing_speed_margin / (load * speed * peak))
             scale = min(scale, 2.0 * cfg.max_reach_m / (speed * stance_s))
         return scale
+
+    def _scale_within_servos(
+        self, vx: float, vy: float, w: float, params: GaitParams, spread: float
+    ) -> float:
+        """`_scale` with the lift planned within the servos: each servo's horizontal load gets
+        what the (scaled) lift leaves of the margin, joint by joint."""
+        cfg = self._config
+        swing = 1.0 - params.beta
+        ramp = params.air_ramp if cfg.air_path == "held" else None
+        peak = peak_speed_factor(ramp) / swing - 1.0
+        stance_s = params.beta * params.cycle_time_s
+        k, _ = self.lift(params)
+        lift_peak = k * _lift_speed_peak(
+            swing * params.cycle_time_s,
+            params.step_height_m,
+            params.lift_velocity_mps,
+            params.touchdown_velocity_mps,
+        )
+        scale = 1.0
+        for (nx, ny), rx, ry, rz in zip(
+            self.neutral, self._rates_x, self._rates_y, self._rates_z, strict=True
+        ):
+            ux, uy = vx - w * ny * spread, vy + w * nx
+            speed = math.hypot(ux, uy)
+            if speed < 1e-12:
+                continue
+            dx, dy = ux / speed, uy / speed
+            for a, b, c in zip(rx, ry, rz, strict=True):
+                load = abs(a * dx + b * dy) * speed * peak
+                left = cfg.swing_speed_margin - abs(c) * lift_peak
+                if left <= 0.0:
+                    return 0.0
+                if load > 1e-9:
+                    scale = min(scale, left / load)
+            scale = min(scale, 2.0 * cfg.max_reach_m / (speed * stance_s))
+        return scale
+
+
+def _lift_speed_peak(air_s: float, height: float, lift: float, touchdown: float) -> float:
+    """The largest vertical foot speed of the seed's z profile (`air_path`): a cubic Hermite up
+    to ``height`` over the first half of ``air_s`` from ``lift`` m/s to rest, and down from rest
+    to ``-touchdown`` m/s over the second. Each half's speed is a quadratic in its time: its
+    largest magnitude is at an end or at its vertex."""
+    half = air_s / 2.0
+    peak = 0.0
+    for p0, p1, m0, m1 in ((0.0, height, lift, 0.0), (height, 0.0, 0.0, -touchdown)):
+        # z'(s) H = 6 (p1 - p0)(s - s²) + m0 H (1 - 4 s + 3 s²) + m1 H (3 s² - 2 s)
+        d, a0, a1 = 6.0 * (p1 - p0) / half, m0, m1
+        # z'(s) = c2 s² + c1 s + c0
+        c2, c1, c0 = -d + 3.0 * a0 + 3.0 * a1, d - 4.0 * a0 - 2.0 * a1, a0
+        candidates = [0.0, 1.0]
+        if c2 != 0.0 and 0.0 < -c1 / (2.0 * c2) < 1.0:
+            candidates.append(-c1 / (2.0 * c2))
+        peak = max(peak, *(abs((c2 * t + c1) * t + c0) for t in candidates))
+    return peak

@@ -72,7 +72,6 @@ class Walker:
         self.on_stitch: Callable[[StitchEvent], None] | None = None
         self._path = BodyPath(self.config.path)
         self._legs = Legs()
-        self._omega_max = self.config.path.max_velocity[2]
         self._leg_constants = pack_leg_constants(self.kinematics)
         self._speed_limit = GaitSpeedLimit(self.kinematics, self.config, self._leg_constants)
         self._step_dt, self._step_max = 0.0, self.robot.servo_step_max(0.0)[: 3 * N_LEGS]
@@ -325,17 +324,20 @@ class Walker:
         t1, t2 = t + dt1, t + max(dt2, dt1)
         nx, ny = self._speed_limit.neutral[i]
         omega = self._path.pose_velocity(t2)[5]
-        neutral = (nx, ny * spread_factor(p.turn_spread, omega, self._omega_max))
+        fastest = self._speed_limit.fastest_turn(p)
+        neutral = (nx, ny * spread_factor(p.turn_spread, omega, fastest))
         placement = place_foot(self._path, t1, t2, neutral, self.config.max_reach_m)
         if placement.clamped:
             self._clamped_placements += 1
+        k, _ = self._speed_limit.lift(p, dt1)
         return plan_air_path(
             self._legs.feet_w[i],
             placement.target_w,
             dt1,
-            p.step_height_m,
-            p.lift_velocity_mps,
-            p.touchdown_velocity_mps,
+            k * p.step_height_m,
+            k * p.lift_velocity_mps,
+            k * p.touchdown_velocity_mps,
+            ramp=p.air_ramp if self.config.air_path == "held" else None,
         )
 
     def _output(self, psi: list[float], dt: float | None = None) -> WalkerOutput:

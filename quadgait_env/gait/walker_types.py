@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -12,9 +12,12 @@ import numpy.typing as npt
 from quadgait_env.errors import ConfigError, check_choice, check_in_range
 from quadgait_env.gait.body_path import BodyPathLimits
 from quadgait_env.robots import RobotDescription, get_robot
-from quadgait_env.schema import from_mapping
+from quadgait_env.schema import check_keys, from_mapping
 
-__all__ = ["StitchEvent", "WalkerConfig", "WalkerCounters", "WalkerOutput"]
+__all__ = ["AIR_PATHS", "StitchEvent", "WalkerConfig", "WalkerCounters", "WalkerOutput"]
+
+#: Air-path profiles (`WalkerConfig.air_path`).
+AIR_PATHS = ("seed", "held")
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -48,6 +51,16 @@ class WalkerConfig:
         swing_speed_margin: the gait speed limit (`Walker.gait_speed_scale`) keeps the air
             path's peak foot speed at this fraction of what the servos allow at the neutral
             stance (the rest is headroom for the lift and for poses away from neutral).
+        air_path: ``"seed"`` (default): the seed's two cubic Hermite halves; ``"held"``: the
+            same halves, apex and z with the horizontal foot speed held through the apex after
+            a short ramp (`GaitParams.air_ramp`), a lower peak for the same stride
+            (`gait.air_path`; the gait speed limit uses each profile's own peak).
+        lift_servo_share: None (default): the air path lifts the foot as the gait asks and the
+            gait speed limit counts its horizontal speed only; a fraction in [0.05, 0.95]: the
+            lift is planned within the servos (`gait.speed_limit`): the step height and the
+            pickup / set-down speeds are scaled down so that the vertical motion alone takes at
+            most this share of the servos' speed at the neutral stance, and the horizontal
+            speed limit gets what the lift leaves of ``swing_speed_margin``.
     """
 
     path: BodyPathLimits = field(default_factory=BodyPathLimits)
@@ -59,6 +72,8 @@ class WalkerConfig:
     schedule: str = "fixed"
     schedule_cycle_time_s: tuple[float, float] = (1.2, 1.5)
     ball_foot_rolling: bool = False
+    air_path: str = "seed"
+    lift_servo_share: float | None = None
 
     def __post_init__(self) -> None:
         check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
@@ -67,6 +82,9 @@ class WalkerConfig:
         check_in_range("min_swing_fraction", self.min_swing_fraction, 0.0, 0.5)
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
         check_choice("walker schedule", self.schedule, ("fixed", "seed"))
+        check_choice("air path", self.air_path, AIR_PATHS)
+        if self.lift_servo_share is not None:
+            check_in_range("lift_servo_share", self.lift_servo_share, 0.05, 0.95)
         if not isinstance(self.ball_foot_rolling, bool):
             raise ConfigError(
                 f"ball_foot_rolling must be True or False, got {self.ball_foot_rolling!r}"
@@ -91,6 +109,17 @@ class WalkerConfig:
             else:
                 merged[key] = value
         return cls.from_dict(merged)
+
+    def updated(self, values: Mapping[str, Any]) -> WalkerConfig:
+        """These settings with ``values`` over them (``path`` merged key by key), validated as
+        `from_dict` validates."""
+        check_keys("walker setting", values, [f.name for f in fields(self)])
+        merged: dict[str, Any] = {f.name: getattr(self, f.name) for f in fields(self)}
+        for key, value in values.items():
+            if key == "path" and isinstance(value, Mapping):
+                value = {**asdict(self.path), **value}
+            merged[key] = value
+        return WalkerConfig.from_dict(merged)
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any]) -> WalkerConfig:

@@ -49,6 +49,7 @@ ERS210_GAIT_BOUNDS: Final = {
     "lift_velocity_mps": (0.0, 0.6),
     "touchdown_velocity_mps": (0.0, 0.6),
     "neutral_phase": (0.2, 0.8),
+    "air_ramp": (0.05, 1.0),
 }
 
 #: The ERS-210-like reference robot.

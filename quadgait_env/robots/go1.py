@@ -48,6 +48,7 @@ GO1_GAIT_BOUNDS: Final = {
     "lift_velocity_mps": (0.0, 1.5),
     "touchdown_velocity_mps": (0.0, 1.5),
     "neutral_phase": (0.2, 0.8),
+    "air_ramp": (0.05, 1.0),
 }
 
 #: (3,) the home pose of each leg, rotator / elevator / knee, rad (Unitree's 0.9 / 0 / -1.8).
