@@ -8,8 +8,10 @@
 2. The transition program (scripted tour + 60 s of random transitions) over several seeds: falls,
    transitions, the largest jump of the planned body velocity at a stitch, foot slip.
 3. Turning in place and on an arc: measured ω against the accepted request at steady state.
-4. The stance spread at each preset's fastest accepted turn in place: the mean |y| of the paws
-   in contact over that of the robot standing (the seed's spread: up to +20 % in fast turns).
+4. The stance spread at each preset's fastest accepted turn in place (the seed's spread: +20 %
+   there): at the placements, each stance foot's lateral offset in the planned body frame as it
+   passes its neutral point over the neutral point's; and in MuJoCo, the mean |y| of the paws in
+   contact over that of the robot standing.
 5. The walker's ``tick`` cost against the physics of one control period (four 2 ms steps),
    measured side by side in one run.
 """
@@ -131,14 +133,36 @@ def spread(preset: GaitPreset, seconds: float = 6.0) -> dict[str, float]:
     fastest = float(ws.walker.max_velocity()[2])
     ws.walker.request(velocity=(0.0, 0.0, fastest))
     ws.run(3.0)
+    placed = _placement_spread(ws, seconds)
     turning = width(ws, round(seconds / ws.control_dt))
     return {
         "fastest_turn_radps": fastest,
         "turn_spread": preset.params.turn_spread,
+        "placement_spread_factor": float(np.mean(placed)),
+        "placement_spread_min": float(np.min(placed)),
+        "placement_spread_max": float(np.max(placed)),
         "width_standing_m": still,
         "width_turning_m": turning,
         "spread_factor": turning / still,
     }
+
+
+def _placement_spread(ws: WalkerSim, seconds: float) -> list[float]:
+    """Each stance foot's |y| in the planned body frame as its leg passes the neutral point of
+    its stance, over the neutral point's |y| (the placement's spread)."""
+    params = ws.walker.params
+    neutral_y = np.abs(params.neutral_b()[:, 1])
+    at = 1.0 - params.beta + params.beta * params.neutral_phase
+    before = ws.last.leg_phase.copy()
+    factors = []
+    for _ in range(round(seconds / ws.control_dt)):
+        out = ws.tick()
+        for i in range(len(neutral_y)):
+            if out.down[i] and before[i] < at <= out.leg_phase[i]:
+                foot = to_body(out.feet_w[i, :2] - out.body_pose[:2], float(out.body_pose[2]))
+                factors.append(abs(float(foot[1])) / neutral_y[i])
+        before = out.leg_phase.copy()
+    return factors
 
 
 def tick_cost(preset: GaitPreset, ticks: int = 3000) -> dict[str, float]:
@@ -234,8 +258,10 @@ def main() -> None:
     results["spread"] = spreads
     for name, r in spreads.items():
         print(
-            f"spread {name:<11} at {r['fastest_turn_radps']:.3f} rad/s: stance x"
-            f"{r['spread_factor']:.3f} (turn_spread {r['turn_spread']:.2f})"
+            f"spread {name:<11} at {r['fastest_turn_radps']:.3f} rad/s: placements x"
+            f"{r['placement_spread_factor']:.3f} ({r['placement_spread_min']:.3f}-"
+            f"{r['placement_spread_max']:.3f}), paws in contact x{r['spread_factor']:.3f} "
+            f"(turn_spread {r['turn_spread']:.2f})"
         )
 
     tc = tick_cost(presets["crawl"], ticks)

@@ -10,6 +10,19 @@ QuadGait-Speed-v0:
   sigma0: 0.1
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
 
+# The walker's speed record (train.py --method cmaes --variant record): the held air path (its
+# foot speed held through the apex, a lower peak for the same stride) from the hand-tuned trot,
+# searched with its ramp and the neutral stance's reach; 20 s episodes (gaits that fall late).
+QuadGait-Speed-v0-record:
+  n_trials: 300
+  episodes: 3
+  episode_steps: 625
+  preset: trot
+  objective: speed
+  sigma0: 0.1
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m]
+  env_kwargs: {walker_overrides: {air_path: held}}
+
 # The Go1-scale robot (train.py --method cmaes --variant go1): from the trot opened to 2.2 m/s,
 # which falls from some starts; the result is presets/go1.yaml's trot_tuned.
 QuadGait-Speed-v0-go1:
