@@ -11,10 +11,11 @@ from quadgait_env.constants import LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.gait.air_path import peak_speed_factor, plan_air_path
 from quadgait_env.gait.body_path import BodyPath
-from quadgait_env.gait.clock import GaitClock, Ramp
+from quadgait_env.gait.clock import GaitClock, Ramp, SmoothRamp
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
 from quadgait_env.gait.placement import place_foot, spread_factor
+from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
 from quadgait_env.gait.walker import Walker
 from quadgait_env.gait.walker_types import WalkerConfig
@@ -245,3 +246,57 @@ def test_a_lift_planned_within_the_servos_leaves_the_rate_limit_almost_idle(
 def test_lift_servo_share_is_checked() -> None:
     with pytest.raises(ConfigError, match="lift_servo_share"):
         WalkerConfig(lift_servo_share=1.5)
+
+
+def test_a_smooth_ramp_is_c1_through_retargets_and_never_overshoots_its_target() -> None:
+    ramp = SmoothRamp(0.0)
+    rng = np.random.default_rng(3)
+    t, events = 0.0, []
+    for _ in range(12):
+        t += float(rng.uniform(0.02, 0.5))
+        events.append((t, float(rng.uniform(-1.0, 1.0)), float(rng.uniform(0.2, 0.6))))
+    ts = np.arange(0.0, t + 1.0, 1e-4)
+    values, rates, k = [], [], 0
+    for now in ts:
+        while k < len(events) and events[k][0] <= now:
+            before = (ramp(now), ramp(now, 1))
+            ramp.retarget(now, events[k][1], events[k][2])
+            # No step in value or rate at a retarget.
+            assert ramp(now) == pytest.approx(before[0], abs=1e-12)
+            assert ramp(now, 1) == pytest.approx(before[1], abs=1e-9)
+            k += 1
+        values.append(ramp(float(now)))
+        rates.append(ramp(float(now), 1))
+    # Between retargets the rate is the value's derivative.
+    np.testing.assert_allclose(np.gradient(values, ts)[1:-1], rates[1:-1], atol=5e-2)
+    # Once the last ramp is over: at its target, at rest.
+    assert ramp(ts[-1]) == events[-1][1] and ramp(ts[-1], 1) == 0.0
+    # Moving toward a near target fast, it lands on it instead of overshooting.
+    fast = SmoothRamp(0.0)
+    fast.retarget(0.0, 1.0, 0.2)  # peak rate 7.5 / s
+    fast.retarget(0.1, 0.6, 1.0)
+    path = [fast(u) for u in np.linspace(0.1, 1.2, 500)]
+    assert max(path) <= 0.6 + 1e-12 and fast(fast.end_time) == 0.6
+
+
+def test_the_commanded_trunk_velocity_has_no_step_through_gait_changes() -> None:
+    """Over the transition program (β, cycle time, height and sway changes, crawl <-> trot),
+    the commanded trunk (the body path shifted by the sway) changes its velocity per tick by
+    little more than the body path's own largest change (0.040 m/s with linear ramps)."""
+    walker = Walker()
+    tour, events = walker_program(walker, np.random.default_rng(0), 40.0)
+    player = ProgramPlayer(tour + events)
+    trunk, planned = [], []
+    while walker.t < 60.0:
+        player(walker)
+        out = walker.tick(DT)
+        x, y, th = out.body_pose.tolist()
+        ox, oy = out.trunk_offset_b.tolist()
+        trunk.append(
+            (x + math.cos(th) * ox - math.sin(th) * oy, y + math.sin(th) * ox + math.cos(th) * oy)
+        )
+        planned.append(out.body_velocity[:2])
+    velocity = np.diff(np.array(trunk), axis=0) / DT
+    trunk_step = float(np.max(np.linalg.norm(np.diff(velocity, axis=0), axis=1)))
+    path_step = float(np.max(np.linalg.norm(np.diff(np.array(planned), axis=0), axis=1)))
+    assert trunk_step < 1.6 * path_step < 0.01

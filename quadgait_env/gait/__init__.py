@@ -16,7 +16,7 @@ from quadgait_env.gait.body_path import (
     StitchReport,
     arc_state,
 )
-from quadgait_env.gait.clock import GaitClock, Ramp
+from quadgait_env.gait.clock import GaitClock, Ramp, SmoothRamp
 from quadgait_env.gait.kinematics import IKResult, LegKinematics
 from quadgait_env.gait.legs import Legs, LegsSnapshot, LegState
 from quadgait_env.gait.params import (
@@ -70,6 +70,7 @@ __all__ = [
     "PolySegment",
     "ProgramPlayer",
     "Ramp",
+    "SmoothRamp",
     "StitchEvent",
     "StitchReport",
     "Walker",

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["GaitClock", "Ramp", "phase_step"]
+__all__ = ["GaitClock", "Ramp", "SmoothRamp", "phase_step"]
 
 
 def phase_step(start: float, end: float) -> float:
@@ -63,6 +63,63 @@ class Ramp:
         self._t0 = float(t)
         self.target = float(target)
         self._duration = max(0.0, float(duration_s)) if target != self._start else 0.0
+
+
+class SmoothRamp:
+    """A scalar that moves C¹ from its current value and rate to a target over a duration: a
+    cubic Hermite from ``(value, rate)`` now to ``(target, 0)``, so a retarget mid-way bends the
+    motion without a step in its rate (the trunk's height, pitch and sway: a linear ramp steps
+    the commanded trunk velocity where it starts and ends).
+
+    A rate toward the target too fast to stop on it in the duration (``|rate| D > 3 |Δ|``, where
+    the cubic would overshoot) shortens the ramp to ``3 |Δ| / |rate|``, which lands on the target
+    with its rate still continuous. A zero duration jumps.
+
+    Args:
+        value: the initial (and target) value.
+        t: the time it holds from.
+    """
+
+    __slots__ = ("_duration", "_rate", "_start", "_t0", "target")
+
+    def __init__(self, value: float, t: float = 0.0) -> None:
+        self._start = float(value)
+        self._rate = 0.0
+        self.target = float(value)
+        self._t0 = float(t)
+        self._duration = 0.0
+
+    @property
+    def end_time(self) -> float:
+        """When the ramp reaches its target, s."""
+        return self._t0 + self._duration
+
+    def __call__(self, t: float, nu: int = 0) -> float:
+        """The value (``nu=0``) or its rate per second (1) at time ``t``."""
+        d = self._duration
+        if t >= self._t0 + d or d <= 0.0:
+            return self.target if nu == 0 else 0.0
+        if t <= self._t0:
+            return self._start if nu == 0 else self._rate
+        s = (t - self._t0) / d
+        gap, m0 = self.target - self._start, self._rate * d
+        if nu == 0:
+            # (2s³ - 3s² + 1) p0 + (s³ - 2s² + s) m0 + (3s² - 2s³) p1
+            return self._start + gap * s * s * (3.0 - 2.0 * s) + m0 * s * (1.0 - s) * (1.0 - s)
+        return (6.0 * gap * s * (1.0 - s) + m0 * (1.0 - s) * (1.0 - 3.0 * s)) / d
+
+    def retarget(self, t: float, target: float, duration_s: float) -> None:
+        """Ramp from the value and rate at ``t`` to ``target`` over ``duration_s``."""
+        value, rate = self(t), self(t, 1)
+        self._start, self._rate, self._t0 = value, rate, float(t)
+        self.target = float(target)
+        gap = self.target - value
+        duration = max(0.0, float(duration_s))
+        if gap * rate > 0.0 and abs(rate) * duration > 3.0 * abs(gap):
+            duration = 3.0 * abs(gap) / abs(rate)
+        if gap == 0.0 and rate == 0.0:
+            duration = 0.0
+        self._duration = duration
 
 
 class GaitClock:

@@ -7,8 +7,9 @@ hull of every known robot's bounds, so that its numbers are plausible for some r
 `to_normalized` / `from_normalized` are the only places that map agent actions to physical
 values and back.
 
-Which parameters change how (seed §2.3): β, cycle time, body height, pitch, sway and the phase
-offsets are *interpolated* linearly by the walker (no phase jump, no body jump); the step height,
+Which parameters change how (seed §2.3): β, cycle time and the phase offsets are *interpolated*
+linearly by the walker's clock (no phase jump), body height, pitch and sway C¹ (no body jump, no
+step in the trunk's velocity: `clock.SmoothRamp`); the step height,
 the pickup / set-down velocities, the neutral stance and the spread are *replaced* and take
 effect at the next lift-off, because a foot on the ground cannot move (no slip).
 """

@@ -10,9 +10,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from quadgait_env.gait.clock import SmoothRamp, phase_step
 from quadgait_env.gait.params import GaitParams
 
-__all__ = ["support_shift", "unit_neutrals"]
+__all__ = ["Sway", "support_shift", "unit_neutrals"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -51,3 +52,42 @@ def support_shift(
         sx -= bump * nx
         sy -= bump * ny
     return amplitude_m * sx, amplitude_m * sy
+
+
+class Sway:
+    """The trunk's shift of a walker (`support_shift`), its inputs moving C¹ through gait changes.
+
+    Args:
+        params: the gait in force.
+        t: the time it holds from, s.
+    """
+
+    def __init__(self, params: GaitParams, t: float) -> None:
+        self._amplitude = SmoothRamp(params.sway_m, t)
+        self._beta = SmoothRamp(params.beta, t)
+        self._offsets = [SmoothRamp(o, t) for o in params.phase_offsets]
+        self._dirs = unit_neutrals(params)
+        self._settled_at = t
+
+    def retarget(self, t: float, params: GaitParams, duration_s: float, cycles_s: float) -> None:
+        """Toward the gait ``params`` from ``t``: amplitude and β over ``duration_s``, the phase
+        offsets (the shorter way round) over ``cycles_s``, as the walker's clock."""
+        self._amplitude.retarget(t, params.sway_m, duration_s)
+        self._beta.retarget(t, params.beta, duration_s)
+        for ramp, new in zip(self._offsets, params.phase_offsets, strict=True):
+            now = ramp(t)
+            ramp.retarget(t, now + phase_step(now, new), cycles_s)
+        self._dirs = unit_neutrals(params)
+        ramps = (self._amplitude, self._beta, *self._offsets)
+        self._settled_at = max(r.end_time for r in ramps)
+
+    def __call__(self, t: float, phase: float) -> tuple[float, float]:
+        """Body-frame (x, y) shift at time ``t`` with the clock at ``phase`` (cycles), m."""
+        if t >= self._settled_at:  # the per-tick case: no change under way
+            amplitude = self._amplitude.target
+            if amplitude == 0.0:
+                return 0.0, 0.0
+            psi = [phase - ramp.target for ramp in self._offsets]
+            return support_shift(amplitude, self._beta.target, self._dirs, psi)
+        psi = [phase - ramp(t) for ramp in self._offsets]
+        return support_shift(self._amplitude(t), self._beta(t), self._dirs, psi)

@@ -26,14 +26,14 @@ from quadgait_env.frames import to_body_xy, to_world_xy
 from quadgait_env.gait._kernel import OUT, OUT_SIZE, pack_leg_constants, tick_kernel
 from quadgait_env.gait.air_path import AirPath, plan_air_path
 from quadgait_env.gait.body_path import BodyPath, StitchReport
-from quadgait_env.gait.clock import GaitClock, Ramp
+from quadgait_env.gait.clock import GaitClock, SmoothRamp
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.legs import Legs, LegsSnapshot
 from quadgait_env.gait.params import GaitParams, check_params
 from quadgait_env.gait.placement import place_foot, spread_factor
 from quadgait_env.gait.schedule import scheduled_params
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
-from quadgait_env.gait.sway import support_shift, unit_neutrals
+from quadgait_env.gait.sway import Sway
 from quadgait_env.gait.walker_types import StitchEvent, WalkerConfig, WalkerCounters, WalkerOutput
 from quadgait_env.robots import RobotDescription, get_robot
 
@@ -96,10 +96,9 @@ class Walker:
         self._path.reset(t, pose)
         self._t = float(t)
         self._clock = GaitClock(p.beta, p.cycle_time_s, p.phase_offsets, t)
-        self._height = Ramp(p.body_height_m, t)
-        self._pitch = Ramp(p.body_pitch_rad, t)
-        self._sway = Ramp(p.sway_m, t)
-        self._neutral_dirs = unit_neutrals(p)
+        self._height = SmoothRamp(p.body_height_m, t)
+        self._pitch = SmoothRamp(p.body_pitch_rad, t)
+        self._sway = Sway(p, t)
         self._requested: FloatArray | None = None
         x, y, th = self._path.evaluate(t)
         c, s = math.cos(th), math.sin(th)
@@ -265,8 +264,9 @@ class Walker:
     def set_params(self, params: GaitParams) -> None:
         """New gait parameters from now.
 
-        β, cycle time, body height, pitch and sway are interpolated linearly over
-        ``config.param_transition_s``; phase offsets over ``config.pattern_transition_cycles``
+        β and cycle time are interpolated linearly over ``config.param_transition_s``, body
+        height, pitch and sway C¹ over it (`clock.SmoothRamp`; the sway's own β and phase
+        offsets too, `sway.Sway`); phase offsets over ``config.pattern_transition_cycles``
         cycles; the rest replace at once and take effect at each leg's next lift-off.
         """
         check_params(params, self.robot)
@@ -294,8 +294,7 @@ class Walker:
         self._clock.set_timing(params.beta, params.cycle_time_s, params.phase_offsets, span, cycles)
         self._height.retarget(t, params.body_height_m, span)
         self._pitch.retarget(t, params.body_pitch_rad, span)
-        self._sway.retarget(t, params.sway_m, span)
-        self._neutral_dirs = unit_neutrals(params)
+        self._sway.retarget(t, params, span, cycles)
         self.params = params
 
     # ------------------------------------------------------------------ tick
@@ -345,9 +344,7 @@ class Walker:
         # which each output field is a view (a fresh buffer per tick: outputs never alias).
         t = self._t
         pose_velocity = self._path.pose_velocity(t)
-        shift_x, shift_y = support_shift(
-            self._sway(t), self._clock.beta(t), self._neutral_dirs, psi
-        )
+        shift_x, shift_y = self._sway(t, self._clock.phase)
         height = self._height(t)
         pitch = self._pitch(t)
         limit = dt is not None and self._has_q

@@ -29,8 +29,8 @@ class WalkerConfig:
 
     Attributes:
         path: limits and order of the body path.
-        param_transition_s: duration of the linear interpolation of β, cycle time, body height,
-            pitch and sway after `Walker.set_params`.
+        param_transition_s: duration of the interpolation of β and cycle time (linear) and of
+            body height, pitch and sway (C¹) after `Walker.set_params`.
         pattern_transition_cycles: a change of phase offsets (gait pattern) is interpolated over
             this many cycles (>= 1 keeps every leg's phase moving forward).
         max_reach_m: the farthest a placement may put a foot from its neutral point (body frame
