@@ -26,6 +26,7 @@ KEYS = {
     "contextual_gait.py": {"task", "budget", "methods", "preset_ranking"},
     "tune_motions.py": {"shipped_score", "best_score", "best_table", "curve"},
     "servo_figures.py": {"robot", "presets"},
+    "adversarial.py": {"minutes", "bang_bang_share", "walker_overrides", "presets"},
 }
 
 #: Benchmarks run once more on the second robot.
