@@ -40,6 +40,7 @@ from quadgait_env.gait import Walker
 from quadgait_env.gait.air_path import plan_air_path
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.program import ProgramPlayer, walker_program
+from quadgait_env.gait.swing import swing_timing
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import GaitPreset, load_gait_presets
 from quadgait_env.robots import RobotDescription, get_robot
@@ -48,19 +49,19 @@ from quadgait_env.robots import RobotDescription, get_robot
 DT = 0.008
 
 
-#: The walker set-ups compared: (air path, lift servo share) by name.
-VARIANTS: dict[str, tuple[str, float | None]] = {
-    "seed": ("seed", None),
-    "held": ("held", None),
-    "seed_lift_0.5": ("seed", 0.5),
-    "held_lift_0.5": ("held", 0.5),
+#: The walker set-ups compared: walker settings over each preset's, by name.
+VARIANTS: dict[str, dict[str, Any]] = {
+    "seed": {},
+    "held": {"air_path": "held"},
+    "seed_lift_0.5": {"lift_servo_share": 0.5},
+    "held_lift_0.5": {"air_path": "held", "lift_servo_share": 0.5},
+    "retarget": {"retarget_swing": True},
+    "retarget_lift_0.5": {"retarget_swing": True, "lift_servo_share": 0.5},
 }
 
 
 def _variant(preset: GaitPreset, name: str) -> GaitPreset:
-    air_path, share = VARIANTS[name]
-    walker = preset.walker.updated({"air_path": air_path, "lift_servo_share": share})
-    return dataclasses.replace(preset, walker=walker)
+    return dataclasses.replace(preset, walker=preset.walker.updated(VARIANTS[name]))
 
 
 def program(
@@ -75,10 +76,14 @@ def program(
     ticks, limited0 = 0, walker.counters.rate_limited
     trunk: list[np.ndarray] = []
     planned: list[np.ndarray] = []
+    footholds: list[float] = []
+    down = walker.last.down.copy()
     while walker.t < end:
         player(walker)
         out = walker.tick(DT)
         ticks += 1
+        footholds.extend(_foothold_errors(walker, down, out))
+        down = out.down.copy()
         feet = kin.forward(out.joint_targets.reshape(4, 3))
         gap = np.linalg.norm(feet - out.feet_b, axis=1)
         errors.extend(gap[out.down].tolist())
@@ -97,6 +102,8 @@ def program(
         "stance_foot_error_p99_mm": float(np.percentile(e, 99)),
         "stance_foot_error_max_mm": float(np.max(e)),
         "stance_foot_error_mean_mm": float(np.mean(e)),
+        "foothold_error_mean_mm": 1e3 * float(np.mean(footholds)),
+        "foothold_error_max_mm": 1e3 * float(np.max(footholds)),
         "planned_velocity_change_max_mps": float(
             np.max(np.linalg.norm(np.diff(np.array(planned), axis=0), axis=1))
         ),
@@ -104,6 +111,19 @@ def program(
             np.max(np.linalg.norm(np.diff(trunk_v, axis=0), axis=1))
         ),
     }
+
+
+def _foothold_errors(walker: Walker, before: np.ndarray, out: Any) -> list[float]:
+    """For each foot that has just landed: how far from where the walker would place it now,
+    with the body path as it is at touchdown (the placement of a swing planned with every
+    request it has seen; the walker's own planner, so its counters move too)."""
+    errors = []
+    for i in np.flatnonzero(out.down & ~before):
+        frac = 1.0 - walker.params.beta
+        _, t1, t2 = swing_timing(walker._clock, walker.t, frac, walker.params.neutral_phase)
+        ideal = walker._swings._target(int(i), walker.params, t1, t2)
+        errors.append(float(np.hypot(*(out.feet_w[i, :2] - ideal[:2]))))
+    return errors
 
 
 def straight(preset: GaitPreset, robot: RobotDescription, seconds: float) -> dict[str, Any]:
@@ -180,13 +200,17 @@ def main() -> None:
                 r["planned_velocity_change_max_mps"] for r in runs
             ),
             "trunk_velocity_change_max_mps": max(r["trunk_velocity_change_max_mps"] for r in runs),
+            "foothold_error_mean_mm": float(np.mean([r["foothold_error_mean_mm"] for r in runs])),
+            "foothold_error_max_mm": max(r["foothold_error_max_mm"] for r in runs),
         }
         print(
-            f"program {variant:<13}: rate-limited {100 * summary['rate_limited_share']:.1f} % of"
+            f"program {variant:<17}: rate-limited {100 * summary['rate_limited_share']:.1f} % of"
             f" joint-ticks; stance feet p99 {summary['stance_foot_error_p99_mm']:.1f} mm, max"
             f" {summary['stance_foot_error_max_mm']:.1f} mm; velocity change per tick: trunk"
             f" {summary['trunk_velocity_change_max_mps']:.4f}, body path"
-            f" {summary['planned_velocity_change_max_mps']:.4f} m/s"
+            f" {summary['planned_velocity_change_max_mps']:.4f} m/s; footholds off the placement"
+            f" at touchdown {summary['foothold_error_mean_mm']:.1f} mm mean,"
+            f" {summary['foothold_error_max_mm']:.1f} max"
         )
     for name, base in chosen.items():
         entry: dict[str, Any] = {"lift_load": lift_load(base, robot)}
@@ -195,7 +219,7 @@ def main() -> None:
             walk = entry[variant] = straight(preset, robot, seconds)
             walk["rate_limited_share"] = straight_load(preset, robot, seconds)
             print(
-                f"{name:<11} {variant:<13} straight {walk['speed_cm_per_min']:.0f} cm/min"
+                f"{name:<11} {variant:<17} straight {walk['speed_cm_per_min']:.0f} cm/min"
                 f" (planned {walk['planned_cm_per_min']:.0f}), fell={walk['fell']}, slip"
                 f" {walk['foot_slip_mm_per_stance']:.2f} mm, rate-limited"
                 f" {100 * walk['rate_limited_share']:.1f} % of joint-ticks"

@@ -17,6 +17,7 @@ from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
 from quadgait_env.gait.placement import place_foot, spread_factor
 from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
+from quadgait_env.gait.swing import swing_timing
 from quadgait_env.gait.walker import Walker
 from quadgait_env.gait.walker_types import WalkerConfig
 from quadgait_env.robots import ERS210
@@ -300,3 +301,51 @@ def test_the_commanded_trunk_velocity_has_no_step_through_gait_changes() -> None
     trunk_step = float(np.max(np.linalg.norm(np.diff(velocity, axis=0), axis=1)))
     path_step = float(np.max(np.linalg.norm(np.diff(np.array(planned), axis=0), axis=1)))
     assert trunk_step < 1.6 * path_step < 0.01
+
+
+@pytest.mark.parametrize("u", [0.1, 0.3, 0.7])
+def test_a_swing_re_planned_mid_air_is_c1_with_the_foot_and_lands_at_rest(u: float) -> None:
+    from quadgait_env.gait.swing import replan_air_path
+
+    path = plan_air_path(np.zeros(3), np.array([0.08, 0.01, 0.0]), 0.3, 0.02, 0.08, 0.06)
+    target = np.array([0.1, -0.01, 0.003])
+    new = replan_air_path(path, u, target, 0.2, 0.06)
+    np.testing.assert_allclose(new(0.0), path(u), atol=1e-15)
+    np.testing.assert_allclose(new(0.0, 1), path(u, 1), atol=1e-12)
+    np.testing.assert_allclose(new(1.0), target, atol=1e-15)
+    np.testing.assert_allclose(new(1.0, 1), [0.0, 0.0, -0.06], atol=1e-12)
+    assert new.duration_s == 0.2
+    for a, b in zip(new.pieces[:-1], new.pieces[1:], strict=True):
+        np.testing.assert_allclose(a(a.t1, 1), b(b.t0, 1), atol=1e-12)
+    # Before the apex the new path still rises to the step height over the new midpoint; after
+    # it, one segment down to the target.
+    zs = [new(s)[2] for s in np.linspace(0.0, 1.0, 401)]
+    if u < 0.5:
+        assert len(new.pieces) == 2 and max(zs) == pytest.approx(0.02 + 0.0015, abs=2e-3)
+    else:
+        assert len(new.pieces) == 1
+    assert min(zs) >= -1e-12 and np.allclose(new.start_w, 0.0)
+
+
+def test_re_targeting_moves_the_footholds_toward_the_latest_request() -> None:
+    """Requests during swings: with retarget_swing the feet land where the body path as it is
+    at touchdown places them (18 mm off on average with the plan of their lift-off)."""
+    errors = {}
+    for retarget in (False, True):
+        walker = Walker(config=WalkerConfig(retarget_swing=retarget))
+        rng = np.random.default_rng(5)
+        walker.request(velocity=(0.03, 0.0, 0.0))
+        _run(walker, 2.0)
+        gaps, down = [], walker.last.down.copy()
+        for k in range(round(20.0 / DT)):
+            if k % 25 == 0:
+                walker.request(velocity=(rng.uniform(-0.04, 0.04), 0.0, rng.uniform(-0.3, 0.3)))
+            out = walker.tick(DT)
+            for i in np.flatnonzero(out.down & ~down):
+                p = walker.params
+                _, t1, t2 = swing_timing(walker._clock, walker.t, 1.0 - p.beta, p.neutral_phase)
+                ideal = walker._swings._target(int(i), p, t1, t2)
+                gaps.append(float(np.hypot(*(out.feet_w[i, :2] - ideal[:2]))))
+            down = out.down.copy()
+        errors[retarget] = float(np.mean(gaps))
+    assert errors[True] < 0.1 * errors[False]

@@ -249,3 +249,38 @@ def test_seed_schedule_keeps_the_gait_parameters_set_by_set_params() -> None:
         WalkerConfig(schedule="sometimes")
     with pytest.raises(ConfigError, match="schedule_cycle_time_s"):
         WalkerConfig(schedule_cycle_time_s=(1.5, 1.2))
+
+
+@pytest.mark.parametrize(
+    ("slow_s", "fast_s", "span_s"), [(2.0, 0.3, 0.1), (1.5, 0.4, 0.0), (2.5, 0.5, 0.2)]
+)
+@pytest.mark.parametrize("retarget", [False, True])
+def test_a_cycle_time_drop_mid_swing_never_skips_a_lift_off(
+    slow_s: float, fast_s: float, span_s: float, retarget: bool
+) -> None:
+    """The cycle time drops while a foot is in the air: that swing is re-timed so that the
+    foot lands before its next lift-off (planned once at lift-off, it landed after it and its
+    leg stood a whole cycle out)."""
+    params = GaitParams.for_pattern("crawl", cycle_time_s=slow_s)
+    config = WalkerConfig(param_transition_s=span_s, retarget_swing=retarget)
+    for lifted in range(4):
+        walker = Walker(params=params, config=config)
+        walker.request(velocity=(0.02, 0.0, 0.0))
+        for _ in range(round(2.5 / DT)):
+            walker.tick(DT)
+        while walker.last.down[lifted]:
+            walker.tick(DT)
+        for _ in range(3):
+            walker.tick(DT)
+        walker.set_params(params.replace(cycle_time_s=fast_s))
+        before = walker.last
+        for _ in range(round((6 * fast_s + span_s) / DT)):
+            out = walker.tick(DT)
+            for i in range(4):
+                wrapped = out.leg_phase[i] < before.leg_phase[i]
+                assert not (wrapped and not before.down[i] and not out.down[i]), (
+                    f"leg {i} crossed its lift-off in the air"
+                )
+                if wrapped:  # a new cycle: the leg lifts off as it starts
+                    assert not out.down[i], f"leg {i} skipped a lift-off"
+            before = out

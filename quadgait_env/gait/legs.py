@@ -4,7 +4,9 @@ A leg is DOWN or AIR. DOWN: its foot stays fixed in the odometry frame, so its b
 position follows from the body path alone (the no-slip kinematic constraint); it lifts off when
 its phase crosses into a new cycle (if the gait lets feet lift at all). AIR: the foot follows the
 air path planned at lift-off to its target, on the time planned then; it lands when that time
-is up, so a β or cycle-time change in mid-air never rushes a foot.
+is up, so a β or cycle-time change in mid-air never rushes a foot, unless the walker re-plans
+the rest of the swing (`replace_swing`: a change that would land it past its next lift-off, or
+`WalkerConfig.retarget_swing`).
 """
 
 from __future__ import annotations
@@ -113,6 +115,24 @@ class Legs:
                 u = max(self._swing[i], u)
                 self._swing[i] = u
                 self.feet_w[i] = path.values(u)
+
+    def swing_of(self, i: int, t: float) -> tuple[AirPath, float, int] | None:
+        """Leg ``i``'s air path, how far along it the foot is at ``t`` (fraction) and the cycle
+        it lifted off in; None for a leg on the ground."""
+        path = self._air[i]
+        if path is None:
+            return None
+        u = min(1.0, max(self._swing[i], (t - self._lift_t[i]) / path.duration_s))
+        return path, u, self._cycle[i]
+
+    def replace_swing(self, i: int, path: AirPath, t: float) -> None:
+        """The rest of leg ``i``'s swing follows ``path`` from ``t`` (its time 0; it starts where
+        and as the foot is: `swing.replan_air_path`)."""
+        if self._air[i] is None:
+            raise ValueError(f"leg {i} is on the ground")
+        self._air[i] = path
+        self._swing[i] = 0.0
+        self._lift_t[i] = t
 
     def _lift_off(self, i: int, path: AirPath, t: float) -> None:
         self._down[i] = False

@@ -24,16 +24,16 @@ from quadgait_env.constants import N_LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.frames import to_body_xy, to_world_xy
 from quadgait_env.gait._kernel import OUT, OUT_SIZE, pack_leg_constants, tick_kernel
-from quadgait_env.gait.air_path import AirPath, plan_air_path
+from quadgait_env.gait.air_path import AirPath
 from quadgait_env.gait.body_path import BodyPath, StitchReport
 from quadgait_env.gait.clock import GaitClock, SmoothRamp
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.legs import Legs, LegsSnapshot
 from quadgait_env.gait.params import GaitParams, check_params
-from quadgait_env.gait.placement import place_foot, spread_factor
 from quadgait_env.gait.schedule import scheduled_params
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
 from quadgait_env.gait.sway import Sway
+from quadgait_env.gait.swing import SwingPlanner
 from quadgait_env.gait.walker_types import StitchEvent, WalkerConfig, WalkerCounters, WalkerOutput
 from quadgait_env.robots import RobotDescription, get_robot
 
@@ -74,6 +74,7 @@ class Walker:
         self._legs = Legs()
         self._leg_constants = pack_leg_constants(self.kinematics)
         self._speed_limit = GaitSpeedLimit(self.kinematics, self.config, self._leg_constants)
+        self._swings = SwingPlanner(self._path, self._speed_limit, self.config, self._legs)
         self._step_dt, self._step_max = 0.0, self.robot.servo_step_max(0.0)[: 3 * N_LEGS]
         #: The gait parameters as set; `params` are those in force (the schedule's β and cycle).
         self._base = params or GaitParams.for_robot(self.robot)
@@ -112,7 +113,7 @@ class Walker:
         self._clamped_requests = 0
         self._clamped_ik = 0
         self._rate_limited = 0
-        self._clamped_placements = 0
+        self._swings.clamped_placements = self._swings.replanned = 0
         self._q = np.zeros(12)
         self._has_q = False
         # The ball-foot rolling's paw radius, 0 when off (the tick kernel rolls when > 0).
@@ -143,7 +144,7 @@ class Walker:
             clamped_requests=self._clamped_requests,
             clamped_ik=self._clamped_ik,
             rate_limited=self._rate_limited,
-            clamped_placements=self._clamped_placements,
+            clamped_placements=self._swings.clamped_placements,
             lift_offs=self._legs.lift_offs,
             touch_downs=self._legs.touch_downs,
         )
@@ -240,6 +241,8 @@ class Walker:
         before = self._path.evaluate(self._t, 1) if listener is not None else None
         report = stitch()
         self._stitches += 1
+        if self.config.retarget_swing:
+            self._swings.replan(self._clock, self.params, self._t, True)
         if listener is not None and before is not None:
             after = self._path.evaluate(self._t, 1)
             listener(StitchEvent(self._t, self._path.evaluate(self._t), before, after, replan))
@@ -296,6 +299,7 @@ class Walker:
         self._pitch.retarget(t, params.body_pitch_rad, span)
         self._sway.retarget(t, params, span, cycles)
         self.params = params
+        self._swings.replan(self._clock, params, t, cfg.retarget_swing)
 
     # ------------------------------------------------------------------ tick
     def tick(self, dt: float) -> WalkerOutput:
@@ -313,31 +317,7 @@ class Walker:
 
     def _plan_swing(self, i: int, frac: float) -> AirPath:
         """Leg ``i``'s air path at lift-off; ``frac`` is how far into its cycle it already is."""
-        clock, p, t = self._clock, self.params, self._t
-        beta_now = clock.beta(t)
-        # Touchdown when the leg phase reaches 1 - β; β is evaluated where it will be then.
-        dt1 = clock.time_to_cycles(1.0 - beta_now - frac)
-        beta1 = clock.beta(t + dt1)
-        dt1 = max(clock.time_to_cycles(1.0 - beta1 - frac), 1e-3)
-        dt2 = clock.time_to_cycles(1.0 - beta1 + beta1 * p.neutral_phase - frac)
-        t1, t2 = t + dt1, t + max(dt2, dt1)
-        nx, ny = self._speed_limit.neutral[i]
-        omega = self._path.pose_velocity(t2)[5]
-        fastest = self._speed_limit.fastest_turn(p)
-        neutral = (nx, ny * spread_factor(p.turn_spread, omega, fastest))
-        placement = place_foot(self._path, t1, t2, neutral, self.config.max_reach_m)
-        if placement.clamped:
-            self._clamped_placements += 1
-        k, _ = self._speed_limit.lift(p, dt1)
-        return plan_air_path(
-            self._legs.feet_w[i],
-            placement.target_w,
-            dt1,
-            k * p.step_height_m,
-            k * p.lift_velocity_mps,
-            k * p.touchdown_velocity_mps,
-            ramp=p.air_ramp if self.config.air_path == "held" else None,
-        )
+        return self._swings.plan(self._clock, self.params, self._t, i, frac)
 
     def _output(self, psi: list[float], dt: float | None = None) -> WalkerOutput:
         # The per-tick hot path: the numbers go through one compiled kernel, into one buffer of

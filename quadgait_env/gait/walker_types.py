@@ -61,6 +61,10 @@ class WalkerConfig:
             pickup / set-down speeds are scaled down so that the vertical motion alone takes at
             most this share of the servos' speed at the neutral stance, and the horizontal
             speed limit gets what the lift leaves of ``swing_speed_margin``.
+        retarget_swing: re-plan each swing (up to ``retarget_until`` of it, default the whole)
+            at every gait change and request: to the landing time and target the clock and body
+            path give now, C¹ from where the foot is (`gait.swing`). Off (default): a swing keeps
+            the plan of its lift-off, re-timed only where it would land after its next lift-off.
     """
 
     path: BodyPathLimits = field(default_factory=BodyPathLimits)
@@ -74,6 +78,8 @@ class WalkerConfig:
     ball_foot_rolling: bool = False
     air_path: str = "seed"
     lift_servo_share: float | None = None
+    retarget_swing: bool = False
+    retarget_until: float = 1.0
 
     def __post_init__(self) -> None:
         check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
@@ -83,6 +89,9 @@ class WalkerConfig:
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
         check_choice("walker schedule", self.schedule, ("fixed", "seed"))
         check_choice("air path", self.air_path, AIR_PATHS)
+        if not isinstance(self.retarget_swing, bool):
+            raise ConfigError(f"retarget_swing must be True or False, got {self.retarget_swing!r}")
+        check_in_range("retarget_until", self.retarget_until, 0.0, 1.0)
         if self.lift_servo_share is not None:
             check_in_range("lift_servo_share", self.lift_servo_share, 0.05, 0.95)
         if not isinstance(self.ball_foot_rolling, bool):

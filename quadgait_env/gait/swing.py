@@ -1,0 +1,157 @@
+"""When a swing lands and where it lands from, at lift-off and when it is re-planned mid-air.
+
+At lift-off (seed §2.2) a leg ``frac`` cycles into its cycle lands when its phase reaches
+``1 - β`` (β evaluated where it will be then) and passes its neutral point a fraction
+``neutral_phase`` into its stance (time ``t2``), where the future body path decides its target
+(`placement.place_foot`). `swing_timing` is that schedule, read off the clock as it is now.
+
+A gait change while a foot is in the air moves that schedule. The seed plans the air path once;
+the walker keeps it (the foot is never rushed) unless it would land after its own next lift-off,
+which would skip a step: then, and at every gait change or request with
+`WalkerConfig.retarget_swing`, the rest of the swing is re-planned from where the foot is and
+how it moves (`replan_air_path`): to the new landing time, and with ``retarget_swing`` (during
+the first ``retarget_until`` of the swing) to a target re-evaluated on the body path as it is
+now. Before the apex the new path keeps the two segments through an apex at the same height
+over the new midpoint; after it, one Hermite segment from the foot to the target (the seed's
+single-spline form). Both start with the foot's velocity: the foot path stays C¹.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.gait.air_path import AirPath, plan_air_path
+from quadgait_env.gait.body_path import BodyPath
+from quadgait_env.gait.clock import GaitClock
+from quadgait_env.gait.legs import Legs
+from quadgait_env.gait.params import GaitParams
+from quadgait_env.gait.placement import place_foot, spread_factor
+from quadgait_env.gait.speed_limit import GaitSpeedLimit
+from quadgait_env.gait.spline import cubic_hermite_fast
+from quadgait_env.gait.walker_types import WalkerConfig
+
+__all__ = ["SwingPlanner", "replan_air_path", "swing_timing"]
+
+#: The shortest rest of a re-planned swing, s (a foot due to land already lands this soon).
+MIN_REST_S = 0.016
+
+
+def swing_timing(
+    clock: GaitClock, t: float, frac: float, neutral_phase: float
+) -> tuple[float, float, float]:
+    """``(air time left, t1, t2)`` for a leg ``frac`` cycles into its cycle at ``t``: touchdown
+    at ``t1`` when its phase reaches ``1 - β`` (β where it will be then), its neutral point at
+    ``t2``, ``neutral_phase`` into the stance."""
+    dt1 = clock.time_to_cycles(1.0 - clock.beta(t) - frac)
+    beta1 = clock.beta(t + dt1)
+    dt1 = max(clock.time_to_cycles(1.0 - beta1 - frac), 1e-3)
+    dt2 = clock.time_to_cycles(1.0 - beta1 + beta1 * neutral_phase - frac)
+    return dt1, t + dt1, t + max(dt2, dt1)
+
+
+def replan_air_path(
+    path: AirPath,
+    u: float,
+    target_w: npt.ArrayLike,
+    rest_s: float,
+    touchdown_velocity_mps: float,
+) -> AirPath:
+    """The rest of ``path`` from its fraction ``u``, to ``target_w`` in ``rest_s`` seconds (its
+    time 0 is now), C¹ with the foot's position and velocity there. Its ``start_w`` stays the
+    lift-off point (a second re-plan keeps the same apex).
+
+    Before the apex: two segments through an apex at the planned apex height over the midpoint
+    of the lift-off point and the (new) target, reached at the middle of the whole (re-timed)
+    swing; after it: one cubic Hermite to the target, setting down at ``touchdown_velocity_mps``.
+    """
+    rest = max(float(rest_s), MIN_REST_S)
+    here = path.values(u)
+    velocity = path.values(u, 1)
+    target = [float(v) for v in np.asarray(target_w, dtype=np.float64).reshape(3)]
+    start = path.start_w.tolist()
+    elapsed = u * path.duration_s
+    to_apex = (elapsed + rest) / 2.0 - elapsed
+    if to_apex > MIN_REST_S:
+        step = float(path.apex_w[2]) - (start[2] + float(path.target_w[2])) / 2.0
+        apex = [(a + b) / 2.0 for a, b in zip(start, target, strict=True)]
+        apex[2] += step
+        whole = 2.0 * (elapsed + to_apex)
+        v_apex = [(b - a) / whole for a, b in zip(start, target, strict=True)]
+        end_v = [0.0, 0.0, -touchdown_velocity_mps]
+        first = cubic_hermite_fast(0.0, to_apex, here, apex, velocity, v_apex)
+        second = cubic_hermite_fast(to_apex, rest - to_apex, apex, target, v_apex, end_v)
+        ends = np.array(start), np.array(apex), np.array(target)
+        return AirPath(first, second, rest, *ends, pieces=(first, second))
+    only = cubic_hermite_fast(
+        0.0, rest, here, target, velocity, [0.0, 0.0, -touchdown_velocity_mps]
+    )
+    ends = np.array(start), path.apex_w.copy(), np.array(target)
+    return AirPath(only, only, rest, *ends, pieces=(only,))
+
+
+class SwingPlanner:
+    """A walker's air paths: planned at lift-off (`plan`), re-planned mid-air (`replan`).
+
+    Args:
+        path: the walker's body path (the future it places feet on).
+        limit: its gait speed limit (the stance, the fastest turn, the lift within the servos).
+        config: its settings.
+        legs: its legs.
+    """
+
+    def __init__(
+        self, path: BodyPath, limit: GaitSpeedLimit, config: WalkerConfig, legs: Legs
+    ) -> None:
+        self._path, self._limit, self._config, self._legs = path, limit, config, legs
+        #: Air targets pulled back by the reach limit since the walker's reset.
+        self.clamped_placements = 0
+        #: Swings re-planned mid-air since the walker's reset.
+        self.replanned = 0
+
+    def _target(self, i: int, params: GaitParams, t1: float, t2: float) -> npt.NDArray[np.float64]:
+        nx, ny = self._limit.neutral[i]
+        omega = self._path.pose_velocity(t2)[5]
+        fastest = self._limit.fastest_turn(params)
+        neutral = (nx, ny * spread_factor(params.turn_spread, omega, fastest))
+        placement = place_foot(self._path, t1, t2, neutral, self._config.max_reach_m)
+        if placement.clamped:
+            self.clamped_placements += 1
+        return placement.target_w
+
+    def plan(self, clock: GaitClock, params: GaitParams, t: float, i: int, frac: float) -> AirPath:
+        """Leg ``i``'s air path at lift-off at ``t``, ``frac`` cycles into its cycle already."""
+        dt1, t1, t2 = swing_timing(clock, t, frac, params.neutral_phase)
+        k, _ = self._limit.lift(params, dt1)
+        return plan_air_path(
+            self._legs.feet_w[i],
+            self._target(i, params, t1, t2),
+            dt1,
+            k * params.step_height_m,
+            k * params.lift_velocity_mps,
+            k * params.touchdown_velocity_mps,
+            ramp=params.air_ramp if self._config.air_path == "held" else None,
+        )
+
+    def replan(self, clock: GaitClock, params: GaitParams, t: float, retarget: bool) -> None:
+        """After a gait change or a request at ``t``: each swing that would now land after its
+        own next lift-off is re-timed to land when its phase reaches ``1 - β``; with
+        ``retarget`` every swing in its first ``retarget_until`` is re-timed and re-targeted."""
+        psi = clock.leg_phases()
+        for i in range(len(psi)):
+            swing = self._legs.swing_of(i, t)
+            if swing is None:
+                continue
+            path, u, cycle = swing
+            frac = psi[i] - cycle
+            rest = (1.0 - u) * path.duration_s
+            aim = retarget and u <= self._config.retarget_until
+            late = rest + MIN_REST_S >= clock.time_to_cycles(1.0 - frac)
+            if not (aim or late):
+                continue
+            dt1, t1, t2 = swing_timing(clock, t, frac, params.neutral_phase)
+            target = self._target(i, params, t1, t2) if aim else path.target_w
+            k, _ = self._limit.lift(params, dt1)
+            new = replan_air_path(path, u, target, dt1, k * params.touchdown_velocity_mps)
+            self._legs.replace_swing(i, new, t)
+            self.replanned += 1
