@@ -273,6 +273,8 @@ def test_a_cycle_time_drop_mid_swing_never_skips_a_lift_off(
         for _ in range(3):
             walker.tick(DT)
         walker.set_params(params.replace(cycle_time_s=fast_s))
+        if retarget:  # the swing in the air is re-planned at once
+            assert walker.counters.replanned_swings == 1
         before = walker.last
         for _ in range(round((6 * fast_s + span_s) / DT)):
             out = walker.tick(DT)

@@ -73,8 +73,9 @@ class GaitSpeedLimit:
         self._lift_load = 0.0
         # `lift` by (air time, step height, pickup and set-down speeds).
         self._lift: dict[tuple[float, float, float, float], tuple[float, float]] = {}
-        # `fastest_turn` by (β, cycle time, turn spread, air ramp), for the stance of `_key`.
-        self._fastest_turn: dict[tuple[float, float, float, float], float] = {}
+        # `fastest_turn` by the gait fields it depends on (β, cycle time, turn spread, air ramp,
+        # the lift's), for the stance of `_key`.
+        self._fastest_turn: dict[tuple[float, ...], float] = {}
 
     def update(self, params: GaitParams) -> None:
         """Re-derives the joint rates at the neutral stance of ``params`` if it changed."""
@@ -131,7 +132,15 @@ class GaitSpeedLimit:
         """``ω*``, rad/s: the fastest turn in place the gait walks (within the body path's limit),
         its stance widened by the whole ``turn_spread``; 0 for a gait whose feet do not lift.
         Call `update` with ``params`` first."""
-        key = (params.beta, params.cycle_time_s, params.turn_spread, params.air_ramp)
+        key = (
+            params.beta,
+            params.cycle_time_s,
+            params.turn_spread,
+            params.air_ramp,
+            params.step_height_m,
+            params.lift_velocity_mps,
+            params.touchdown_velocity_mps,
+        )
         cached = self._fastest_turn.get(key)
         if cached is None:
             limit = self._config.path.max_velocity[2]

@@ -147,6 +147,7 @@ class Walker:
             clamped_placements=self._swings.clamped_placements,
             lift_offs=self._legs.lift_offs,
             touch_downs=self._legs.touch_downs,
+            replanned_swings=self._swings.replanned,
         )
 
     def planned_velocity(self) -> FloatArray:

@@ -147,6 +147,7 @@ class WalkerCounters(NamedTuple):
         rate_limited: joint-ticks whose target change was limited to the servo speed.
         clamped_placements: air targets pulled back by the reach limit.
         lift_offs, touch_downs: leg events.
+        replanned_swings: swings re-planned mid-air (`gait.swing`).
     """
 
     stitches: int = 0
@@ -156,6 +157,7 @@ class WalkerCounters(NamedTuple):
     clamped_placements: int = 0
     lift_offs: int = 0
     touch_downs: int = 0
+    replanned_swings: int = 0
 
 
 class WalkerOutput(NamedTuple):
