@@ -23,13 +23,8 @@ def phase_step(start: float, end: float) -> float:
     return (end - start + 0.5) % 1.0 - 0.5
 
 
-class Ramp:
-    """A scalar that moves linearly from its current value to a target over a duration.
-
-    Args:
-        value: the initial (and target) value.
-        t: the time it holds from.
-    """
+class _Target:
+    """A scalar on its way from a start value (at ``_t0``) to ``target`` over ``_duration``."""
 
     __slots__ = ("_duration", "_start", "_t0", "target")
 
@@ -43,6 +38,17 @@ class Ramp:
     def end_time(self) -> float:
         """When the ramp reaches its target, s."""
         return self._t0 + self._duration
+
+
+class Ramp(_Target):
+    """A scalar that moves linearly from its current value to a target over a duration.
+
+    Args:
+        value: the initial (and target) value.
+        t: the time it holds from.
+    """
+
+    __slots__ = ()
 
     @property
     def slope(self) -> float:
@@ -65,7 +71,7 @@ class Ramp:
         self._duration = max(0.0, float(duration_s)) if target != self._start else 0.0
 
 
-class SmoothRamp:
+class SmoothRamp(_Target):
     """A scalar that moves C¹ from its current value and rate to a target over a duration: a
     cubic Hermite from ``(value, rate)`` now to ``(target, 0)``, so a retarget mid-way bends the
     motion without a step in its rate (the trunk's height, pitch and sway: a linear ramp steps
@@ -80,19 +86,11 @@ class SmoothRamp:
         t: the time it holds from.
     """
 
-    __slots__ = ("_duration", "_rate", "_start", "_t0", "target")
+    __slots__ = ("_rate",)
 
     def __init__(self, value: float, t: float = 0.0) -> None:
-        self._start = float(value)
+        super().__init__(value, t)
         self._rate = 0.0
-        self.target = float(value)
-        self._t0 = float(t)
-        self._duration = 0.0
-
-    @property
-    def end_time(self) -> float:
-        """When the ramp reaches its target, s."""
-        return self._t0 + self._duration
 
     def __call__(self, t: float, nu: int = 0) -> float:
         """The value (``nu=0``) or its rate per second (1) at time ``t``."""

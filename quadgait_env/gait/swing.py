@@ -35,6 +35,9 @@ __all__ = ["SwingPlanner", "replan_air_path", "swing_timing"]
 
 #: The shortest rest of a re-planned swing, s (a foot due to land already lands this soon).
 MIN_REST_S = 0.016
+#: A swing is re-targeted only when its target moves or its landing time changes more than this.
+REPLAN_TOLERANCE_M = 2e-4
+REPLAN_TOLERANCE_S = 1e-3
 
 
 def swing_timing(
@@ -151,6 +154,9 @@ class SwingPlanner:
                 continue
             dt1, t1, t2 = swing_timing(clock, t, frac, params.neutral_phase)
             target = self._target(i, params, t1, t2) if aim else path.target_w
+            moved = float(np.max(np.abs(target[:2] - path.target_w[:2])))
+            if not late and moved < REPLAN_TOLERANCE_M and abs(dt1 - rest) < REPLAN_TOLERANCE_S:
+                continue  # nothing to correct: a request like the last keeps the swing as it is
             k, _ = self._limit.lift(params, dt1)
             new = replan_air_path(path, u, target, dt1, k * params.touchdown_velocity_mps)
             self._legs.replace_swing(i, new, t)
