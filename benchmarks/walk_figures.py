@@ -1,6 +1,7 @@
 """The walker issue's figures, measured in MuJoCo (about half a minute; ``--smoke`` in CI).
 
-    python benchmarks/walk_figures.py [--robot ers210 | go1] [--quick | --smoke] [--out FILE]
+    python benchmarks/walk_figures.py [--robot ers210 | go1] [--quick | --smoke]
+        [--walker-overrides JSON] [--out FILE]
 
 1. Straight-line speed of each hand-tuned preset (``quadgait_env/presets/<robot>.yaml``; 20 s
    after a 2 s start at the preset's fastest request; cm/min and body lengths per second, fall,
@@ -19,6 +20,8 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import json
 import time
 from pathlib import Path
 from typing import Any
@@ -204,14 +207,24 @@ def main() -> None:
         default=0,
         help="first program seed (100 for the Go1: its crawl was tuned on seeds 0 to 13)",
     )
+    parser.add_argument(
+        "--walker-overrides",
+        type=json.loads,
+        default={},
+        help="walker settings over every preset's (JSON, e.g. '{\"retarget_swing\": true}')",
+    )
     parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
     args = parser.parse_args()
     global ROBOT
     ROBOT = get_robot(args.robot)
     suffix = "" if args.robot == "ers210" else f"_{args.robot}"
     out = args.out or Path(f"runs/benchmarks/walk_figures{suffix}.json")
-    presets = load_gait_presets(args.robot)
+    presets = {
+        name: dataclasses.replace(p, walker=p.walker.updated(args.walker_overrides))
+        for name, p in load_gait_presets(args.robot).items()
+    }
     results: dict[str, Any] = {"robot": args.robot, "body_length_m": ROBOT.body_length_m}
+    results["walker_overrides"] = args.walker_overrides
     n_seeds = 1 if args.smoke else 2 if args.quick else 10
     seeds = range(args.seed_base, args.seed_base + n_seeds)
     seconds, program_s, ticks = (1.0, 2.0, 200) if args.smoke else (20.0, 60.0, 3000)
