@@ -64,9 +64,11 @@ def replan_air_path(
     time 0 is now), C¹ with the foot's position and velocity there. Its ``start_w`` stays the
     lift-off point (a second re-plan keeps the same apex).
 
-    Before the apex: two segments through an apex at the planned apex height over the midpoint
-    of the lift-off point and the (new) target, reached at the middle of the whole (re-timed)
-    swing; after it: one cubic Hermite to the target, setting down at ``touchdown_velocity_mps``.
+    Before the apex: two segments through an apex at the planned step height over the midpoint
+    of the lift-off point and the (new) target, reached halfway in time from the start of
+    ``path`` (the lift-off, or the last re-plan) to the landing; after it: one cubic Hermite to
+    the target, setting down at ``touchdown_velocity_mps``. Either is the seed's cubic form,
+    whatever profile ``path`` had.
     """
     rest = max(float(rest_s), MIN_REST_S)
     here = path.values(u)
