@@ -71,7 +71,7 @@ class GaitSpeedLimit:
         # ... and along the vertical, and the largest of those over the legs and joints.
         self._rates_z: list[tuple[float, ...]] = []
         self._lift_load = 0.0
-        # `lift` by (air time, step height, pickup and set-down speeds).
+        # `_lifted` by (air time, step height, pickup and set-down speeds).
         self._lift: dict[tuple[float, float, float, float], tuple[float, float]] = {}
         # `fastest_turn` by the gait fields it depends on (β, cycle time, turn spread, air ramp,
         # the lift's), for the stance of `_key`.
@@ -112,6 +112,12 @@ class GaitSpeedLimit:
         servos at the neutral stance (1 where it already is, or where the setting is off), and
         the share of the most loaded servo the lift then takes (0 when off). ``air_s``: the air
         time (default the gait's ``(1 - β) T``). Call `update` with ``params`` first."""
+        k, peak = self._lifted(params, air_s)
+        return k, self._lift_load * peak
+
+    def _lifted(self, params: GaitParams, air_s: float | None = None) -> tuple[float, float]:
+        """``(k, peak)``: `lift`'s factor and the vertical foot speed's peak with it, m/s (0 when
+        the setting is off)."""
         share = self._config.lift_servo_share
         if share is None:
             return 1.0, 0.0
@@ -125,7 +131,7 @@ class GaitSpeedLimit:
             k = 1.0 if need <= share else share / need
             if len(self._lift) > 64:
                 self._lift.clear()
-            cached = self._lift[key] = (k, k * need)
+            cached = self._lift[key] = (k, k * peak)
         return cached
 
     def fastest_turn(self, params: GaitParams) -> float:
@@ -169,51 +175,19 @@ class GaitSpeedLimit:
         return self._scale(vx, vy, w, params, spread)
 
     def _scale(self, vx: float, vy: float, w: float, params: GaitParams, spread: float) -> float:
-        """`scale` with the neutral points' lateral lever arm for the turn widened by ``spread``."""
+        """`scale` with the neutral points' lateral lever arm for the turn widened by ``spread``;
+        with the lift planned within the servos each servo's horizontal load gets what the
+        (scaled) lift leaves of the margin."""
         cfg = self._config
         swing = 1.0 - params.beta
         if swing < cfg.min_swing_fraction:
             return 0.0
-        if cfg.lift_servo_share is not None:
-            return self._scale_within_servos(vx, vy, w, params, spread)
         ramp = params.air_ramp if cfg.air_path == "held" else None
         peak = peak_speed_factor(ramp) / swing - 1.0
         stance_s = params.beta * params.cycle_time_s
+        lift_peak = self._lifted(params)[1]  # 0 when the lift is the gait's
         scale = 1.0
-        for (nx, ny), rates_x, rates_y in zip(
-            self.neutral, self._rates_x, self._rates_y, strict=True
-        ):
-            ux, uy = vx - w * ny * spread, vy + w * nx
-            speed = math.hypot(ux, uy)
-            if speed < 1e-12:
-                continue
-            dx, dy = ux / speed, uy / speed
-            # Joint rates per m/s of foot speed in this direction, over each servo's limit.
-            load = max(abs(a * dx + b * dy) for a, b in zip(rates_x, rates_y, strict=True))
-            if load > 1e-9:  # zero only where the neutral point is out of reach
-                scale = min(scale, cfg.swing_speed_margin / (load * speed * peak))
-            scale = min(scale, 2.0 * cfg.max_reach_m / (speed * stance_s))
-        return scale
-
-    def _scale_within_servos(
-        self, vx: float, vy: float, w: float, params: GaitParams, spread: float
-    ) -> float:
-        """`_scale` with the lift planned within the servos: each servo's horizontal load gets
-        what the (scaled) lift leaves of the margin, joint by joint."""
-        cfg = self._config
-        swing = 1.0 - params.beta
-        ramp = params.air_ramp if cfg.air_path == "held" else None
-        peak = peak_speed_factor(ramp) / swing - 1.0
-        stance_s = params.beta * params.cycle_time_s
-        k, _ = self.lift(params)
-        lift_peak = k * _lift_speed_peak(
-            swing * params.cycle_time_s,
-            params.step_height_m,
-            params.lift_velocity_mps,
-            params.touchdown_velocity_mps,
-        )
-        scale = 1.0
-        for (nx, ny), rx, ry, rz in zip(
+        for (nx, ny), rates_x, rates_y, rates_z in zip(
             self.neutral, self._rates_x, self._rates_y, self._rates_z, strict=True
         ):
             ux, uy = vx - w * ny * spread, vy + w * nx
@@ -221,13 +195,14 @@ class GaitSpeedLimit:
             if speed < 1e-12:
                 continue
             dx, dy = ux / speed, uy / speed
-            for a, b, c in zip(rx, ry, rz, strict=True):
-                load = abs(a * dx + b * dy) * speed * peak
+            # Each joint's rate per m/s of foot speed in this direction, over its servo's limit.
+            for a, b, c in zip(rates_x, rates_y, rates_z, strict=True):
                 left = cfg.swing_speed_margin - abs(c) * lift_peak
                 if left <= 0.0:
                     return 0.0
-                if load > 1e-9:
-                    scale = min(scale, left / load)
+                rate = abs(a * dx + b * dy)
+                if rate > 1e-9:  # zero only where the neutral point is out of reach
+                    scale = min(scale, left / (rate * speed * peak))
             scale = min(scale, 2.0 * cfg.max_reach_m / (speed * stance_s))
         return scale
 
