@@ -14,13 +14,22 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["GaitClock", "Ramp", "SmoothRamp", "phase_step"]
+__all__ = ["GaitClock", "Ramp", "SmoothRamp", "phase_step", "retarget_phases"]
 
 
 def phase_step(start: float, end: float) -> float:
     """The signed change from phase ``start`` to ``end`` (cycles) the shorter way round the
     cycle, in [-0.5, 0.5)."""
     return (end - start + 0.5) % 1.0 - 0.5
+
+
+def retarget_phases(
+    ramps: Sequence[Ramp | SmoothRamp], t: float, phases: Sequence[float], duration_s: float
+) -> None:
+    """Each (unwrapped) phase ramp toward its new phase the shorter way round the cycle."""
+    for ramp, new in zip(ramps, phases, strict=True):
+        now = ramp(t)
+        ramp.retarget(t, now + phase_step(now, new), duration_s)
 
 
 class _Target:
@@ -158,9 +167,7 @@ class GaitClock:
         t = self.t
         self.beta.retarget(t, beta, duration_s)
         self.cycle_time.retarget(t, cycle_time_s, duration_s)
-        for ramp, new in zip(self.offsets, phase_offsets, strict=True):
-            now = ramp(t)
-            ramp.retarget(t, now + phase_step(now, new), offsets_duration_s)
+        retarget_phases(self.offsets, t, phase_offsets, offsets_duration_s)
 
     def advance(self, t: float) -> None:
         """Move the clock to time ``t`` (>= its time), integrating the phase exactly."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from quadgait_env.gait.clock import SmoothRamp, phase_step
+from quadgait_env.gait.clock import SmoothRamp, retarget_phases
 from quadgait_env.gait.params import GaitParams
 
 __all__ = ["Sway", "support_shift", "unit_neutrals"]
@@ -74,9 +74,7 @@ class Sway:
         offsets (the shorter way round) over ``cycles_s``, as the walker's clock."""
         self._amplitude.retarget(t, params.sway_m, duration_s)
         self._beta.retarget(t, params.beta, duration_s)
-        for ramp, new in zip(self._offsets, params.phase_offsets, strict=True):
-            now = ramp(t)
-            ramp.retarget(t, now + phase_step(now, new), cycles_s)
+        retarget_phases(self._offsets, t, params.phase_offsets, cycles_s)
         self._dirs = unit_neutrals(params)
         ramps = (self._amplitude, self._beta, *self._offsets)
         self._settled_at = max(r.end_time for r in ramps)
