@@ -40,7 +40,6 @@ from quadgait_env.gait import Walker
 from quadgait_env.gait.air_path import plan_air_path
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.program import ProgramPlayer, walker_program
-from quadgait_env.gait.swing import swing_timing
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import GaitPreset, load_gait_presets
 from quadgait_env.robots import RobotDescription, get_robot
@@ -115,15 +114,12 @@ def program(
 
 def _foothold_errors(walker: Walker, before: np.ndarray, out: Any) -> list[float]:
     """For each foot that has just landed: how far from where the walker would place it now,
-    with the body path as it is at touchdown (the placement of a swing planned with every
-    request it has seen; the walker's own planner, so its counters move too)."""
-    errors = []
-    for i in np.flatnonzero(out.down & ~before):
-        frac = 1.0 - walker.params.beta
-        _, t1, t2 = swing_timing(walker._clock, walker.t, frac, walker.params.neutral_phase)
-        ideal = walker._swings._target(int(i), walker.params, t1, t2)
-        errors.append(float(np.hypot(*(out.feet_w[i, :2] - ideal[:2]))))
-    return errors
+    with the body path as it is at touchdown (`Walker.touchdown_target`: the placement of a
+    swing planned with every request it has seen)."""
+    return [
+        float(np.hypot(*(out.feet_w[i, :2] - walker.touchdown_target(int(i))[:2])))
+        for i in np.flatnonzero(out.down & ~before)
+    ]
 
 
 def straight(preset: GaitPreset, robot: RobotDescription, seconds: float) -> dict[str, Any]:

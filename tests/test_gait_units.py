@@ -17,7 +17,6 @@ from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
 from quadgait_env.gait.placement import place_foot, spread_factor
 from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
-from quadgait_env.gait.swing import swing_timing
 from quadgait_env.gait.walker import Walker
 from quadgait_env.gait.walker_types import WalkerConfig
 from quadgait_env.robots import ERS210
@@ -342,9 +341,7 @@ def test_re_targeting_moves_the_footholds_toward_the_latest_request() -> None:
                 walker.request(velocity=(rng.uniform(-0.04, 0.04), 0.0, rng.uniform(-0.3, 0.3)))
             out = walker.tick(DT)
             for i in np.flatnonzero(out.down & ~down):
-                p = walker.params
-                _, t1, t2 = swing_timing(walker._clock, walker.t, 1.0 - p.beta, p.neutral_phase)
-                ideal = walker._swings._target(int(i), p, t1, t2)
+                ideal = walker.touchdown_target(int(i))
                 gaps.append(float(np.hypot(*(out.feet_w[i, :2] - ideal[:2]))))
             down = out.down.copy()
         errors[retarget] = float(np.mean(gaps))

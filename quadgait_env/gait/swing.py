@@ -26,7 +26,7 @@ from quadgait_env.gait.body_path import BodyPath
 from quadgait_env.gait.clock import GaitClock
 from quadgait_env.gait.legs import Legs
 from quadgait_env.gait.params import GaitParams
-from quadgait_env.gait.placement import place_foot, spread_factor
+from quadgait_env.gait.placement import Placement, place_foot, spread_factor
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
 from quadgait_env.gait.spline import cubic_hermite_fast
 from quadgait_env.gait.walker_types import WalkerConfig
@@ -114,15 +114,27 @@ class SwingPlanner:
         #: Swings re-planned mid-air since the walker's reset.
         self.replanned = 0
 
-    def _target(self, i: int, params: GaitParams, t1: float, t2: float) -> npt.NDArray[np.float64]:
+    def _placement(self, i: int, params: GaitParams, t1: float, t2: float) -> Placement:
         nx, ny = self._limit.neutral[i]
         omega = self._path.pose_velocity(t2)[5]
         fastest = self._limit.fastest_turn(params)
         neutral = (nx, ny * spread_factor(params.turn_spread, omega, fastest))
-        placement = place_foot(self._path, t1, t2, neutral, self._config.max_reach_m)
+        return place_foot(self._path, t1, t2, neutral, self._config.max_reach_m)
+
+    def _target(self, i: int, params: GaitParams, t1: float, t2: float) -> npt.NDArray[np.float64]:
+        """The air target of a swing being planned (a clamped one counted)."""
+        placement = self._placement(i, params, t1, t2)
         if placement.clamped:
             self.clamped_placements += 1
         return placement.target_w
+
+    def touchdown_target(
+        self, clock: GaitClock, params: GaitParams, t: float, i: int
+    ) -> npt.NDArray[np.float64]:
+        """(3,) where leg ``i``'s foot would be placed touching down at ``t``: the placement of
+        the body path as it is then (what a swing re-targeted at its touchdown would aim for)."""
+        _, t1, t2 = swing_timing(clock, t, 1.0 - params.beta, params.neutral_phase)
+        return self._placement(i, params, t1, t2).target_w
 
     def plan(self, clock: GaitClock, params: GaitParams, t: float, i: int, frac: float) -> AirPath:
         """Leg ``i``'s air path at lift-off at ``t``, ``frac`` cycles into its cycle already."""

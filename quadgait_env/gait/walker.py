@@ -175,6 +175,11 @@ class Walker:
         """A frozen copy of the legs' state machines (states, feet, air paths)."""
         return self._legs.snapshot()
 
+    def touchdown_target(self, i: int) -> FloatArray:
+        """(3,) m, odometry frame: where leg ``i``'s foot would be placed touching down now, on
+        the body path as it is (a measure of how far a landed foot is from its placement)."""
+        return self._swings.touchdown_target(self._clock, self.params, self._t, i)
+
     # -------------------------------------------------------------- commands
     def request(
         self,
