@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final
 
+from agents.search_space import check_walker_fields, search_bounds
 from quadgait_env.errors import ConfigError, check_choice, check_in_range
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
 from quadgait_env.schema import check_keys, from_mapping, load_yaml, to_number
@@ -248,6 +249,13 @@ class SearchConfig:
             falls counting 0: the Speed task's headline figure, the objective of the seed's
             evolved gait [3]).
         env_kwargs: keyword arguments of ``gym.make``.
+        walker_fields: walker settings searched beside the gait fields
+            (`agents.search_space`: ``WALKER_SEARCH_BOUNDS``' numeric ones normalised like
+            them, ``WALKER_SEARCH_CHOICES``' as choices), over ``env_kwargs``'
+            ``walker_overrides``; empty (default): the preset's walker.
+        bounds: ``{field: (low, high)}`` narrowing the physical bounds a searched gait field
+            (`param_bounds`) or numeric walker field maps [-1, 1] onto, e.g. a crawl's
+            ``beta: [0.75, 1.0]`` (one foot in the air at a time); empty (default): those.
     """
 
     method: str
@@ -261,9 +269,16 @@ class SearchConfig:
     preset: str = "crawl"
     objective: str = "return"
     env_kwargs: dict[str, Any] = field(default_factory=dict)
+    walker_fields: tuple[str, ...] = ()
+    bounds: dict[str, tuple[float, float]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         check_choice("search objective", self.objective, SEARCH_OBJECTIVES)
+        object.__setattr__(self, "walker_fields", check_walker_fields(self.walker_fields))
+        if not isinstance(self.bounds, Mapping):
+            raise ConfigError(f"bounds must map fields to [low, high], got {self.bounds!r}")
+        robot = str(self.env_kwargs.get("robot", "ers210"))
+        search_bounds(self.bounds, self.fields, self.walker_fields, robot)
         for name in self.fields:
             check_choice("search field", name, PARAM_BOUNDS)
         if self.population is not None:
@@ -275,6 +290,8 @@ class SearchConfig:
         """Plain mapping, the resolved config saved beside a run."""
         out = dataclasses.asdict(self)
         out["fields"] = list(self.fields)
+        out["walker_fields"] = list(self.walker_fields)
+        out["bounds"] = {k: list(v) for k, v in self.bounds.items()}
         return out
 
 

@@ -22,6 +22,7 @@ import quadgait_env  # noqa: F401  (registers the ids)
 from agents.config import SEARCH_METHODS
 from agents.factory import load_model
 from agents.runs import RunDir
+from agents.search_space import walker_env_kwargs
 from quadgait_env.constants import GRAVITY
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.errors import QuadGaitError
@@ -142,7 +143,7 @@ def load_run(run_dir: Path) -> Policy:
         fields = tuple(config["fields"])
         params = GaitParams.from_dict(best["params"])
         kwargs = {
-            **config.get("env_kwargs", {}),
+            **walker_env_kwargs(config.get("env_kwargs", {}), best.get("walker") or {}),
             "action_mode": "gait",
             "preset": config["preset"],
             "gait_fields": fields,

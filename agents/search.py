@@ -31,6 +31,13 @@ import optuna
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.config import SEARCH_OBJECTIVES, TRAINING_SEED_BASE, SearchConfig
 from agents.runs import RunDir
+from agents.search_space import (
+    config_bounds,
+    start_point,
+    suggest_walker,
+    walker_env_kwargs,
+    walker_values,
+)
 from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.gait.params import GaitParams, from_normalized, param_bounds, to_normalized
 from quadgait_env.presets import load_gait_presets
@@ -156,8 +163,9 @@ def _storage(url: str, attempts: int = 8) -> optuna.storages.RDBStorage:
 
 
 def _scoring(config: SearchConfig) -> dict[str, Any]:
-    """What a trial's value depends on besides its point (kept with the study)."""
-    return {
+    """What a trial's value depends on besides its point (kept with the study; the walker
+    fields only where there are some, so that the studies made before them still continue)."""
+    scoring = {
         "objective": config.objective,
         "preset": config.preset,
         "fields": list(config.fields),
@@ -165,6 +173,11 @@ def _scoring(config: SearchConfig) -> dict[str, Any]:
         "episode_steps": config.episode_steps,
         "env_kwargs": config.env_kwargs,
     }
+    if config.walker_fields:
+        scoring["walker_fields"] = list(config.walker_fields)
+    if config.bounds:
+        scoring["bounds"] = {k: list(v) for k, v in config.bounds.items()}
+    return scoring
 
 
 def _check_scoring(study: optuna.Study, config: SearchConfig) -> None:
@@ -232,15 +245,8 @@ def prepare_study(config: SearchConfig, storage: str | optuna.storages.BaseStora
     _check_scoring(study, config)
     if not study.trials:
         # The hand-tuned preset first: the search can only improve on it.
-        study.enqueue_trial(_x0(config))
+        study.enqueue_trial(start_point(config, choices=True))
     return study
-
-
-def _x0(config: SearchConfig) -> dict[str, float]:
-    robot = robot_of(config)
-    base = load_gait_presets(robot)[config.preset].params
-    x0 = to_normalized(base, config.fields, param_bounds(robot))
-    return dict(zip(config.fields, x0.tolist(), strict=True))
 
 
 _COUNTED = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.RUNNING)
@@ -310,7 +316,8 @@ def run_search(
         raise ConfigError(
             f"no preset {config.preset!r} for robot {robot!r}; allowed: {sorted(presets)}"
         )
-    base, bounds = presets[config.preset].params, param_bounds(robot)
+    base = presets[config.preset].params
+    bounds, walker_bounds = config_bounds(config)
     store = _storage(url)
     done_before = len(prepare_study(config, store).trials)
     # A worker on a shared storage mixes its process id into its seed, so that two workers
@@ -319,7 +326,7 @@ def run_search(
     study = optuna.create_study(
         study_name=study_name(config),
         storage=store,
-        sampler=_sampler(config, _x0(config), seed + done_before + 7919 * worker),
+        sampler=_sampler(config, start_point(config), seed + done_before + 7919 * worker),
         direction="maximize",
         load_if_exists=True,
     )
@@ -332,6 +339,7 @@ def run_search(
         store.record_heartbeat(trial._trial_id)
         trial.set_user_attr(_STARTED, f"{socket.gethostname()}:{os.getpid()}")
         x = [trial.suggest_float(f, -1.0, 1.0) for f in config.fields]
+        walker = suggest_walker(trial, config.walker_fields, walker_bounds)
         if not _within_budget(study, trial, config.n_trials):
             raise optuna.TrialPruned("the study has its trials")
         params = from_normalized(x, base, config.fields, bounds)
@@ -344,7 +352,7 @@ def run_search(
             seeds,
             config.episode_steps,
             config.preset,
-            config.env_kwargs,
+            walker_env_kwargs(config.env_kwargs, walker),
         )
         trial.set_user_attr("mean_return", result.mean_return)
         trial.set_user_attr("speed_cm_per_min", result.speed_cm_per_min)
@@ -371,8 +379,9 @@ def run_search(
             "score": best.value,
             "speed_cm_per_min": best.user_attrs.get("speed_cm_per_min"),
             "fall_rate": best.user_attrs.get("fall_rate"),
-            "normalized": best.params,
+            "normalized": {f: best.params[f] for f in config.fields},
             "params": params.to_dict(),
+            "walker": walker_values(best.params, config.walker_fields, walker_bounds),
             "preset": config.preset,
             "robot": robot,
             "n_trials": len(study.get_trials(states=(complete,))),

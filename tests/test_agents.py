@@ -94,6 +94,83 @@ def test_training_and_search_episodes_are_apart_from_the_evaluation_seeds(
     venv.close()
 
 
+def test_a_search_varies_walker_settings_beside_the_gait(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from agents import search
+    from agents.evaluation import load_run
+    from agents.runs import RunDir
+    from quadgait_env.gait.walker_types import WALKER_SEARCH_BOUNDS
+
+    seen: list[dict[str, object]] = []
+    real = search.evaluate_params
+
+    def spy(params, env_id, fields, seeds, steps, preset, env_kwargs):  # type: ignore[no-untyped-def]
+        seen.append(dict(env_kwargs["walker_overrides"]))
+        return real(params, env_id, fields, seeds, steps, preset, env_kwargs)
+
+    monkeypatch.setattr(search, "evaluate_params", spy)
+    fields = ("beta", "cycle_time_s")
+    walker_fields = ("swing_speed_margin", "air_path")
+    config = SearchConfig(
+        "cmaes", "QuadGait-Speed-v0", n_trials=4, episodes=1, episode_steps=5, preset="trot",
+        fields=fields, walker_fields=walker_fields,
+        env_kwargs={"walker_overrides": {"retarget_swing": True}},
+    )  # fmt: skip
+    RunDir(tmp_path).write_config(config.to_dict())
+    search.run_search(config, tmp_path)
+    low, high = WALKER_SEARCH_BOUNDS["swing_speed_margin"]
+    # The preset's own walker first (trot: margin 1.0, the seed's air path), then samples; the
+    # study's overrides stay under every trial's settings.
+    assert seen[0] == {"retarget_swing": True, "swing_speed_margin": pytest.approx(1.0),
+                       "air_path": "seed"}  # fmt: skip
+    assert len(seen) == 4 and len({s["swing_speed_margin"] for s in seen}) == 4
+    for s in seen:
+        assert low <= s["swing_speed_margin"] <= high and s["air_path"] in ("seed", "held")
+        assert s["retarget_swing"] is True
+    best = json.loads((tmp_path / "best_params.json").read_text())
+    assert set(best["normalized"]) == set(fields)
+    assert set(best["walker"]) == set(walker_fields) and best["walker"] in [
+        {k: s[k] for k in walker_fields} for s in seen
+    ]
+    # The run's policy walks with the best trial's walker settings.
+    env = load_run(tmp_path).make_env("QuadGait-Speed-v0", 5)
+    walker = env.unwrapped.walker  # type: ignore[attr-defined]
+    assert walker.config.swing_speed_margin == pytest.approx(best["walker"]["swing_speed_margin"])
+    assert walker.config.air_path == best["walker"]["air_path"]
+    assert walker.config.retarget_swing is True
+    env.close()
+    with pytest.raises(ConfigError, match=r"search walker field 'schedule'.*swing_speed_margin"):
+        SearchConfig("cmaes", "QuadGait-Speed-v0", walker_fields=("schedule",))
+
+
+def test_a_search_config_narrows_the_bounds_it_searches(tmp_path: Path) -> None:
+    from agents import search
+
+    config = SearchConfig(
+        "random", "QuadGait-Speed-v0", n_trials=4, episodes=1, episode_steps=5, preset="crawl",
+        fields=("beta", "cycle_time_s"), walker_fields=("swing_speed_margin",),
+        bounds={"beta": [0.75, 0.9], "swing_speed_margin": [0.9, 1.1]},
+    )  # fmt: skip
+    study = search.run_search(config, tmp_path)
+    best = json.loads((tmp_path / "best_params.json").read_text())
+    assert 0.75 <= best["params"]["beta"] <= 0.9
+    assert 0.9 <= best["walker"]["swing_speed_margin"] <= 1.1
+    # The preset's point first: crawl's margin 0.8 lies below the narrowed bounds, so it starts
+    # at the nearest one; its β 0.75 at the lower bound.
+    first = study.trials[0].params
+    assert first["beta"] == pytest.approx(-1.0) and first["walker.swing_speed_margin"] == -1.0
+    bad = {
+        "beta": ([0.4, 0.9], "0.5 <= low < high <= 1.0"),
+        "sway_m": ([0.0, 0.01], "not a searched number"),
+        "cycle_time_s": ([1.0, 0.5], "low < high"),
+        "swing_speed_margin": ("wide", "must be \\[low, high\\]"),
+    }
+    for name, (value, message) in bad.items():
+        with pytest.raises(ConfigError, match=f"bounds of '{name}'.*{message}"):
+            dataclasses.replace(config, bounds={name: value})
+
+
 def test_rerun_continues_the_study_without_repeating_trials(tmp_path: Path) -> None:
     out = tmp_path / "cma"
     assert _run(TRAIN, "--method", "cmaes", "--n-trials", "3", "--out", str(out)).returncode == 0

@@ -14,10 +14,34 @@ from quadgait_env.gait.body_path import BodyPathLimits
 from quadgait_env.robots import RobotDescription, get_robot
 from quadgait_env.schema import check_keys, from_mapping
 
-__all__ = ["AIR_PATHS", "StitchEvent", "WalkerConfig", "WalkerCounters", "WalkerOutput"]
+__all__ = [
+    "AIR_PATHS",
+    "WALKER_SEARCH_BOUNDS",
+    "WALKER_SEARCH_CHOICES",
+    "StitchEvent",
+    "WalkerConfig",
+    "WalkerCounters",
+    "WalkerOutput",
+]
 
 #: Air-path profiles (`WalkerConfig.air_path`).
 AIR_PATHS = ("seed", "held")
+
+#: The walker settings a parameter search may vary beside the gait parameters
+#: (`agents.config.SearchConfig.walker_fields`): (low, high) of the numeric ones, within what
+#: `WalkerConfig` accepts and wide enough for any robot (the margin and the share are fractions
+#: of the servos' speed) ...
+WALKER_SEARCH_BOUNDS: dict[str, tuple[float, float]] = {
+    "swing_speed_margin": (0.4, 1.6),
+    "lift_servo_share": (0.05, 0.95),
+    "retarget_until": (0.0, 1.0),
+    "param_transition_s": (0.05, 1.5),
+}
+#: ... and the choices of the others.
+WALKER_SEARCH_CHOICES: dict[str, tuple[Any, ...]] = {
+    "air_path": AIR_PATHS,
+    "retarget_swing": (False, True),
+}
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
