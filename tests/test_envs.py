@@ -126,6 +126,43 @@ def test_no_observation_element_is_constant_over_an_episode(env_id: str, mode: s
     assert constant <= DOCUMENTED_CONSTANT.get((env_id, mode), set())
 
 
+def test_observation_entries_keep_those_entries_of_the_full_observation() -> None:
+    kwargs = {"action_mode": "gait", "obs_noise_std": 0.01}
+    full = gym.make("QuadGait-Track-v0", **kwargs)
+    kept = gym.make(
+        "QuadGait-Track-v0", observation_entries=["command", "gyro", "gait_params"], **kwargs
+    )
+    # The table's order, whatever the order asked; the sensor entry still gets its noise.
+    assert list(kept.unwrapped.observation_structure) == ["gyro", "gait_params", "command"]
+    a, _ = full.reset(seed=3)
+    b, _ = kept.reset(seed=3)
+    for _ in range(5):
+        action = np.full(full.action_space.shape, 0.1, dtype=np.float32)
+        a, *_ = full.step(action)
+        b, *_ = kept.step(action)
+    fs, ks = full.unwrapped.observation_structure, kept.unwrapped.observation_structure
+    for name in ("gait_params", "command"):
+        np.testing.assert_array_equal(b[ks[name]], a[fs[name]])
+    assert b.shape == (3 + 6 + 3,) and kept.observation_space.shape == b.shape
+    assert not np.array_equal(b[ks["gyro"]], a[fs["gyro"]])  # the noise draws differ in size
+    check_env(kept.unwrapped, skip_render_check=True)
+
+
+@pytest.mark.parametrize(
+    ("entries", "message"),
+    [
+        (["command"], r"observation entries \['command'\] are not provided here; allowed:"),
+        (["gyro", "wings"], "unknown observation entry 'wings'"),
+        ([], "must be distinct entry names"),
+        (["gyro", "gyro"], "must be distinct entry names"),
+        ("gyro", "must be distinct entry names"),
+    ],
+)
+def test_bad_observation_entries_name_what_is_allowed(entries: object, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        gym.make("QuadGait-Speed-v0", observation_entries=entries)
+
+
 def test_observations_do_not_share_memory() -> None:
     env = gym.make("QuadGait-Speed-v0")
     a, _ = env.reset(seed=0)

@@ -64,6 +64,32 @@ def test_randomised_properties_lie_in_their_ranges_and_differ_between_seeds() ->
     assert plain.unwrapped.randomization.friction is None
 
 
+def test_the_trunk_mass_scale_scales_the_trunk_s_mass_and_inertia_under_the_payload() -> None:
+    env = gym.make(
+        "QuadGait-Speed-v0", trunk_mass_scale_range=(0.9, 1.1), payload_kg_range=(0.05, 0.05)
+    )
+    u = env.unwrapped
+    torso = u.model.body("torso").id
+    mass, inertia = float(u.model.body_mass[torso]), u.model.body_inertia[torso].copy()
+    scales = []
+    for seed in range(5):
+        env.reset(seed=seed)
+        k = u.randomization.trunk_mass_scale
+        assert 0.9 <= k <= 1.1
+        assert u.model.body_mass[torso] == pytest.approx(mass * k + 0.05)
+        np.testing.assert_allclose(u.model.body_inertia[torso], inertia * k)
+        scales.append(k)
+    assert len(set(scales)) == 5
+    # A range added after the others leaves their draws as they were.
+    before = gym.make("QuadGait-Speed-v0", payload_kg_range=(0.0, 0.2))
+    after = gym.make(
+        "QuadGait-Speed-v0", payload_kg_range=(0.0, 0.2), trunk_mass_scale_range=(0.9, 1.1)
+    )
+    before.reset(seed=4)
+    after.reset(seed=4)
+    assert before.unwrapped.randomization.payload_kg == after.unwrapped.randomization.payload_kg
+
+
 def test_pushes_move_the_trunk_and_are_reproducible() -> None:
     def run(**kwargs: float) -> np.ndarray:
         env = gym.make("QuadGait-Speed-v0", **kwargs)
@@ -120,6 +146,8 @@ def test_check_env_passes_for_the_rough_task() -> None:
             "payload_kg_range .absolute. or payload_mass_fraction_range .relative",
         ),
         ({"push_force_n": 5.0, "push_force_body_weights": 0.5}, "not both"),
+        ({"trunk_mass_scale_range": (0.2, 1.0)}, "trunk_mass_scale_range low"),
+        ({"trunk_mass_scale_range": (1.1, 0.9)}, "trunk_mass_scale_range must have low <= high"),
     ],
 )
 def test_bad_ranges_name_the_field(kwargs: dict, message: str) -> None:

@@ -13,6 +13,7 @@ from enum import StrEnum
 from typing import Any
 
 from quadgait_env.constants import GRAVITY
+from quadgait_env.envs.observations import ENTRY_BOUNDS
 from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
 from quadgait_env.gait.motion import ROBOTS_WITH_MOTIONS
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
@@ -157,6 +158,10 @@ class EnvConfig:
         command_ranges: overrides of the task's command ranges (over the robot's).
         obs_noise_std: standard deviation of Gaussian noise on the sensor observations.
         privileged_obs: include the measured trunk velocity (a simulation-only signal).
+        observation_entries: the observation entries to keep (`quadgait_env.envs.observations`'
+            names, kept in the table's order), e.g. ``["command", "gait_params"]`` for a gait
+            policy that should act on the context only, not on the in-cycle sensor signals;
+            None (default): every entry of the mode and task.
         settle_s: seconds of physics after a reset, standing, before the first step.
         reset_noise_rad: each leg joint of the starting stance is offset by a uniform draw in
             ±this (from the seeded generator), so that seeds give different episodes.
@@ -179,6 +184,8 @@ class EnvConfig:
             kwargs for every robot; not both).
         servo_speed_scale_range: (low, high) the simulated servos' speed as a multiple of the
             robot's, drawn at each reset (the walker plans with the nominal speed).
+        trunk_mass_scale_range: (low, high) the trunk's own mass and inertia as a multiple of
+            the model's, drawn at each reset (``[0.9, 1.1]``: ±10 %), before any payload.
         push_interval_s: a push every this many seconds (None: no pushes) ...
         push_force_n: ... of this horizontal force on the trunk, in a random direction, for one
             agent step ...
@@ -205,6 +212,7 @@ class EnvConfig:
     command_ranges: CommandRanges | Mapping[str, Any] | None = None
     obs_noise_std: float = 0.0
     privileged_obs: bool = True
+    observation_entries: tuple[str, ...] | None = None
     settle_s: float = 0.3
     reset_noise_rad: float = 0.02
     motion_requests: bool | None = None
@@ -216,6 +224,7 @@ class EnvConfig:
     payload_kg_range: tuple[float, float] | None = None
     payload_mass_fraction_range: tuple[float, float] | None = None
     servo_speed_scale_range: tuple[float, float] | None = None
+    trunk_mass_scale_range: tuple[float, float] | None = None
     push_interval_s: float | None = None
     push_force_n: float = 0.0
     push_force_body_weights: float = 0.0
@@ -287,6 +296,15 @@ class EnvConfig:
         object.__setattr__(self, "command_ranges", ranges)
         if not isinstance(self.privileged_obs, bool):
             raise ConfigError(f"privileged_obs must be True or False, got {self.privileged_obs!r}")
+        if self.observation_entries is not None:
+            names: Any = self.observation_entries
+            if isinstance(names, str) or not names or len(set(names)) != len(names):
+                raise ConfigError(
+                    f"observation_entries must be distinct entry names or None, got {names!r}"
+                )
+            for name in names:
+                check_choice("observation entry", name, ENTRY_BOUNDS)
+            object.__setattr__(self, "observation_entries", tuple(names))
         check_choice("terrain", self.terrain, ("flat", "rough", "slope", "steps"))
         if self.terrain_height_m is not None:
             highest = 0.5 * get_robot(self.robot).gait_bounds["body_height_m"][1]
@@ -297,6 +315,7 @@ class EnvConfig:
             ("payload_kg_range", 0.0, 50.0),
             ("payload_mass_fraction_range", 0.0, 1.0),
             ("servo_speed_scale_range", 1e-3, 10.0),
+            ("trunk_mass_scale_range", 0.3, 3.0),
         ):
             object.__setattr__(self, name, _check_range(name, getattr(self, name), low, high))
         if self.push_interval_s is not None:
@@ -333,6 +352,16 @@ class EnvConfig:
     def agent_dt_s(self) -> float:
         """Length of one agent step, s."""
         return self.agent_step_ticks * self.control_dt_s
+
+    @property
+    def randomization_ranges(self) -> tuple[tuple[float, float] | None, ...]:
+        """The ranges drawn at each reset, in `draw_randomization`'s order (None: not drawn)."""
+        return (
+            self.friction_range,
+            self.payload_range_kg,
+            self.servo_speed_scale_range,
+            self.trunk_mass_scale_range,
+        )
 
     @property
     def payload_range_kg(self) -> tuple[float, float] | None:

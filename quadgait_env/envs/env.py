@@ -171,7 +171,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         entries = [*_SENSORS, *self.controller.obs_entries, *self.task.obs_entries]
         if cfg.privileged_obs:
             entries.append(("trunk_velocity", 3))
-        self.layout = ObservationLayout(entries)
+        self.layout = ObservationLayout(entries, cfg.observation_entries)
         #: ``{entry: [indices]}``: the observation's index table.
         self.observation_structure = self.layout.structure()
         self.action_space = spaces.Box(-1.0, 1.0, (self.actions.size,), np.float32)
@@ -270,7 +270,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
                 length_scale=self._length_scale,
             )
             write_terrain(self.model, heights)
-        ranges = (cfg.friction_range, cfg.payload_range_kg, cfg.servo_speed_scale_range)
+        ranges = cfg.randomization_ranges
         if any(r is not None for r in ranges):
             self.randomization = draw_randomization(rng, *ranges)
             apply_randomization(self.sim, self._nominal, self.randomization)

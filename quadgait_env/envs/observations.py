@@ -31,7 +31,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["ObservationLayout"]
+from quadgait_env.errors import ConfigError
+
+__all__ = ["ENTRY_BOUNDS", "ObservationLayout"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -62,10 +64,22 @@ class ObservationLayout:
     """Names, sizes and slices of the observation entries.
 
     Args:
-        entries: ``(name, size)`` in order.
+        entries: ``(name, size)`` in order: what the mode and task provide.
+        keep: the names to keep of them (in ``entries``' order; None: all).
+
+    Raises:
+        ConfigError: a name in ``keep`` that ``entries`` lacks (the error lists them).
     """
 
-    def __init__(self, entries: list[tuple[str, int]]) -> None:
+    def __init__(self, entries: list[tuple[str, int]], keep: tuple[str, ...] | None = None) -> None:
+        if keep is not None:
+            provided = [name for name, _ in entries]
+            missing = [name for name in keep if name not in provided]
+            if missing:
+                raise ConfigError(
+                    f"observation entries {missing} are not provided here; allowed: {provided}"
+                )
+            entries = [(name, size) for name, size in entries if name in keep]
         self.entries = list(entries)
         self.slices: dict[str, slice] = {}
         start = 0
@@ -73,6 +87,7 @@ class ObservationLayout:
             self.slices[name] = slice(start, start + size)
             start += size
         self.size = start
+        # The kept sensor entries stay first and together: one slice gets the noise.
         sensor = [self.slices[n] for n in SENSOR_ENTRIES if n in self.slices]
         self.sensor_slice = slice(sensor[0].start, sensor[-1].stop) if sensor else slice(0, 0)
         self.low = np.empty(self.size)
