@@ -286,3 +286,40 @@ def test_a_cycle_time_drop_mid_swing_never_skips_a_lift_off(
                 if wrapped:  # a new cycle: the leg lifts off as it starts
                     assert not out.down[i], f"leg {i} skipped a lift-off"
             before = out
+
+
+@pytest.mark.parametrize("hold", [False, True])
+def test_speed_up_after_change_keeps_the_old_gait_s_speed_until_the_change_is_through(
+    hold: bool,
+) -> None:
+    from quadgait_env.presets import load_gait_presets
+
+    presets = load_gait_presets()
+    crawl, trot = presets["crawl"].params, presets["trot"].params
+    walker = Walker(params=crawl, config=WalkerConfig(speed_up_after_change=hold))
+    walker.request(velocity=(1.0, 0.0, 0.0))  # beyond both gaits: each walks its fastest
+    for _ in range(250):
+        walker.tick(0.008)
+    crawl_speed = float(walker.target_twist()[0])
+    walker.set_params(trot)
+    trot_speed = float(walker.target_twist()[0]) if not hold else None
+    changed = walker.t
+    # The change lasts a cycle of the slower gait (the pattern) from its start.
+    speeds = []
+    while walker.t < changed + 1.5:
+        walker.tick(0.008)
+        speeds.append((walker.t - changed, float(walker.target_twist()[0])))
+    final = speeds[-1][1]
+    assert final > 1.5 * crawl_speed  # the trot walks faster
+    if hold:
+        during = [v for dt, v in speeds if dt < 1.2 - 0.008]
+        assert max(during) == pytest.approx(crawl_speed, rel=1e-9)
+        after = [v for dt, v in speeds if dt >= 1.2 + 0.008]
+        assert min(after) == pytest.approx(final, rel=1e-9)
+    else:
+        assert trot_speed == pytest.approx(final, rel=1e-9)  # at once
+
+
+def test_speed_up_after_change_is_a_boolean() -> None:
+    with pytest.raises(ConfigError, match="speed_up_after_change must be True or False"):
+        WalkerConfig(speed_up_after_change="yes")  # type: ignore[arg-type]

@@ -101,6 +101,8 @@ class Walker:
         self._pitch = SmoothRamp(p.body_pitch_rad, t)
         self._sway = Sway(p, t)
         self._requested: FloatArray | None = None
+        self._prior: GaitParams | None = None  # the gait before a change in progress
+        self._change_end = t
         x, y, th = self._path.evaluate(t)
         c, s = math.cos(th), math.sin(th)
         feet_w = np.zeros((N_LEGS, 3))
@@ -256,8 +258,12 @@ class Walker:
 
     def gait_speed_scale(self, twist: npt.ArrayLike) -> float:
         """The factor (<= 1) by which a body twist must shrink for the current gait to walk it
-        (`quadgait_env.gait.speed_limit`)."""
-        return self._speed_limit.scale(twist, self.params)
+        (`quadgait_env.gait.speed_limit`); during a change with ``speed_up_after_change``, the
+        slower of the gait's and the one before it (at the new gait's neutral stance)."""
+        scale = self._speed_limit.scale(twist, self.params)
+        if self._prior is not None:
+            scale = min(scale, self._speed_limit.scale(twist, self._prior))
+        return scale
 
     def max_velocity(self) -> FloatArray:
         """(3,) the largest ``(vx, vy, ω)`` the current gait walks, each on its own, m/s, rad/s
@@ -286,13 +292,17 @@ class Walker:
         if timed == self.params:
             return
         self._retime(timed)
-        if self._requested is not None:
-            # The new gait may walk the last request faster or slower: re-plan toward it.
-            scale = self.gait_speed_scale(self._requested)
-            target = (self._requested * scale).tolist()
-            now = self._path.target_twist_b.tolist()
-            if any(abs(a - b) > 1e-12 for a, b in zip(target, now, strict=True)):
-                self._request_twist(self._requested, scale, replan=True)
+        self._follow_gait()
+
+    def _follow_gait(self) -> None:
+        """Re-plans the last request if the gait now walks it faster or slower."""
+        if self._requested is None:
+            return
+        scale = self.gait_speed_scale(self._requested)
+        target = (self._requested * scale).tolist()
+        now = self._path.target_twist_b.tolist()
+        if any(abs(a - b) > 1e-12 for a, b in zip(target, now, strict=True)):
+            self._request_twist(self._requested, scale, replan=True)
 
     def _retime(self, params: GaitParams) -> None:
         """Gait parameters in force from now, interpolated (`set_params`), no re-plan."""
@@ -300,6 +310,9 @@ class Walker:
         t = self._t
         span = cfg.param_transition_s
         cycles = cfg.pattern_transition_cycles * max(params.cycle_time_s, self._clock.cycle_time(t))
+        if cfg.speed_up_after_change:
+            patterned = params.phase_offsets != self.params.phase_offsets
+            self._prior, self._change_end = self.params, t + max(span, cycles if patterned else 0.0)
         self._clock.set_timing(params.beta, params.cycle_time_s, params.phase_offsets, span, cycles)
         self._height.retarget(t, params.body_height_m, span)
         self._pitch.retarget(t, params.body_pitch_rad, span)
@@ -314,6 +327,9 @@ class Walker:
             raise QuadGaitError(f"dt must be a finite number of seconds > 0, got {dt!r}")
         t = self._t + dt
         self._t = t
+        if self._prior is not None and t >= self._change_end:
+            self._prior = None  # the change is through: the new gait's speed from now
+            self._follow_gait()
         clock = self._clock
         clock.advance(t)
         psi = clock.leg_phases()

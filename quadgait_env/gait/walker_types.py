@@ -89,6 +89,13 @@ class WalkerConfig:
             at every gait change and request: to the landing time and target the clock and body
             path give now, C¹ from where the foot is (`gait.swing`). Off (default): a swing keeps
             the plan of its lift-off, re-timed only where it would land after its next lift-off.
+        speed_up_after_change: while a gait change is interpolated (``param_transition_s``,
+            or the pattern's cycles), walk requests no faster than the gait before it allowed
+            (the slower of the two gaits' speed limits), and re-plan to the new gait's speed
+            once the change is through: the legs walk the new gait before the body path asks
+            its speed of them (a crawl switched to a trot on a fast request otherwise speeds
+            up while its legs still crawl). Off by default: the path re-plans to the new
+            gait's speed at once.
     """
 
     path: BodyPathLimits = field(default_factory=BodyPathLimits)
@@ -104,6 +111,7 @@ class WalkerConfig:
     lift_servo_share: float | None = None
     retarget_swing: bool = False
     retarget_until: float = 1.0
+    speed_up_after_change: bool = False
 
     def __post_init__(self) -> None:
         check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
@@ -116,6 +124,10 @@ class WalkerConfig:
         if not isinstance(self.retarget_swing, bool):
             raise ConfigError(f"retarget_swing must be True or False, got {self.retarget_swing!r}")
         check_in_range("retarget_until", self.retarget_until, 0.0, 1.0)
+        if not isinstance(self.speed_up_after_change, bool):
+            raise ConfigError(
+                f"speed_up_after_change must be True or False, got {self.speed_up_after_change!r}"
+            )
         if self.lift_servo_share is not None:
             check_in_range("lift_servo_share", self.lift_servo_share, 0.05, 0.95)
         if not isinstance(self.ball_foot_rolling, bool):
