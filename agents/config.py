@@ -50,7 +50,7 @@ RL_METHODS: Final = ("ppo", "sac", "td3", "tqc", "ars")
 SEARCH_METHODS: Final = ("cmaes", "tpe", "random")
 METHODS: Final = RL_METHODS + SEARCH_METHODS
 #: What a search trial maximises (`SearchConfig.objective`).
-SEARCH_OBJECTIVES: Final = ("return", "speed")
+SEARCH_OBJECTIVES: Final = ("return", "speed", "followed_speed")
 
 #: Training environments and search trials draw their episodes (start noise, command programs)
 #: from seeds at and above this; `scripts/evaluate.py` uses seeds 0 .. N-1, so no evaluation
@@ -247,7 +247,9 @@ class SearchConfig:
         objective: what a trial maximises: ``return`` (the task's mean episode return, what the
             RL agents maximise) or ``speed`` (the mean forward speed in cm/min, an episode that
             falls counting 0: the Speed task's headline figure, the objective of the seed's
-            evolved gait [3]).
+            evolved gait [3]) or ``followed_speed`` (the same, less what each episode walked
+            beyond the forward speed its body path planned: a gait that hops or slides faster
+            than the walker plans is the simulation's, not the walker's).
         env_kwargs: keyword arguments of ``gym.make``.
         walker_fields: walker settings searched beside the gait fields
             (`agents.search_space`: ``WALKER_SEARCH_BOUNDS``' numeric ones normalised like

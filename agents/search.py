@@ -1,9 +1,11 @@
 """Black-box search of the walker's gait parameters with Optuna (CMA-ES, TPE, random).
 
 Each trial runs the walker with one fixed parameter set (the ``gait`` action held for the whole
-episode) on the task's episodes, seeds ``TRAINING_SEED_BASE + (0 .. episodes - 1)`` (apart from
-the evaluation seeds), and scores it by its config's ``objective``: the mean episode return, or
-the mean forward speed with a fallen episode counting 0 cm/min. The study lives in an RDB
+episode; with ``walker_fields``, walker settings too: `agents.search_space`) on the task's
+episodes, seeds ``TRAINING_SEED_BASE + (0 .. episodes - 1)`` (apart from the evaluation seeds),
+and scores it by its config's ``objective`` (`agents.trials`): the mean episode return, or the
+mean forward speed with a fallen episode counting 0 cm/min (``followed_speed``: less what an
+episode walked beyond the speed its body path planned). The study lives in an RDB
 storage (an SQLite file in the run directory by default, or ``--storage URL`` shared by many
 processes or machines), so a rerun continues it: completed trials are kept and never re-run; the
 samplers are reseeded with the number of trials already stored so that they do not propose the
@@ -20,16 +22,13 @@ import socket
 import time
 import warnings
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
-import numpy as np
 import optuna
 
 import quadgait_env  # noqa: F401  (registers the ids)
-from agents.config import SEARCH_OBJECTIVES, TRAINING_SEED_BASE, SearchConfig
+from agents.config import TRAINING_SEED_BASE, SearchConfig
 from agents.runs import RunDir
 from agents.search_space import (
     config_bounds,
@@ -38,8 +37,9 @@ from agents.search_space import (
     walker_env_kwargs,
     walker_values,
 )
-from quadgait_env.errors import ConfigError, check_choice
-from quadgait_env.gait.params import GaitParams, from_normalized, param_bounds, to_normalized
+from agents.trials import TrialResult, evaluate_params
+from quadgait_env.errors import ConfigError
+from quadgait_env.gait.params import from_normalized
 from quadgait_env.presets import load_gait_presets
 
 __all__ = [
@@ -52,68 +52,6 @@ __all__ = [
     "run_search",
     "study_name",
 ]
-
-
-@dataclass(frozen=True)
-class TrialResult:
-    """A parameter set's episodes: mean return, mean forward speed, falls, env steps.
-
-    ``speed_cm_per_min`` averages every episode; ``standing_speed_cm_per_min`` counts an episode
-    that fell as 0 cm/min (a dive forward scores nothing)."""
-
-    mean_return: float
-    speed_cm_per_min: float
-    fall_rate: float
-    env_steps: int
-    standing_speed_cm_per_min: float
-
-    def score(self, objective: str) -> float:
-        """The value a search maximises (`agents.config.SEARCH_OBJECTIVES`)."""
-        check_choice("search objective", objective, SEARCH_OBJECTIVES)
-        return self.mean_return if objective == "return" else self.standing_speed_cm_per_min
-
-
-def evaluate_params(
-    params: GaitParams,
-    env_id: str,
-    fields: tuple[str, ...],
-    seeds: range,
-    episode_steps: int,
-    preset: str = "crawl",
-    env_kwargs: dict[str, Any] | None = None,
-) -> TrialResult:
-    """Runs the walker with ``params`` held on the episodes of ``seeds``."""
-    kwargs = {**(env_kwargs or {}), "action_mode": "gait", "gait_fields": fields, "preset": preset}
-    kwargs["gait_action"] = "absolute"
-    env = gym.make(env_id, max_episode_steps=episode_steps, **kwargs)
-    bounds = param_bounds(str(kwargs.get("robot", "ers210")))
-    action = to_normalized(params, fields, bounds).astype(np.float32)
-    returns, speeds, fell, steps = [], [], [], 0
-    for seed in seeds:
-        env.reset(seed=seed)
-        sim = env.unwrapped.sim  # type: ignore[attr-defined]
-        start = sim.torso_position()
-        total, t, done, down = 0.0, 0.0, False, False
-        while not done:
-            _, reward, terminated, truncated, info = env.step(action)
-            total += float(reward)
-            steps += 1
-            t = info["t"]
-            down = down or bool(info["fell"])
-            done = terminated or truncated
-        moved = sim.torso_position() - start
-        returns.append(total)
-        speeds.append(6000.0 * float(moved[0]) / max(t, 1e-9))
-        fell.append(down)
-    env.close()
-    standing = [0.0 if down else v for v, down in zip(speeds, fell, strict=True)]
-    return TrialResult(
-        float(np.mean(returns)),
-        float(np.mean(speeds)),
-        float(np.mean(fell)),
-        steps,
-        float(np.mean(standing)),
-    )
 
 
 def robot_of(config: SearchConfig) -> str:
@@ -356,6 +294,7 @@ def run_search(
         )
         trial.set_user_attr("mean_return", result.mean_return)
         trial.set_user_attr("speed_cm_per_min", result.speed_cm_per_min)
+        trial.set_user_attr("followed_speed_cm_per_min", result.followed_speed_cm_per_min)
         trial.set_user_attr("fall_rate", result.fall_rate)
         trial.set_user_attr("env_steps", result.env_steps)
         trial.set_user_attr("wall_s", time.perf_counter() - start)

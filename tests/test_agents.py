@@ -326,8 +326,10 @@ def test_search_objective_speed_scores_a_fallen_episode_zero() -> None:
         fall_rate=0.5,
         env_steps=20,
         standing_speed_cm_per_min=400.0,
+        followed_speed_cm_per_min=350.0,
     )
     assert result.score("return") == -40.0 and result.score("speed") == 400.0
+    assert result.score("followed_speed") == 350.0
     with pytest.raises(ConfigError, match="unknown search objective"):
         result.score("distance")
     preset = load_gait_presets()["trot"].params
@@ -345,3 +347,22 @@ def test_search_objective_speed_scores_a_fallen_episode_zero() -> None:
     assert fallen.fall_rate == 1.0 and fallen.env_steps < 200
     assert fallen.speed_cm_per_min > walked.speed_cm_per_min  # the dive is "fast"...
     assert fallen.score("speed") == 0.0  # ... and scores nothing
+    # A gait that walks its plan scores its speed; one measured faster than it plans (a crawl
+    # at a 0.37 s cycle found by an unbounded search: it hops forward at 3.4 times its plan)
+    # loses what it walked beyond it.
+    assert walked.score("followed_speed") == pytest.approx(walked.speed_cm_per_min, rel=0.1)
+    hop = dataclasses.replace(
+        load_gait_presets()["crawl_fast"].params, beta=0.7626, cycle_time_s=0.3665,
+        step_height_m=0.0146, spread_m=-0.0075, body_height_m=0.1321, body_pitch_rad=-0.2234,
+        neutral_front_x_m=0.0656, neutral_hind_x_m=-0.1022, neutral_front_y_m=0.0557,
+        neutral_hind_y_m=0.1002, lift_velocity_mps=0.188, touchdown_velocity_mps=0.2336,
+        neutral_phase=0.6532,
+    )  # fmt: skip
+    stance = ("neutral_front_x_m", "neutral_hind_x_m", "neutral_front_y_m", "neutral_hind_y_m")
+    fields = (*TUNABLE_FIELDS, *stance, "lift_velocity_mps", "touchdown_velocity_mps")
+    hopped = evaluate_params(
+        hop, "QuadGait-Speed-v0", (*fields, "neutral_phase"), range(1), 312, "crawl_fast",
+        {"walker_overrides": {"swing_speed_margin": 1.313}},
+    )  # fmt: skip
+    assert hopped.fall_rate == 0.0 and hopped.speed_cm_per_min > 800.0
+    assert hopped.score("followed_speed") < 0.5 * hopped.score("speed")
