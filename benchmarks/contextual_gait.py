@@ -174,11 +174,18 @@ def evaluate(policy: Policy, env_id: str, seeds: list[int], steps: int) -> dict[
     return out
 
 
-def scripted_switch(env_id: str) -> Policy:
-    """The hand-written contextual policy (``scripted_switch``) on the crawl_fast walker."""
+def scripted_switch(
+    env_id: str,
+    gaits: dict[str, tuple[str, dict[str, float]]] | None = None,
+    env_kwargs: dict[str, Any] | None = None,
+) -> Policy:
+    """The hand-written contextual policy (``scripted_switch``) on the crawl_fast walker: its
+    three gaits ``gaits`` (default `SWITCH_GAITS`: preset, then overrides) by the command;
+    ``env_kwargs`` go to the env too (command ranges, walker overrides)."""
     from quadgait_env.gait.params import param_bounds, to_normalized
 
     kwargs: dict[str, Any] = {
+        **(env_kwargs or {}),
         "action_mode": "gait",
         "preset": "crawl_fast",
         "gait_action": "absolute",
@@ -190,7 +197,7 @@ def scripted_switch(env_id: str) -> Policy:
     probe.close()
     presets, bounds = load_gait_presets("ers210"), param_bounds("ers210")
     actions = {}
-    for name, (preset, changes) in SWITCH_GAITS.items():
+    for name, (preset, changes) in (gaits or SWITCH_GAITS).items():
         params = presets[preset].params.replace(**changes)
         position = pattern_position(params.phase_offsets)
         assert position is not None

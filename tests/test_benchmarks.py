@@ -27,6 +27,8 @@ KEYS = {
     "tune_motions.py": {"shipped_score", "best_score", "best_table", "curve"},
     "servo_figures.py": {"robot", "presets"},
     "adversarial.py": {"minutes", "bang_bang_share", "walker_overrides", "presets"},
+    "robustness.py": {"robot", "seeds", "friction_range", "trunk_mass_scale_range", "presets"},
+    "gait_switch.py": {"seeds", "episode_steps", "programs"},
 }
 
 #: Benchmarks run once more on the second robot.
@@ -36,6 +38,7 @@ ROBOT_RUNS = [
     "premise.py",
     "learning_efficiency.py",
     "servo_figures.py",
+    "robustness.py",
 ]
 
 
