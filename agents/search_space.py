@@ -26,6 +26,20 @@ from quadgait_env.gait.walker_types import (
 )
 from quadgait_env.presets import load_gait_presets
 
+__all__ = [
+    "PREFIX",
+    "Bounds",
+    "Searched",
+    "check_walker_fields",
+    "config_bounds",
+    "search_bounds",
+    "start_point",
+    "suggest_walker",
+    "walker_env_kwargs",
+    "walker_values",
+    "walker_x0",
+]
+
 
 class Searched(Protocol):
     """What these helpers read of an `agents.config.SearchConfig` (which validates its fields
@@ -43,19 +57,6 @@ class Searched(Protocol):
     def preset(self) -> str: ...
 
 
-__all__ = [
-    "PREFIX",
-    "Bounds",
-    "check_walker_fields",
-    "config_bounds",
-    "search_bounds",
-    "start_point",
-    "suggest_walker",
-    "walker_env_kwargs",
-    "walker_values",
-    "walker_x0",
-]
-
 #: Trial parameters of walker settings are named ``walker.<setting>`` (apart from gait fields).
 PREFIX = "walker."
 SEARCHABLE = (*WALKER_SEARCH_BOUNDS, *WALKER_SEARCH_CHOICES)
@@ -64,6 +65,8 @@ Bounds = Mapping[str, tuple[float, float]]
 
 def check_walker_fields(names: Sequence[str]) -> tuple[str, ...]:
     """``names`` as a tuple, each a searchable walker setting (else `ConfigError`)."""
+    if isinstance(names, str):
+        raise ConfigError(f"walker_fields must be a list of setting names, got {names!r}")
     for name in names:
         check_choice("search walker field", name, SEARCHABLE)
     return tuple(names)
