@@ -85,3 +85,29 @@ def test_numbers_written_as_strings_are_coerced(tmp_path: Path) -> None:
 def test_missing_file() -> None:
     with pytest.raises(ConfigError, match="not found"):
         load_gait_presets(path="/nonexistent/gaits.yaml")
+
+
+@pytest.mark.parametrize(
+    ("preset", "floor_cm_per_min"), [("record_trot", 1500), ("record_crawl", 480)]
+)
+def test_record_presets_walk_20_s_at_full_speed_without_falling_along_their_plan(
+    preset: str, floor_cm_per_min: float
+) -> None:
+    from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
+
+    record = load_gait_presets()[preset]
+    if preset == "record_crawl":  # one foot at a time in the air
+        assert record.params.pattern == "crawl" and record.params.beta >= 0.75
+    ws = WalkerSim(record.params, WalkerSimOptions(walker=record.walker))
+    report = ws.walker.request(velocity=(10.0, 0.0, 0.0))  # clamped to the gait's fastest walk
+    ws.run(2.0)
+    start, upright = ws.sim.torso_position(), 1.0
+    for _ in range(round(20.0 / ws.control_dt)):
+        ws.tick()
+        upright = min(upright, ws.sim.torso_upright())
+    speed = 6000.0 * float((ws.sim.torso_position() - start)[0]) / 20.0
+    planned = 6000.0 * float(report.velocity_b[0])
+    assert upright > 0.5
+    # Measured 1591 / 537 cm/min against 1649 / 563 planned: the walker's gait, not a hop or a
+    # slide past its plan.
+    assert floor_cm_per_min < speed <= planned

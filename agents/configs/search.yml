@@ -10,9 +10,11 @@ QuadGait-Speed-v0:
   sigma0: 0.1
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
 
-# The walker's speed record (train.py --method cmaes --variant record): the held air path (its
-# foot speed held through the apex, a lower peak for the same stride) from the hand-tuned trot,
-# searched with its ramp and the neutral stance's reach; 20 s episodes (gaits that fall late).
+# The walker's speed record (train.py --method cmaes --variant record): from the hand-tuned trot
+# with the held air path (its foot speed held through the apex, a lower peak for the same
+# stride), the wide search space: the air path's shape (its ramp), the neutral stance (front and
+# hind x and y), the lift and touchdown speeds, the neutral phase and the walker's swing margin
+# (a walker setting: walker_fields); 20 s episodes (gaits that fall late).
 QuadGait-Speed-v0-record:
   n_trials: 300
   episodes: 3
@@ -20,8 +22,26 @@ QuadGait-Speed-v0-record:
   preset: trot
   objective: speed
   sigma0: 0.1
-  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m]
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
   env_kwargs: {walker_overrides: {air_path: held}}
+
+# The crawl's record (--variant record_crawl): the same space from the fastest hand-tuned crawl
+# (the seed's air path: the held one falls from crawl_fast), β kept at 0.75 or more so that the
+# plan has one foot at a time in the air, scored by the speed the walker plans and walks
+# (followed_speed: less what an episode walks beyond its plan): scored by speed alone, the
+# search found a crawl of a 0.37 s cycle that hops forward at 3.4 times its plan (1135 against
+# 335 cm/min); with each episode counted at most at its plan, one measured at 1.6 times it.
+QuadGait-Speed-v0-record_crawl:
+  n_trials: 300
+  episodes: 3
+  episode_steps: 625
+  preset: crawl_fast
+  objective: followed_speed
+  sigma0: 0.1
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  bounds: {beta: [0.75, 1.0]}
 
 # The Go1-scale robot (train.py --method cmaes --variant go1): from the trot opened to 2.2 m/s,
 # which falls from some starts; the result is presets/go1.yaml's trot_tuned.

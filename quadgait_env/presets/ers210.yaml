@@ -35,3 +35,23 @@ crawl_seed:
     down) when stopped. The hand-designed baseline for learned parameter schedules.
   params: {pattern: crawl, beta: 0.75, cycle_time_s: 1.2}
   walker: {swing_speed_margin: 0.8, schedule: seed}
+
+record_trot:
+  description: >-
+    The walker's speed record: `train.py --method cmaes --variant record` (300 trials of three
+    20 s episodes from `trot` with the held air path, searching the air path's ramp, the
+    neutral stance, the lift and touchdown speeds, the neutral phase and the swing margin;
+    best at trial 264). A low, quick trot (step 5.5 mm, cycle 0.45 s) on a tall trunk. Its
+    swings re-planned at every request (retarget_swing: straight walks are unchanged; without
+    it random requests fell it in 430 of 437 episodes, with it in none).
+  params: {pattern: trot, sway_m: 0.0, beta: 0.5149, cycle_time_s: 0.4484, step_height_m: 0.0055, spread_m: 0.0045, body_height_m: 0.1356, body_pitch_rad: 0.067, air_ramp: 0.0687, neutral_front_x_m: 0.0605, neutral_hind_x_m: -0.0837, neutral_front_y_m: 0.0574, neutral_hind_y_m: 0.0946, lift_velocity_mps: 0.1546, touchdown_velocity_mps: 0.3103, neutral_phase: 0.3792}
+  walker: {air_path: held, swing_speed_margin: 1.334, retarget_swing: true}
+
+record_crawl:
+  description: >-
+    The crawl's speed record, one foot at a time in the air (β 0.75): `train.py --method cmaes
+    --variant record_crawl` (300 trials of three 20 s episodes from `crawl_fast`, the record's
+    space with β bounded to [0.75, 1], scored by the speed the walker plans and walks; best at
+    trial 291). A crawl of a 0.74 s cycle with its swings planned up to 1.53 times the servos.
+  params: {pattern: crawl, beta: 0.7508, cycle_time_s: 0.7401, step_height_m: 0.0111, spread_m: 0.004, body_height_m: 0.1229, body_pitch_rad: 0.0069, neutral_front_x_m: 0.0671, neutral_hind_x_m: -0.0722, neutral_front_y_m: 0.07, neutral_hind_y_m: 0.0647, lift_velocity_mps: 0.2605, touchdown_velocity_mps: 0.0336, neutral_phase: 0.344}
+  walker: {swing_speed_margin: 1.527}
