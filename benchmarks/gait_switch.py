@@ -15,6 +15,10 @@ Programs: ``track`` (Track's own: fast commands to 0.10 m/s, commands held 1.5-4
 slowest gait). Walker set-ups (over the presets' own, for every policy): ``default``;
 ``speed_up_after_change`` (the body path keeps the old gait's speed until a gait change is
 through); the same with the pattern changed over half a cycle (``fast_pattern``).
+
+``contexts``: the fixed gaits (and ``trot_fast``) on Track's own program in harder contexts
+(`CONTEXTS`: 2 cm bumps, paw and floor friction 0.25-0.35), whether one fixed gait stays best
+and any falls.
 """
 
 from __future__ import annotations
@@ -41,6 +45,11 @@ WALKERS: dict[str, dict[str, Any]] = {
     "fast_pattern": {"speed_up_after_change": True, "pattern_transition_cycles": 0.5},
 }
 FIXED = ("crawl_fast", "crawl", "trot")
+#: Harder contexts for the fixed gaits on Track's own program (env keywords).
+CONTEXTS: dict[str, dict[str, Any]] = {
+    "bumps_2cm": {"terrain": "rough", "terrain_height_m": 0.02},
+    "friction_0.3": {"friction_range": [0.25, 0.35]},
+}
 #: The switch's gaits: the robust crawl and trot (each walker set-up's margin is crawl_fast's).
 GAITS = {
     "stand": ("crawl", {"beta": 1.0, "sway_m": 0.0, "cycle_time_s": 1.5}),
@@ -136,6 +145,24 @@ def main() -> None:
                 flush=True,
             )
             write_json_atomic(args.out, results, default=_finite)
+    results["contexts"] = {}
+    for context, kwargs in CONTEXTS.items():
+        rows = {}
+        for name in (*FIXED, "trot_fast"):
+            policy = preset_policy(name)
+            policy.env_kwargs = {**policy.env_kwargs, **kwargs}
+            rows[name] = measure(policy, seeds, steps)
+        best = max(rows, key=lambda n: rows[n]["return_mean"])
+        results["contexts"][context] = {"env_kwargs": kwargs, "policies": rows, "best": best}
+        print(
+            f"{context:<12} best {best}: "
+            + "  ".join(
+                f"{n} {r['return_mean']:.0f}±{r['return_ci95']:.0f} ({r['falls']} falls)"
+                for n, r in rows.items()
+            ),
+            flush=True,
+        )
+        write_json_atomic(args.out, results, default=_finite)
     print(f"written {args.out}")
 
 

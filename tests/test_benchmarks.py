@@ -28,7 +28,7 @@ KEYS = {
     "servo_figures.py": {"robot", "presets"},
     "adversarial.py": {"minutes", "bang_bang_share", "walker_overrides", "presets"},
     "robustness.py": {"robot", "seeds", "friction_range", "trunk_mass_scale_range", "presets"},
-    "gait_switch.py": {"seeds", "episode_steps", "programs"},
+    "gait_switch.py": {"seeds", "episode_steps", "programs", "contexts"},
 }
 
 #: Benchmarks run once more on the second robot.
