@@ -43,6 +43,20 @@ QuadGait-Speed-v0-record_crawl:
   walker_fields: [swing_speed_margin]
   bounds: {beta: [0.75, 1.0]}
 
+# The crawl with its cycle kept at 0.8 s or more, scored by speed (--variant record_crawl_walk):
+# the search before followed_speed, bounded to the cycles at which the hand-tuned crawls keep
+# their feet down (560 cm/min in the search, 422 +- 38 over benchmarks/robustness.py's draws).
+QuadGait-Speed-v0-record_crawl_walk:
+  n_trials: 300
+  episodes: 3
+  episode_steps: 625
+  preset: crawl_fast
+  objective: speed
+  sigma0: 0.1
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  bounds: {beta: [0.75, 1.0], cycle_time_s: [0.8, 2.5]}
+
 # The Go1-scale robot (train.py --method cmaes --variant go1): from the trot opened to 2.2 m/s,
 # which falls from some starts; the result is presets/go1.yaml's trot_tuned.
 QuadGait-Speed-v0-go1:
