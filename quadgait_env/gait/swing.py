@@ -167,10 +167,13 @@ class SwingPlanner:
             if not (aim or late):
                 continue
             dt1, t1, t2 = swing_timing(clock, t, frac, params.neutral_phase)
-            target = self._target(i, params, t1, t2) if aim else path.target_w
+            placement = self._placement(i, params, t1, t2) if aim else None
+            target = path.target_w if placement is None else placement.target_w
             moved = float(np.max(np.abs(target[:2] - path.target_w[:2])))
             if not late and moved < REPLAN_TOLERANCE_M and abs(dt1 - rest) < REPLAN_TOLERANCE_S:
                 continue  # nothing to correct: a request like the last keeps the swing as it is
+            # A clamped target counts once per swing it re-plans, not per request looked at.
+            self.clamped_placements += int(placement is not None and placement.clamped)
             k, _ = self._limit.lift(params, dt1)
             new = replan_air_path(path, u, target, dt1, k * params.touchdown_velocity_mps)
             self._legs.replace_swing(i, new, t)
