@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import argparse
 import collections
-import math
 from pathlib import Path
 from typing import Any
 
@@ -144,7 +143,7 @@ def main() -> None:
                 + f"  switch-{best} {diff['mean']:+.0f}±{diff['ci95']:.0f}",
                 flush=True,
             )
-            write_json_atomic(args.out, results, default=_finite)
+            write_json_atomic(args.out, results)
     results["contexts"] = {}
     for context, kwargs in CONTEXTS.items():
         rows = {}
@@ -162,14 +161,8 @@ def main() -> None:
             ),
             flush=True,
         )
-        write_json_atomic(args.out, results, default=_finite)
+        write_json_atomic(args.out, results)
     print(f"written {args.out}")
-
-
-def _finite(value: Any) -> Any:
-    if isinstance(value, float | np.floating):
-        return float(value) if math.isfinite(value) else None
-    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
 
 
 if __name__ == "__main__":
