@@ -49,11 +49,13 @@ DT = 0.008
 
 
 #: The walker set-ups compared: walker settings over each preset's, by name.
+#: (Each names ``retarget_swing``, the walker's default since it measured safer, so that the
+#: rows stay the same set-ups whatever the default.)
 VARIANTS: dict[str, dict[str, Any]] = {
-    "seed": {},
-    "held": {"air_path": "held"},
-    "seed_lift_0.5": {"lift_servo_share": 0.5},
-    "held_lift_0.5": {"air_path": "held", "lift_servo_share": 0.5},
+    "seed": {"retarget_swing": False},
+    "held": {"air_path": "held", "retarget_swing": False},
+    "seed_lift_0.5": {"lift_servo_share": 0.5, "retarget_swing": False},
+    "held_lift_0.5": {"air_path": "held", "lift_servo_share": 0.5, "retarget_swing": False},
     "retarget": {"retarget_swing": True},
     "retarget_lift_0.5": {"retarget_swing": True, "lift_servo_share": 0.5},
 }

@@ -362,6 +362,22 @@ def test_motion_request_channel_routes_kicks_and_reports_the_state() -> None:
     assert info["kicks"] >= 1 and info["falls"] == 0
 
 
+@pytest.mark.parametrize("seed", [5, 7])
+def test_head_kicks_in_a_row_are_not_read_as_falls(seed: int) -> None:
+    """The head kick's own lean is within what the detector allows it: kicks requested again
+    and again from a walk end standing, none detected as a fall (with the former 60° one of
+    these seeds' three kicks was)."""
+    env = gym.make("QuadGait-Speed-v0", action_mode="command", motion_requests=True)
+    env.reset(seed=seed)
+    for _ in range(40):
+        env.step(np.zeros(4, np.float32))
+    kick = np.array([0, 0, 0, -1.0], np.float32)  # head kick left
+    for _ in range(200):
+        _, _, terminated, _, info = env.step(kick)
+        assert not terminated
+    assert info["kicks"] >= 3 and info["falls"] == 0
+
+
 def test_recover_keeps_the_episode_running_through_a_fall() -> None:
     env = gym.make("QuadGait-Speed-v0", recover=True, max_episode_steps=400)
     env.reset(seed=0)

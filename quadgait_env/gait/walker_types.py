@@ -87,8 +87,11 @@ class WalkerConfig:
             speed limit gets what the lift leaves of ``swing_speed_margin``.
         retarget_swing: re-plan each swing (up to ``retarget_until`` of it, default the whole)
             at every gait change and request: to the landing time and target the clock and body
-            path give now, C¹ from where the foot is (`gait.swing`). Off (default): a swing keeps
-            the plan of its lift-off, re-timed only where it would land after its next lift-off.
+            path give now, C¹ from where the foot is (`gait.swing`). On by default: under random
+            and bang-bang requests for a simulated hour (`benchmarks/adversarial.py`) the crawl
+            and the trot fell in 25 and 22 of about 130 episodes without it, in none with it;
+            straight walks are the same either way. Off: a swing keeps the plan of its
+            lift-off, re-timed only where it would land after its next lift-off.
         speed_up_after_change: while a gait change is interpolated (``param_transition_s``,
             or the pattern's cycles), walk requests no faster than the gait before it allowed
             (the slower of the two gaits' speed limits), and re-plan to the new gait's speed
@@ -109,7 +112,7 @@ class WalkerConfig:
     ball_foot_rolling: bool = False
     air_path: str = "seed"
     lift_servo_share: float | None = None
-    retarget_swing: bool = False
+    retarget_swing: bool = True
     retarget_until: float = 1.0
     speed_up_after_change: bool = False
 

@@ -47,12 +47,14 @@ ROBOTS_WITH_MOTIONS: Final = ("ers210",)
 
 
 #: Each tabled motion: its table in `quadgait_env.robots.ers210_motions`, its hold at the stand
-#: pose, the trunk tilt it may reach on purpose, and the state its mirror image plays.
+#: pose, the trunk tilt it may reach on purpose, and the state its mirror image plays. (The head
+#: kick's lean and its swing read up to 66° on the G-sensor, 56° at the median, over 48 kicks in
+#: a row from a walk: at 60° the detector called one kick in five a fall.)
 MOTION_TABLES: Final[Mapping[MotionState, tuple[str, float, float, MotionState | None]]] = {
     MotionState.GETUP_LEFT: ("GETUP_LEFT", GETUP_HOLD_S, 180.0, MotionState.GETUP_RIGHT),
     MotionState.GETUP_FRONT: ("GETUP_FRONT", GETUP_HOLD_S, 180.0, None),
     MotionState.GETUP_BACK: ("GETUP_BACK", GETUP_HOLD_S, 180.0, None),
-    MotionState.HEAD_KICK_LEFT: ("HEAD_KICK_LEFT", KICK_HOLD_S, 60.0, MotionState.HEAD_KICK_RIGHT),
+    MotionState.HEAD_KICK_LEFT: ("HEAD_KICK_LEFT", KICK_HOLD_S, 75.0, MotionState.HEAD_KICK_RIGHT),
     MotionState.DIVE_KICK: ("DIVE_KICK", KICK_HOLD_S, 80.0, None),
 }
 
