@@ -8,7 +8,8 @@ set-up: the fixed gaits (``crawl_fast``, ``crawl``, ``trot``, each held) and the
 switch (`contextual_gait.scripted_switch`: stand on a zero command, trot beyond the crawl's
 reach, crawl otherwise; here with the ``crawl`` and ``trot`` gaits) over the same seeds and 30 s
 episodes: the mean return with its 95 % interval, the falls, the mean reward per step of each
-command kind, and the switch's paired difference to the best fixed gait (the same programs).
+command kind (and of each reward term by kind: where a gait loses), and the switch's paired
+difference to the best fixed gait (the same programs).
 
 Programs: ``track`` (Track's own: fast commands to 0.10 m/s, commands held 1.5-4 s) and
 ``widened`` (fast commands to the trot's limit, 0.12 m/s, held 3-8 s: a few strides of the
@@ -62,11 +63,18 @@ def episode(policy: Policy, seed: int, steps: int) -> dict[str, Any]:
     env = policy.make_env("QuadGait-Track-v0", steps)
     obs, _ = env.reset(seed=seed)
     kinds: dict[str, list[float]] = collections.defaultdict(list)
+    terms: dict[str, dict[str, list[float]]] = collections.defaultdict(
+        lambda: collections.defaultdict(list)
+    )
     total, fell, done = 0.0, False, False
     while not done:
         obs, reward, terminated, truncated, info = env.step(policy.act(obs))
         total += float(reward)
-        kinds[str(info["command_kind"])].append(float(reward))
+        kind = str(info["command_kind"])
+        kinds[kind].append(float(reward))
+        for key, value in info.items():
+            if key.startswith("reward_"):
+                terms[kind][key.removeprefix("reward_")].append(float(value))
         fell = fell or bool(terminated)
         done = terminated or truncated
     env.close()
@@ -74,6 +82,7 @@ def episode(policy: Policy, seed: int, steps: int) -> dict[str, Any]:
         "return": total,
         "fell": fell,
         "kinds": {k: float(np.mean(v)) for k, v in kinds.items()},
+        "terms": {k: {t: float(np.mean(v)) for t, v in by.items()} for k, by in terms.items()},
     }
 
 
@@ -88,6 +97,14 @@ def measure(policy: Policy, seeds: list[int], steps: int) -> dict[str, Any]:
         "falls": sum(r["fell"] for r in runs),
         "reward_per_step": {
             k: float(np.mean([r["kinds"][k] for r in runs if k in r["kinds"]])) for k in kinds
+        },
+        # Each reward term's mean per step (weighted, as summed into the reward), by kind.
+        "terms_per_step": {
+            k: {
+                t: float(np.mean([r["terms"][k][t] for r in runs if k in r["terms"]]))
+                for t in next(r["terms"][k] for r in runs if k in r["terms"])
+            }
+            for k in kinds
         },
     }
 
