@@ -77,7 +77,16 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         type=float,
         help="RL: stop after this many minutes of training, reruns included (default: none)",
     )
+    parser.add_argument(
+        "--processes",
+        type=int,
+        default=1,
+        help="RL: processes stepping the config's n_envs environments, this one included "
+        "(default 1; the same results, faster on several cores)",
+    )
     ns = parser.parse_args(argv)
+    if ns.processes < 1:
+        parser.error(f"--processes must be >= 1, got {ns.processes}")
     if ns.time_limit_min is not None and not ns.time_limit_min > 0:
         parser.error(f"--time-limit-min must be > 0, got {ns.time_limit_min}")
     for name in ("total_timesteps", "n_trials"):
@@ -102,6 +111,7 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         population=ns.population,
         robot=ns.robot,
         time_limit_s=None if ns.time_limit_min is None else 60.0 * ns.time_limit_min,
+        processes=ns.processes,
     )
 
 

@@ -32,22 +32,36 @@ def make_vec_env(
     training: bool = True,
     monitor_dir: Path | None = None,
     append_monitor: bool = False,
+    processes: int = 1,
 ) -> Any:
     """The vectorised (and, per config, normalised) training environments of a run, seeded from
     ``TRAINING_SEED_BASE + seed`` (apart from the evaluation seeds); episode statistics go to
-    ``monitor_dir`` (the learning curves; ``append_monitor``: a resumed run adds to them)."""
+    ``monitor_dir`` (the learning curves; ``append_monitor``: a resumed run adds to them).
+    ``processes``: 1 steps the config's ``n_envs`` in this process (`DummyVecEnv`); more split
+    them over that many processes, this one included (`agents.vec_env.WorkerVecEnv`: the same
+    observations and rewards, faster on several cores)."""
     from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
     import quadgait_env  # noqa: F401
+    from agents.vec_env import WorkerVecEnv
 
+    env_id, vec_env_kwargs = config.env_id, None
+    vec_env_cls: Any = None  # (SB3 annotates its own two classes only)
+    if processes != 1:
+        # Worker processes know the ids only once they import the package: name it in the id.
+        env_id = env_id if ":" in env_id else f"quadgait_env:{env_id}"
+        vec_env_cls = WorkerVecEnv
+        vec_env_kwargs = {"n_processes": processes}
     venv = sb3_make_vec_env(
-        config.env_id,
+        env_id,
         n_envs=config.n_envs,
         seed=TRAINING_SEED_BASE + seed,
         env_kwargs=config.env_kwargs,
         monitor_dir=str(monitor_dir) if monitor_dir is not None else None,
         monitor_kwargs={"override_existing": not append_monitor},
+        vec_env_cls=vec_env_cls,
+        vec_env_kwargs=vec_env_kwargs,
     )
     if config.normalize:
         if normalize_path is not None and normalize_path.exists():

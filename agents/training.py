@@ -44,6 +44,8 @@ class TrainRequest:
         time_limit_s: RL: stop training after this much wall time, all runs of the command
             together (None: train all of ``total_timesteps``); the result then records the
             steps reached.
+        processes: RL: processes that step the config's ``n_envs`` environments, this one
+            included (1: all here; the results are the same either way).
     """
 
     method: str
@@ -60,6 +62,7 @@ class TrainRequest:
     population: int | None = None
     robot: str | None = None
     time_limit_s: float | None = None
+    processes: int = 1
 
 
 def check_env_id(env_id: str) -> None:
@@ -124,6 +127,7 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
         normalize if resume else None,
         monitor_dir=run.monitor_dir,
         append_monitor=resume,
+        processes=request.processes,
     )
     if resume:
         model = load_model(config.algo, checkpoint, venv)

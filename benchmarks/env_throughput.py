@@ -149,13 +149,21 @@ def _echo(conn: Any) -> None:
         conn.send(message)
 
 
+#: `WorkerVecEnv` set-ups measured: environments over 2 processes (the main one included).
+WORKER_ENVS = (2, 4, 8)
+
+
 def vec_env_scaling(steps: int, robot: str = "ers210") -> dict[str, float]:
-    """Agent steps per second of one env (DummyVecEnv) and of SubprocVecEnv with two workers,
-    held gait action; and the machine's pipe round trip, which SubprocVecEnv pays every step."""
+    """Agent steps per second of one env (DummyVecEnv), of SB3's SubprocVecEnv with two workers
+    and of `agents.vec_env.WorkerVecEnv` with 2, 4 and 8 environments over two processes (the
+    main one stepping its share), held gait action; and the machine's pipe round trip, which a
+    worker pays every step."""
     import multiprocessing
 
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    from agents.vec_env import WorkerVecEnv
 
     env_id, kwargs = "quadgait_env:QuadGait-Speed-v0", {"robot": robot}
     one = make_vec_env(env_id, n_envs=1, vec_env_cls=DummyVecEnv, env_kwargs=kwargs)
@@ -164,6 +172,19 @@ def vec_env_scaling(steps: int, robot: str = "ers210") -> dict[str, float]:
     two = make_vec_env(env_id, n_envs=2, vec_env_cls=SubprocVecEnv, env_kwargs=kwargs)
     two_rate = _vec_rate(two, steps)
     two.close()
+    worker: dict[str, float] = {}
+    for n_envs in WORKER_ENVS:
+        venv = make_vec_env(
+            env_id,
+            n_envs=n_envs,
+            vec_env_cls=WorkerVecEnv,  # type: ignore[arg-type]
+            env_kwargs=kwargs,
+            vec_env_kwargs={"n_processes": 2},
+        )
+        rate = _vec_rate(venv, max(steps // n_envs, 4))
+        venv.close()
+        worker[f"worker_2_processes_{n_envs}_envs_steps_per_s"] = rate
+        worker[f"worker_2_processes_{n_envs}_envs_speedup"] = rate / one_rate
     parent, child = multiprocessing.Pipe()
     echo = multiprocessing.Process(target=_echo, args=(child,))
     echo.start()
@@ -179,6 +200,7 @@ def vec_env_scaling(steps: int, robot: str = "ers210") -> dict[str, float]:
         "one_env_steps_per_s": one_rate,
         "subproc_2_steps_per_s": two_rate,
         "speedup": two_rate / one_rate,
+        **worker,
         "pipe_round_trip_us": 1e6 * round_trip,
     }
 
@@ -272,6 +294,12 @@ def main() -> None:
         f"{v['one_env_steps_per_s']:.0f}/s: {v['speedup']:.2f}x (pipe round trip "
         f"{v['pipe_round_trip_us']:.0f} us)"
     )
+    for n_envs in WORKER_ENVS:
+        print(
+            f"WorkerVecEnv, {n_envs} envs over 2 processes: "
+            f"{v[f'worker_2_processes_{n_envs}_envs_steps_per_s']:.0f} agent steps/s, "
+            f"{v[f'worker_2_processes_{n_envs}_envs_speedup']:.2f}x one env"
+        )
     write_json_atomic(args.out, results)
     print(f"written {args.out}")
 

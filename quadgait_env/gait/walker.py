@@ -230,8 +230,8 @@ class Walker:
         twist, clamped = self._path.clamp_velocity(velocity)
         if not replan and self.config.schedule != "fixed":
             timed = scheduled_params(twist, self._base, self._speed_limit, self.config)
-            if timed != self.params:
-                self._retime(timed)
+            if timed != self.params:  # (with retarget_swing the stitch below re-plans swings)
+                self._retime(timed, not self.config.retarget_swing)
         if scale is None:
             scale = self.gait_speed_scale(twist)
         scaled = twist * scale
@@ -291,21 +291,26 @@ class Walker:
         timed = scheduled_params(request, params, self._speed_limit, self.config)
         if timed == self.params:
             return
-        self._retime(timed)
-        self._follow_gait()
+        retarget = self.config.retarget_swing  # (then swings re-plan once, after the path)
+        self._retime(timed, not retarget)
+        if not self._follow_gait() and retarget:
+            self._swings.replan(self._clock, timed, self._t, True)
 
-    def _follow_gait(self) -> None:
-        """Re-plans the last request if the gait now walks it faster or slower."""
+    def _follow_gait(self) -> bool:
+        """Re-plans the last request if the gait now walks it faster or slower (True: it did)."""
         if self._requested is None:
-            return
+            return False
         scale = self.gait_speed_scale(self._requested)
         target = (self._requested * scale).tolist()
         now = self._path.target_twist_b.tolist()
         if any(abs(a - b) > 1e-12 for a, b in zip(target, now, strict=True)):
             self._request_twist(self._requested, scale, replan=True)
+            return True
+        return False
 
-    def _retime(self, params: GaitParams) -> None:
-        """Gait parameters in force from now, interpolated (`set_params`), no re-plan."""
+    def _retime(self, params: GaitParams, replan_swings: bool = True) -> None:
+        """Gait parameters in force from now, interpolated (`set_params`), no body-path re-plan;
+        ``replan_swings``: re-time (and with retarget_swing re-plan) the swings now."""
         cfg = self.config
         t = self._t
         span = cfg.param_transition_s
@@ -318,7 +323,8 @@ class Walker:
         self._pitch.retarget(t, params.body_pitch_rad, span)
         self._sway.retarget(t, params, span, cycles)
         self.params = params
-        self._swings.replan(self._clock, params, t, cfg.retarget_swing)
+        if replan_swings:
+            self._swings.replan(self._clock, params, t, cfg.retarget_swing)
 
     # ------------------------------------------------------------------ tick
     def tick(self, dt: float) -> WalkerOutput:
