@@ -221,3 +221,38 @@ def test_a_knock_over_is_detected_and_ends_standing() -> None:
     states = [state for _, state in ms.engine.history]
     assert any(s.value.startswith("fallen_") for s in states)
     assert any(s.value.startswith("getup_") for s in states)
+
+
+def test_a_rolling_robot_waits_for_rest_or_the_longest_wait_before_its_get_up() -> None:
+    """On its right side (the G-sensor's up along the trunk's +y), the get-up starts
+    `fallen_settle_s` after the trunk comes to rest; a robot still rolling (the reading
+    turning) waits up to `fallen_wait_max_s` after the fall, 1.5 s by default."""
+    lying = (0.0, G, 0.0)
+
+    def getup_time(rolling_s: float) -> float:
+        engine = MotionEngine(Walker())
+        engine.request("stand")
+        for _ in range(20):
+            engine.tick(DT, UPRIGHT)
+        t = 0.0
+        while not engine.state.value.startswith("getup"):
+            t += DT
+            if t < rolling_s:  # rocking about the trunk's x axis by ±15° at 2 Hz
+                a = math.radians(15.0) * math.sin(2.0 * math.pi * 2.0 * t)
+                reading = (0.0, G * math.cos(a), G * math.sin(a))
+            else:
+                reading = lying
+            engine.tick(DT, reading)
+            assert t < 5.0
+        assert engine.state is S.GETUP_RIGHT
+        fell = next(when for when, state in engine.history if state is S.FALLEN_RIGHT)
+        return engine.history[-1][0] - fell
+
+    config = MotionEngine(Walker()).config
+    assert config.fallen_wait_max_s == 1.5
+    at_rest = getup_time(0.0)
+    assert at_rest < 0.3  # the fall's own detection hold, the filter and the settle
+    after_rolling = getup_time(0.8)
+    assert 0.8 < after_rolling < 0.8 + 0.3
+    still_rolling = getup_time(10.0)
+    assert still_rolling == pytest.approx(config.fallen_wait_max_s, abs=2 * DT)

@@ -31,7 +31,11 @@ class MotionConfig:
         stand_blend_s: the blend from the walker's last targets to the stand pose.
         fallen_settle_s: a fallen robot waits until it has been at rest this long (the side it
             lies on known), servos holding, before its get-up starts...
-        fallen_wait_max_s: ... but no longer than this after the fall.
+        fallen_wait_max_s: ... but no longer than this after the fall. A robot shoved hard
+            still rolls for a second or more; a get-up started on a rolling robot mostly
+            fails and must be played again (100 shoves of 4–7 body weights,
+            `benchmarks/motion_figures.py --push hard`: walking within 5 s 39 % at 0.6 s,
+            45 % at 1.2 s, 58 % at 1.5 s and at 1.8 s; the standard pushes 94–95 % at each).
         stop_timeout_cycles: walk → stand waits at most this many cycles for the feet to come
             back to the neutral stance.
         detect_falls: False turns the G-sensor's fall handling off.
@@ -42,7 +46,7 @@ class MotionConfig:
     stand_neck_rad: tuple[float, float, float] = (0.0, 0.0, 0.0)
     stand_blend_s: float = 0.2
     fallen_settle_s: float = 0.1
-    fallen_wait_max_s: float = 0.6
+    fallen_wait_max_s: float = 1.5
     stop_timeout_cycles: float = 3.0
     detect_falls: bool = True
 
