@@ -18,6 +18,7 @@ rest (env and controller), per agent step: the overhead that does not depend on 
 from __future__ import annotations
 
 import argparse
+import collections
 import copy
 import math
 import statistics
@@ -153,10 +154,12 @@ def _echo(conn: Any) -> None:
 WORKER_ENVS = (2, 4, 8)
 
 
-def vec_env_scaling(steps: int, robot: str = "ers210") -> dict[str, float]:
+def vec_env_scaling(steps: int, robot: str = "ers210", repeats: int = 3) -> dict[str, float]:
     """Agent steps per second of one env (DummyVecEnv), of SB3's SubprocVecEnv with two workers
     and of `agents.vec_env.WorkerVecEnv` with 2, 4 and 8 environments over two processes (the
-    main one stepping its share), held gait action; and the machine's pipe round trip, which a
+    main one stepping its share), held gait action, in ``repeats`` interleaved rounds (medians;
+    a speed-up is the median of each round's, against that round's one env: this VM's second
+    core comes and goes with its neighbours' load); and the machine's pipe round trip, which a
     worker pays every step."""
     import multiprocessing
 
@@ -166,25 +169,28 @@ def vec_env_scaling(steps: int, robot: str = "ers210") -> dict[str, float]:
     from agents.vec_env import WorkerVecEnv
 
     env_id, kwargs = "quadgait_env:QuadGait-Speed-v0", {"robot": robot}
-    one = make_vec_env(env_id, n_envs=1, vec_env_cls=DummyVecEnv, env_kwargs=kwargs)
-    one_rate = _vec_rate(one, steps)
-    one.close()
-    two = make_vec_env(env_id, n_envs=2, vec_env_cls=SubprocVecEnv, env_kwargs=kwargs)
-    two_rate = _vec_rate(two, steps)
-    two.close()
-    worker: dict[str, float] = {}
-    for n_envs in WORKER_ENVS:
+
+    def rate(n_envs: int, cls: Any, **vec_kwargs: Any) -> float:
         venv = make_vec_env(
-            env_id,
-            n_envs=n_envs,
-            vec_env_cls=WorkerVecEnv,  # type: ignore[arg-type]
-            env_kwargs=kwargs,
-            vec_env_kwargs={"n_processes": 2},
+            env_id, n_envs=n_envs, vec_env_cls=cls, env_kwargs=kwargs, vec_env_kwargs=vec_kwargs
         )
-        rate = _vec_rate(venv, max(steps // n_envs, 4))
-        venv.close()
-        worker[f"worker_2_processes_{n_envs}_envs_steps_per_s"] = rate
-        worker[f"worker_2_processes_{n_envs}_envs_speedup"] = rate / one_rate
+        try:
+            return _vec_rate(venv, max(steps // n_envs, 4))
+        finally:
+            venv.close()
+
+    rounds: dict[str, list[float]] = collections.defaultdict(list)
+    for _ in range(repeats):
+        one = rate(1, DummyVecEnv)
+        rounds["one_env_steps_per_s"].append(one)
+        two = rate(2, SubprocVecEnv)
+        rounds["subproc_2_steps_per_s"].append(two)
+        rounds["speedup"].append(two / one)
+        for n_envs in WORKER_ENVS:
+            r = rate(n_envs, WorkerVecEnv, n_processes=2)
+            rounds[f"worker_2_processes_{n_envs}_envs_steps_per_s"].append(r)
+            rounds[f"worker_2_processes_{n_envs}_envs_speedup"].append(r / one)
+    medians = {key: statistics.median(values) for key, values in rounds.items()}
     parent, child = multiprocessing.Pipe()
     echo = multiprocessing.Process(target=_echo, args=(child,))
     echo.start()
@@ -196,13 +202,7 @@ def vec_env_scaling(steps: int, robot: str = "ers210") -> dict[str, float]:
     round_trip = (time.perf_counter() - start) / 500
     parent.send(None)
     echo.join()
-    return {
-        "one_env_steps_per_s": one_rate,
-        "subproc_2_steps_per_s": two_rate,
-        "speedup": two_rate / one_rate,
-        **worker,
-        "pipe_round_trip_us": 1e6 * round_trip,
-    }
+    return {**medians, "rounds": repeats, "pipe_round_trip_us": 1e6 * round_trip}
 
 
 def main() -> None:
@@ -287,7 +287,7 @@ def main() -> None:
             f"{physics_us:.0f} us, env and controller {rest_us:.0f} us"
         )
         env.close()
-    results["vec_env"] = vec_env_scaling(args.steps, args.robot)
+    results["vec_env"] = vec_env_scaling(args.steps, args.robot, args.repeats)
     v = results["vec_env"]
     print(
         f"SubprocVecEnv x2 {v['subproc_2_steps_per_s']:.0f} agent steps/s vs one env "
