@@ -99,6 +99,30 @@ def _local(envs: list[gym.Env], cmd: str, data: Any) -> list[Any]:
     raise NotImplementedError(f"`{cmd}` is not a command of the worker")
 
 
+def _answer(envs: list[gym.Env], cmd: str, data: Any) -> list[Any] | _Raised:
+    """What one process's ``envs`` answer to ``cmd``, or the exception one of them raised."""
+    try:
+        if cmd == "step":
+            return [_step(env, action) for env, action in zip(envs, data, strict=True)]
+        if cmd == "reset":
+            return [
+                _reset(env, *seed_options) for env, seed_options in zip(envs, data, strict=True)
+            ]
+        if cmd == "render":
+            return [env.render() for env in envs]
+        return _local(envs, cmd, data)
+    except Exception as exc:
+        return _Raised(exc)
+
+
+def _collect(answers: list[list[Any] | _Raised]) -> list[Any]:
+    """The answers of every process in order, or the first exception among them raised."""
+    for answer in answers:
+        if isinstance(answer, _Raised):
+            raise answer.exc
+    return [value for answer in answers for value in answer]  # type: ignore[union-attr]
+
+
 #: How long a process polls for its next message before it blocks, by default, s.
 SPIN_S = 0.002
 
@@ -120,24 +144,14 @@ def _worker(remote: Any, parent_remote: Any, env_fns: CloudpickleWrapper, spin_s
             cmd, data = remote.recv()
         except EOFError:
             break
-        if cmd == "step":
-            remote.send([_step(env, action) for env, action in zip(envs, data, strict=True)])
-        elif cmd == "reset":
-            remote.send(
-                [_reset(env, *seed_options) for env, seed_options in zip(envs, data, strict=True)]
-            )
-        elif cmd == "render":
-            remote.send([env.render() for env in envs])
-        elif cmd == "close":
+        if cmd == "close":
             for env in envs:
                 env.close()
             remote.close()
             break
-        else:
-            try:
-                remote.send(_local(envs, cmd, data))
-            except Exception as exc:  # e.g. get_attr of a name the env lacks: the caller raises it
-                remote.send(_Raised(exc))
+        # An environment's error (a bad action, get_attr of a name it lacks) goes back to be
+        # raised in the caller, which keeps every pipe in step.
+        remote.send(_answer(envs, cmd, data))
 
 
 class WorkerVecEnv(VecEnv):
@@ -216,14 +230,12 @@ class WorkerVecEnv(VecEnv):
         self.waiting = True
 
     def step_wait(self) -> VecEnvStepReturn:
-        actions = self._actions
-        results = [
-            _step(env, actions[i]) for i, env in zip(self.shares[0], self.local_envs, strict=True)
-        ]
+        answers = [_answer(self.local_envs, "step", self._actions[: len(self.shares[0])])]
         for remote in self.remotes:
             _wait(remote, self.spin_s)
-            results += remote.recv()
+            answers.append(remote.recv())
         self.waiting = False
+        results = _collect(answers)
         obs, rewards, dones, infos, self.reset_infos = zip(*results, strict=True)  # type: ignore[assignment]
         return (
             _stack(obs, self.observation_space),
@@ -235,11 +247,9 @@ class WorkerVecEnv(VecEnv):
     def reset(self) -> VecEnvObs:
         for remote, share in zip(self.remotes, self.shares[1:], strict=True):
             remote.send(("reset", [(self._seeds[i], self._options[i]) for i in share]))
-        results = [
-            _reset(env, self._seeds[i], self._options[i])
-            for i, env in zip(self.shares[0], self.local_envs, strict=True)
-        ]
-        results += [r for remote in self.remotes for r in remote.recv()]
+        local = [(self._seeds[i], self._options[i]) for i in self.shares[0]]
+        answers = [_answer(self.local_envs, "reset", local)]
+        results = _collect(answers + [remote.recv() for remote in self.remotes])
         obs, self.reset_infos = zip(*results, strict=True)  # type: ignore[assignment]
         self._reset_seeds()
         self._reset_options()
@@ -264,8 +274,8 @@ class WorkerVecEnv(VecEnv):
     def get_images(self) -> Sequence[np.ndarray | None]:
         for remote in self.remotes:
             remote.send(("render", None))
-        images: list[Any] = [env.render() for env in self.local_envs]
-        return images + [image for remote in self.remotes for image in remote.recv()]
+        answers = [_answer(self.local_envs, "render", None)]
+        return _collect(answers + [remote.recv() for remote in self.remotes])
 
     # ------------------------------------------------------------ env access
     def _call(
@@ -285,11 +295,8 @@ class WorkerVecEnv(VecEnv):
         raised: Exception | None = None
         for process, local in groups.items():
             values: Any
-            if process == 0:
-                try:
-                    values = _local(self.local_envs, cmd, payload(local))
-                except Exception as exc:  # raised once every worker has answered
-                    values = _Raised(exc)
+            if process == 0:  # (an exception is raised once every worker has answered)
+                values = _answer(self.local_envs, cmd, payload(local))
             else:
                 values = self.remotes[process - 1].recv()
             if isinstance(values, _Raised):

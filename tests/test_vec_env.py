@@ -145,3 +145,23 @@ def test_train_py_with_processes_trains_the_same_model(
     assert parse_train(["--method", "ppo", "--processes", "2"]).processes == 2
     with pytest.raises(SystemExit):
         parse_train(["--method", "ppo", "--processes", "0"])
+
+
+def test_an_environments_error_is_raised_in_the_caller_and_the_pipes_stay_in_step() -> None:
+    from quadgait_env.errors import QuadGaitError
+
+    venv = WorkerVecEnv([ENV] * 3, n_processes=2, start_method="fork")
+    try:
+        venv.reset()
+        shape = (3, *venv.action_space.shape)
+        for bad in (0, 2):  # in the main process's share, then in the worker's
+            actions = np.zeros(shape, np.float32)
+            actions[bad, 0] = np.nan
+            with pytest.raises(QuadGaitError, match="finite"):
+                venv.step(actions)
+        venv.reset()
+        obs, rewards, dones, infos = venv.step(np.zeros(shape, np.float32))
+        assert obs.shape == (3, *venv.observation_space.shape) and len(infos) == 3
+        assert np.isfinite(rewards).all() and not dones.any()
+    finally:
+        venv.close()
