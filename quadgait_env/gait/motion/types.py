@@ -32,8 +32,9 @@ class MotionConfig:
         fallen_settle_s: a fallen robot waits until it has been at rest this long (the side it
             lies on known), servos holding, before its get-up starts...
         fallen_wait_max_s: ... but no longer than this after the fall. A robot shoved hard
-            still rolls for a second or more; a get-up started on a rolling robot mostly
-            fails and must be played again (100 shoves of 4–7 body weights,
+            still rolls for a second or more (at 0.6 s the robot was not yet at rest in 107
+            of 113 get-ups of 100 standard pushes); a get-up started on a rolling robot
+            mostly fails and must be played again (100 shoves of 4–7 body weights,
             `benchmarks/motion_figures.py --push hard`: walking within 5 s 39 % at 0.6 s,
             45 % at 1.2 s, 58 % at 1.5 s and at 1.8 s; the standard pushes 94–95 % at each).
         stop_timeout_cycles: walk → stand waits at most this many cycles for the feet to come
