@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final
 
-from agents.search_space import check_walker_fields, search_bounds
+from agents.search_space import check_walker_fields, config_bounds
 from quadgait_env.errors import ConfigError, check_choice, check_in_range
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
 from quadgait_env.schema import check_keys, from_mapping, load_yaml, to_number
@@ -279,8 +279,7 @@ class SearchConfig:
         object.__setattr__(self, "walker_fields", check_walker_fields(self.walker_fields))
         if not isinstance(self.bounds, Mapping):
             raise ConfigError(f"bounds must map fields to [low, high], got {self.bounds!r}")
-        robot = str(self.env_kwargs.get("robot", "ers210"))
-        search_bounds(self.bounds, self.fields, self.walker_fields, robot)
+        config_bounds(self)  # a bad bound raises, naming its field
         for name in self.fields:
             check_choice("search field", name, PARAM_BOUNDS)
         if self.population is not None:

@@ -32,6 +32,7 @@ from agents.config import TRAINING_SEED_BASE, SearchConfig
 from agents.runs import RunDir
 from agents.search_space import (
     config_bounds,
+    robot_of,
     start_point,
     suggest_walker,
     walker_env_kwargs,
@@ -52,11 +53,6 @@ __all__ = [
     "run_search",
     "study_name",
 ]
-
-
-def robot_of(config: SearchConfig) -> str:
-    """The robot a search walks (its ``env_kwargs``' ``robot``, default the ERS-210)."""
-    return str(config.env_kwargs.get("robot", "ers210"))
 
 
 def study_name(config: SearchConfig) -> str:

@@ -32,6 +32,7 @@ __all__ = [
     "Searched",
     "check_walker_fields",
     "config_bounds",
+    "robot_of",
     "search_bounds",
     "start_point",
     "suggest_walker",
@@ -160,7 +161,8 @@ def walker_env_kwargs(env_kwargs: Mapping[str, Any], values: Mapping[str, Any]) 
     return {**env_kwargs, "walker_overrides": overrides}
 
 
-def _robot(config: Searched) -> str:
+def robot_of(config: Searched) -> str:
+    """The robot a search walks (its ``env_kwargs``' ``robot``, default the ERS-210)."""
     return str(config.env_kwargs.get("robot", "ers210"))
 
 
@@ -168,14 +170,14 @@ def config_bounds(
     config: Searched,
 ) -> tuple[dict[str, tuple[float, float]], dict[str, tuple[float, float]]]:
     """The (gait, walker) bounds a search's [-1, 1] parameters map onto (`search_bounds`)."""
-    return search_bounds(config.bounds, config.fields, config.walker_fields, _robot(config))
+    return search_bounds(config.bounds, config.fields, config.walker_fields, robot_of(config))
 
 
 def start_point(config: Searched, choices: bool = False) -> dict[str, Any]:
     """The preset's point: its gait fields and walker settings (under the config's
     ``walker_overrides``) as trial parameters, clipped to [-1, 1]; the walker's choices only
     with ``choices`` (CMA-ES's start has numbers only)."""
-    preset = load_gait_presets(_robot(config))[config.preset]
+    preset = load_gait_presets(robot_of(config))[config.preset]
     gait_bounds, walker_bounds = config_bounds(config)
     x0 = np.clip(to_normalized(preset.params, config.fields, gait_bounds), -1.0, 1.0)
     walker = preset.walker.updated(config.env_kwargs.get("walker_overrides") or {})

@@ -29,6 +29,7 @@ import numpy as np
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
+from quadgait_env.envs.config import EnvConfig
 from quadgait_env.envs.tasks.track import Command
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import preset_names
@@ -74,7 +75,7 @@ def episode(
 ) -> dict[str, float]:
     """One episode of ``preset`` holding the band's command."""
     twist, kwargs = scaled_band(band, robot)
-    steps = round(seconds / 0.032)
+    steps = round(seconds / EnvConfig(robot=robot).agent_dt_s)
     env = gym.make(
         "QuadGait-Track-v0", robot=robot, preset=preset, max_episode_steps=steps, **kwargs
     )

@@ -26,6 +26,7 @@ import numpy as np
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
+from quadgait_env.envs.config import EnvConfig
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import load_gait_presets
 
@@ -97,7 +98,7 @@ def main() -> None:
         "friction_range": list(args.friction),
         "trunk_mass_scale_range": list(args.mass_scale),
     }
-    steps = max(1, round(args.seconds / 0.032))
+    steps = max(1, round(args.seconds / EnvConfig(robot=args.robot).agent_dt_s))
     seeds = list(range(args.seed_base, args.seed_base + args.seeds))
     results: dict[str, Any] = {
         "robot": args.robot,
