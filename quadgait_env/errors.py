@@ -72,13 +72,15 @@ def as_vector(name: str, value: Any, size: int, labels: str = "") -> npt.NDArray
         size: the required number of entries.
         labels: how the entries are called, e.g. ``"(vx, vy, omega)"``.
     """
-    what = f"{name} {labels}".rstrip()
     try:
         arr = np.asarray(value, dtype=np.float64).reshape(-1)
     except (TypeError, ValueError):
+        what = f"{name} {labels}".rstrip()
         raise QuadGaitError(f"{what} must be {size} numbers, got {value!r}") from None
     if arr.shape != (size,):
+        what = f"{name} {labels}".rstrip()
         raise QuadGaitError(f"{what} must have {size} entries, got {arr.shape[0]}: {value!r}")
     if not np.isfinite(arr).all():
+        what = f"{name} {labels}".rstrip()
         raise QuadGaitError(f"{what} must be finite, got {arr.tolist()}")
     return arr

@@ -108,9 +108,28 @@ def test_frozen_and_replace_validates() -> None:
         p.replace(beta=0.1)
 
 
+def test_the_validation_fast_paths_keep_the_checks() -> None:
+    # Floats within their limits take one test each; everything else the full checks.
+    p = GaitParams(beta=1, phase_offsets=[0, 0.5, 0.5, 0])  # type: ignore[arg-type]
+    assert type(p.beta) is float and p.beta == 1.0
+    assert p.phase_offsets == (0.0, 0.5, 0.5, 0.0)
+    assert all(type(o) is float for o in p.phase_offsets)
+    with pytest.raises(ConfigError, match="beta must be a number"):
+        GaitParams(beta=True)
+    with pytest.raises(QuadGaitError, match="phase_offsets must be finite"):
+        GaitParams(phase_offsets=(0.0, 0.5, float("nan"), 0.0))
+    q = p.replace(beta=0.8, sway_m=0)
+    assert q == dataclasses.replace(p, beta=0.8, sway_m=0.0) and type(q.sway_m) is float
+    with pytest.raises(ConfigError, match=r"unknown gait parameter\(s\) \['betta'\]"):
+        p.replace(betta=0.8)
+    with pytest.raises(ConfigError, match="tunable parameter"):
+        from_normalized([0.0], fields=("wings",))
+
+
 def test_neutral_points_mirror_and_spread() -> None:
     p = GaitParams(spread_m=0.01)
     n = p.neutral_b()
+    assert n.tolist() == [list(row) for row in p.neutral_rows()]
     assert n[leg_index("LF"), 1] == pytest.approx(p.neutral_front_y_m + 0.01)
     assert n[leg_index("RH"), 1] == pytest.approx(-(p.neutral_hind_y_m + 0.01))
 

@@ -18,7 +18,6 @@ residual (``gait_action="residual"``) ±1 spans the whole line, from the preset'
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -163,12 +162,13 @@ class ActionLayout:
             self.gait_origin = np.append(self.gait_origin, position)
             # The pattern's residual spans the whole line: ±1 goes from end to end.
             self._residual_scale = np.append(self._residual_scale, 2.0)
+        self._origin: list[float] = self.gait_origin.tolist()
         self.reset()
 
     def reset(self) -> None:
         """A new episode: no previous action."""
         self._last: FloatArray | None = None
-        self._last_gait: FloatArray | None = None
+        self._last_gait: list[float] | None = None
 
     def check(self, action: npt.ArrayLike) -> FloatArray:
         """The action as float64, clipped to [-1, 1]; a wrong shape or NaN / inf raises."""
@@ -185,7 +185,7 @@ class ActionLayout:
             )
         if not np.isfinite(a).all():
             raise QuadGaitError(f"action must be finite, got {a.tolist()}")
-        return np.clip(a, -1.0, 1.0)
+        return a.clip(-1.0, 1.0)
 
     def decode(self, a: FloatArray) -> DecodedAction:
         """The controllers' view of a checked action (`check`)."""
@@ -195,20 +195,21 @@ class ActionLayout:
         gait = gait_norm = residual = offsets = motion = None
         if "gait" in self.slices:
             x = a[self.slices["gait"]]
-            if self._last_gait is None or not np.array_equal(x, self._last_gait):
-                self._last_gait = x.copy()
+            entries = x.tolist()
+            if self._last_gait is None or entries != self._last_gait:
+                self._last_gait = entries
                 k = len(cfg.gait_fields)
                 if cfg.gait_action == "residual":
                     x = x * self._residual_scale + self.gait_origin
-                y = np.clip(x, -1.0, 1.0)
+                y = [min(1.0, max(-1.0, v)) for v in x.tolist()]
                 # Fields at the origin keep the base value exactly (no normalisation round trip).
-                moved = [i for i in range(k) if y[i] != self.gait_origin[i]]
+                origin = self._origin
+                moved = [i for i in range(k) if y[i] != origin[i]]
                 fields = tuple(cfg.gait_fields[i] for i in moved)
-                gait = from_normalized(y[moved], self.base_params, fields, self.bounds)
+                gait = from_normalized([y[i] for i in moved], self.base_params, fields, self.bounds)
                 gait_norm = to_normalized(gait, cfg.gait_fields, self.bounds)
                 if cfg.pattern_action:
-                    pattern = blend_pattern(float(y[k]))
-                    gait = dataclasses.replace(gait, phase_offsets=pattern)
+                    gait = gait.replace(phase_offsets=blend_pattern(y[k]))
                     gait_norm = np.append(gait_norm, y[k])
         if "command" in self.slices:
             residual = a[self.slices["command"]] * self.max_velocity

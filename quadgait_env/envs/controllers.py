@@ -162,7 +162,7 @@ class WalkerController:
         self.walker.set_params(params)
 
     def _request(self, twist: FloatArray, force: bool = False) -> None:
-        if force or self._requested is None or not np.array_equal(twist, self._requested):
+        if force or self._requested is None or twist.tolist() != self._requested.tolist():
             self.walker.request(velocity=twist)
             self._requested = np.array(twist, dtype=np.float64)
 
@@ -173,8 +173,11 @@ class WalkerController:
 
     def observation(self, t: float) -> dict[str, FloatArray]:
         phase = 2.0 * np.pi * self.walker.last.leg_phase
+        sin_cos = np.empty(2 * len(phase))  # (sin, cos) of each leg in turn
+        np.sin(phase, out=sin_cos[0::2])
+        np.cos(phase, out=sin_cos[1::2])
         values = {
-            "leg_phase": np.stack([np.sin(phase), np.cos(phase)], axis=1).reshape(-1),
+            "leg_phase": sin_cos,
             "planned_velocity": self.walker.planned_velocity(),
         }
         if self._gait_entry:
@@ -229,7 +232,7 @@ class MotionController(WalkerController):
             force
             or self._target is not engine.target
             or self._requested is None
-            or not np.array_equal(twist, self._requested)
+            or twist.tolist() != self._requested.tolist()
         ):
             engine.request(self._target, twist)
             self._requested = np.array(twist, dtype=np.float64)

@@ -40,7 +40,7 @@ from quadgait_env.envs.runner import ControlLoop
 from quadgait_env.envs.tasks import Task, make_task
 from quadgait_env.envs.terrain import height_map, peak_height, terrain_grid, write_terrain
 from quadgait_env.errors import ConfigError, check_choice
-from quadgait_env.frames import to_body, wrap_angle
+from quadgait_env.frames import to_body_xy, wrap_angle
 from quadgait_env.gait.motion import MotionEngine
 from quadgait_env.gait.params import check_params
 from quadgait_env.gait.walker import Walker
@@ -316,24 +316,24 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     ) -> StepState:
         sim = self.sim
         pos, yaw = sim.torso_position(), sim.torso_yaw()
-        moved = to_body((pos[:2] - start_w) / dt, start_yaw)
-        velocity = np.array([moved[0], moved[1], wrap_angle(yaw - start_yaw) / dt])
+        (x, y, z), (x0, y0) = pos.tolist(), start_w.tolist()
+        vx, vy = to_body_xy((x - x0) / dt, (y - y0) / dt, math.cos(start_yaw), math.sin(start_yaw))
+        velocity = np.array([vx, vy, wrap_angle(yaw - start_yaw) / dt])
         upright = sim.torso_upright()
         low, high = self.scales.fall_height_m
-        fell = upright < FALL_UPRIGHT or not low < pos[2] < high
+        fell = upright < FALL_UPRIGHT or not low < z < high
         if self.config.recover:
             # Recovering episodes run on: a fall counts once, on the step it happens.
             fell, self._was_fallen = fell and not self._was_fallen, fell
-        self._last_velocity = velocity
-        self._last_power = power
+        self._last_velocity, self._last_power = velocity, power
         return StepState(
             sim.time - self._t0,
             dt,
             velocity,
-            pos[:2].copy(),
+            pos[:2],
             yaw,
             upright,
-            float(pos[2]),
+            z,
             power,
             bool(fell),
             action_rate,
@@ -359,7 +359,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if cfg.obs_noise_std > 0.0:
             s = self.layout.sensor_slice
             obs[s] += self.np_random.normal(0.0, cfg.obs_noise_std, s.stop - s.start)
-        np.clip(obs, self.layout.low, self.layout.high, out=obs)
+        obs.clip(self.layout.low, self.layout.high, out=obs)
         return obs.astype(np.float32)
 
     def _info(

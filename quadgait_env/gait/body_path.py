@@ -156,6 +156,7 @@ class BodyPath:
 
     def __post_init__(self) -> None:
         self._max_v = np.array(self.limits.max_velocity)
+        self._max_v_list = self._max_v.tolist()
         self._max_a = np.array(self.limits.max_acceleration)
         self.reset()
 
@@ -222,7 +223,7 @@ class BodyPath:
         ratio of ω to the linear velocity) and its direction.
         """
         v = as_vector("velocity", velocity_b, 3, "(vx, vy, omega)")
-        excess = float(np.max(np.abs(v) / self._max_v))
+        excess = max(abs(a) / b for a, b in zip(v.tolist(), self._max_v_list, strict=True))
         if excess <= 1.0:
             return v, False
         return v / excess, True

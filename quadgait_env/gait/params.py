@@ -142,9 +142,13 @@ class GaitParams:
     phase_offsets: tuple[float, float, float, float] = GAIT_PATTERNS["crawl"]
 
     def __post_init__(self) -> None:
-        # Runs for every agent step of the gait action mode: kept to plain comparisons.
+        # Runs for every agent step of the gait action mode: kept to plain comparisons, a float
+        # within its (finite) limits passing with one test (NaN fails every comparison).
+        values = self.__dict__
         for name, (low, high) in _LIMITS.items():
-            value = getattr(self, name)
+            value = values[name]
+            if type(value) is float and low <= value <= high:
+                continue
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ConfigError(f"{name} must be a number, got {value!r}")
             if not math.isfinite(value):
@@ -154,7 +158,14 @@ class GaitParams:
                 raise ConfigError(f"{name} must be in [{low}, {high}]{unit}, got {value!r}")
             if type(value) is not float:
                 object.__setattr__(self, name, float(value))
-        offsets = tuple(self.phase_offsets)
+        given = self.phase_offsets
+        if (
+            type(given) is tuple
+            and len(given) == len(LEGS)
+            and all(type(o) is float and 0.0 <= o < 1.0 for o in given)
+        ):
+            return
+        offsets = tuple(given)
         if len(offsets) != len(LEGS):
             raise ConfigError(f"phase_offsets must have one entry per leg {LEGS}, got {offsets!r}")
         check_finite("phase_offsets", offsets)
@@ -204,10 +215,12 @@ class GaitParams:
 
     def replace(self, **changes: Any) -> GaitParams:
         """A copy with ``changes`` applied (validated)."""
-        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
-        if unknown:
+        if not changes.keys() <= _FIELD_NAMES:
+            unknown = sorted(set(changes) - _FIELD_NAMES)
             raise ConfigError(f"unknown gait parameter(s) {unknown}")
-        return dataclasses.replace(self, **changes)
+        # The fields' own values and the changes through __init__ (and so __post_init__): what
+        # dataclasses.replace does, without its per-field introspection (every gait action).
+        return type(self)(**{**self.__dict__, **changes})
 
     @property
     def pattern(self) -> str | None:
@@ -219,13 +232,17 @@ class GaitParams:
 
     def neutral_b(self) -> FloatArray:
         """(4, 2) m, neutral (x, y) foot positions in the body frame with ``spread_m``, no turn."""
-        rows = []
-        for leg in LEGS:
-            front = leg.endswith("F")
-            x = self.neutral_front_x_m if front else self.neutral_hind_x_m
-            y = (self.neutral_front_y_m if front else self.neutral_hind_y_m) + self.spread_m
-            rows.append((x, y if leg.startswith("L") else -y))
-        return np.array(rows)
+        return np.array(self.neutral_rows())
+
+    def neutral_rows(self) -> list[tuple[float, float]]:
+        """`neutral_b` as (x, y) float pairs, leg order LF, RF, LH, RH."""
+        fx, hx, spread = self.neutral_front_x_m, self.neutral_hind_x_m, self.spread_m
+        fy, hy = self.neutral_front_y_m + spread, self.neutral_hind_y_m + spread
+        return [(fx, fy), (fx, -fy), (hx, hy), (hx, -hy)]
+
+
+#: Every `GaitParams` field (all are init fields).
+_FIELD_NAMES: Final[frozenset[str]] = frozenset(f.name for f in dataclasses.fields(GaitParams))
 
 
 def check_params(params: object, robot: RobotDescription | None = None) -> None:
@@ -245,8 +262,9 @@ def check_params(params: object, robot: RobotDescription | None = None) -> None:
 
 
 def _check_fields(fields: Sequence[str]) -> None:
-    for name in fields:
-        check_choice("tunable parameter", name, PARAM_BOUNDS)
+    if not PARAM_BOUNDS.keys() >= set(fields):
+        for name in fields:
+            check_choice("tunable parameter", name, PARAM_BOUNDS)
 
 
 def to_normalized(
@@ -288,11 +306,11 @@ def from_normalized(
             f"normalised parameter vector must have shape ({len(fields)},) "
             f"for {tuple(fields)}, got {a.shape}"
         )
-    if not np.isfinite(a).all():
-        raise QuadGaitError(f"normalised parameter vector must be finite, got {a.tolist()}")
-    a = np.clip(a, -1.0, 1.0)
+    values = a.tolist()
+    if not all(map(math.isfinite, values)):
+        raise QuadGaitError(f"normalised parameter vector must be finite, got {values}")
     changes = {}
-    for name, x in zip(fields, a, strict=True):
+    for name, x in zip(fields, (min(1.0, max(-1.0, v)) for v in values), strict=True):
         low, high = bounds[name]
         # A convex combination, so that ±1 land exactly on the bounds.
         changes[name] = min(high, max(low, ((1.0 - x) * low + (1.0 + x) * high) / 2.0))

@@ -61,7 +61,7 @@ class GaitSpeedLimit:
         self._config = config
         self._consts = pack_leg_constants(kinematics) if leg_constants is None else leg_constants
         self._speed_max = kinematics.robot.servo_speed_max[: 3 * N_LEGS]
-        self._key: tuple[tuple[float, ...], float, float] | None = None
+        self._key: tuple[tuple[tuple[float, float], ...], float, float] | None = None
         #: The neutral (x, y) of each leg, body frame, m (no spread with turning).
         self.neutral: list[tuple[float, float]] = []
         # Per leg, the joint rates (over each servo's limit) per m/s of foot velocity along the
@@ -79,31 +79,29 @@ class GaitSpeedLimit:
 
     def update(self, params: GaitParams) -> None:
         """Re-derives the joint rates at the neutral stance of ``params`` if it changed."""
-        neutral_b = params.neutral_b()
-        key = (tuple(neutral_b.reshape(-1).tolist()), params.body_height_m, params.body_pitch_rad)
+        neutral = params.neutral_rows()
+        key = (tuple(neutral), params.body_height_m, params.body_pitch_rad)
         if key == self._key:
             return
         self._key = key
         self._fastest_turn.clear()
-        self.neutral = [(float(a), float(b)) for a, b in neutral_b]
+        self.neutral = neutral
         # The feet at neutral on the ground, in the trunk frame (the tick's transform of height
         # and pitch): level (x, y, paw radius - height) pitched nose down by the body pitch.
         cp, sp = math.cos(params.body_pitch_rad), math.sin(params.body_pitch_rad)
         lz = self._kin.robot.paw_radius - params.body_height_m
-        feet_b = np.empty((N_LEGS, 3))
-        feet_b[:, 0] = cp * neutral_b[:, 0] - sp * lz
-        feet_b[:, 1] = neutral_b[:, 1]
-        feet_b[:, 2] = sp * neutral_b[:, 0] + cp * lz
+        feet_b = np.array([(cp * x - sp * lz, y, sp * x + cp * lz) for x, y in neutral])
         # A foot velocity along the level x axis is (cos p, 0, sin p) in the trunk frame, along
         # the vertical (-sin p, 0, cos p).
         directions = np.array([[cp, 0.0, -sp], [0.0, 1.0, 0.0], [sp, 0.0, cp]])
         rates = np.empty((N_LEGS, 3, 3))
         stance_rates_kernel(feet_b, directions, self._consts, rates)
         rates /= self._speed_max.reshape(N_LEGS, 3, 1)
-        self._rates_x = [tuple(rates[i, :, 0].tolist()) for i in range(N_LEGS)]
-        self._rates_y = [tuple(rates[i, :, 1].tolist()) for i in range(N_LEGS)]
-        self._rates_z = [tuple(rates[i, :, 2].tolist()) for i in range(N_LEGS)]
-        self._lift_load = float(np.max(np.abs(rates[:, :, 2])))
+        legs = rates.tolist()  # [leg][joint][direction]
+        self._rates_x = [tuple(joint[0] for joint in leg) for leg in legs]
+        self._rates_y = [tuple(joint[1] for joint in leg) for leg in legs]
+        self._rates_z = [tuple(joint[2] for joint in leg) for leg in legs]
+        self._lift_load = max(abs(c) for rates_z in self._rates_z for c in rates_z)
         self._lift.clear()
 
     def lift(self, params: GaitParams, air_s: float | None = None) -> tuple[float, float]:

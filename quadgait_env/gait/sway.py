@@ -21,7 +21,7 @@ _TWO_PI = 2.0 * math.pi
 def unit_neutrals(params: GaitParams) -> list[tuple[float, float]]:
     """The direction (unit (x, y), body frame) of each leg's neutral point."""
     out = []
-    for x, y in params.neutral_b().tolist():
+    for x, y in params.neutral_rows():
         norm = math.hypot(x, y)
         out.append((x / norm, y / norm))
     return out

@@ -73,7 +73,7 @@ def replan_air_path(
     rest = max(float(rest_s), MIN_REST_S)
     here = path.values(u)
     velocity = path.values(u, 1)
-    target = [float(v) for v in np.asarray(target_w, dtype=np.float64).reshape(3)]
+    target: list[float] = np.asarray(target_w, dtype=np.float64).reshape(3).tolist()
     start = path.start_w.tolist()
     elapsed = u * path.duration_s
     to_apex = (elapsed + rest) / 2.0 - elapsed
@@ -169,7 +169,8 @@ class SwingPlanner:
             dt1, t1, t2 = swing_timing(clock, t, frac, params.neutral_phase)
             placement = self._placement(i, params, t1, t2) if aim else None
             target = path.target_w if placement is None else placement.target_w
-            moved = float(np.max(np.abs(target[:2] - path.target_w[:2])))
+            (ax, ay), (bx, by) = target[:2].tolist(), path.target_w[:2].tolist()
+            moved = max(abs(ax - bx), abs(ay - by))
             if not late and moved < REPLAN_TOLERANCE_M and abs(dt1 - rest) < REPLAN_TOLERANCE_S:
                 continue  # nothing to correct: a request like the last keeps the swing as it is
             # A clamped target counts once per swing it re-plans, not per request looked at.

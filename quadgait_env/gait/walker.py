@@ -106,7 +106,7 @@ class Walker:
         x, y, th = self._path.evaluate(t)
         c, s = math.cos(th), math.sin(th)
         feet_w = np.zeros((N_LEGS, 3))
-        for i, (nx, ny) in enumerate(p.neutral_b().tolist()):
+        for i, (nx, ny) in enumerate(p.neutral_rows()):
             dx, dy = to_world_xy(nx, ny, c, s)
             feet_w[i, :2] = x + dx, y + dy
         psi = self._clock.leg_phases()
