@@ -333,11 +333,11 @@ def test_search_objective_speed_scores_a_fallen_episode_zero() -> None:
     with pytest.raises(ConfigError, match="unknown search objective"):
         result.score("distance")
     preset = load_gait_presets()["trot"].params
-    # A slow trot (β 0.57 of a 1.74 s cycle: two feet down for 0.7 s) tips forward: fast for the
-    # second it lasts (a search sample found by CMA-ES at σ 0.3).
+    # A slow trot pitched nose down (β 0.5 of a 1.8 s cycle: two feet down for 0.9 s) tips
+    # forward: fast for the second it lasts, faster than any crawl.
     dive = dataclasses.replace(
-        preset, beta=0.57, cycle_time_s=1.74, step_height_m=0.016, spread_m=-0.02,
-        body_height_m=0.125,
+        preset, beta=0.5, cycle_time_s=1.8, step_height_m=0.016, spread_m=-0.02,
+        body_height_m=0.125, body_pitch_rad=0.3,
     )  # fmt: skip
     walked = evaluate_params(preset, "QuadGait-Speed-v0", TUNABLE_FIELDS, range(2), 60, "trot")
     assert walked.fall_rate == 0.0
@@ -345,12 +345,14 @@ def test_search_objective_speed_scores_a_fallen_episode_zero() -> None:
     assert walked.score("speed") > 300.0
     fallen = evaluate_params(dive, "QuadGait-Speed-v0", TUNABLE_FIELDS, range(2), 200, "trot")
     assert fallen.fall_rate == 1.0 and fallen.env_steps < 200
-    assert fallen.speed_cm_per_min > walked.speed_cm_per_min  # the dive is "fast"...
+    assert fallen.speed_cm_per_min > 500.0  # the dive is "fast"...
     assert fallen.score("speed") == 0.0  # ... and scores nothing
     # A gait that walks its plan scores its speed; one measured faster than it plans (a crawl
     # at a 0.37 s cycle found by an unbounded search: it hops forward at 3.4 times its plan)
     # loses what it walked beyond it.
-    assert walked.score("followed_speed") == pytest.approx(walked.speed_cm_per_min, rel=0.1)
+    crawl = load_gait_presets()["crawl"].params
+    crawled = evaluate_params(crawl, "QuadGait-Speed-v0", TUNABLE_FIELDS, range(2), 60, "crawl")
+    assert crawled.score("followed_speed") == pytest.approx(crawled.speed_cm_per_min, rel=0.02)
     hop = dataclasses.replace(
         load_gait_presets()["crawl_fast"].params, beta=0.7626, cycle_time_s=0.3665,
         step_height_m=0.0146, spread_m=-0.0075, body_height_m=0.1321, body_pitch_rad=-0.2234,

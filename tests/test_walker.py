@@ -323,3 +323,62 @@ def test_speed_up_after_change_keeps_the_old_gait_s_speed_until_the_change_is_th
 def test_speed_up_after_change_is_a_boolean() -> None:
     with pytest.raises(ConfigError, match="speed_up_after_change must be True or False"):
         WalkerConfig(speed_up_after_change="yes")  # type: ignore[arg-type]
+
+
+def _first_lift_offs(config: WalkerConfig, params: GaitParams, seconds: float) -> list[float]:
+    """The time of each leg's first lift-off from a reset, the request full speed ahead."""
+    walker = Walker(params=params, config=config)
+    walker.request(velocity=(0.35, 0.0, 0.0))  # clamped to the gait's speed
+    first = [math.inf] * 4
+    for _ in range(round(seconds / DT)):
+        out = walker.tick(DT)
+        for i in range(4):
+            if not out.down[i] and first[i] == math.inf:
+                first[i] = out.t
+    return first
+
+
+def test_a_leg_due_in_the_air_at_a_reset_lifts_off_at_the_first_tick() -> None:
+    # The seed's crawl starts with LF at phase 0, the start of its swing; the others stand in
+    # their stance and lift off when their phase crosses into their next cycle.
+    crawl = GaitParams.for_pattern("crawl", beta=0.75, cycle_time_s=1.2)
+    lifted = _first_lift_offs(WalkerConfig(), crawl, 1.5)
+    assert lifted[0] == pytest.approx(DT)
+    # RF, LH, RH start at phases 0.5, 0.25, 0.75: their lift-offs 0.6, 0.9, 0.3 s later.
+    np.testing.assert_allclose(lifted[1:], [0.6, 0.9, 0.3], atol=DT + 1e-9)
+    before = _first_lift_offs(WalkerConfig(lift_at_reset=False), crawl, 1.5)
+    assert before[0] == pytest.approx(1.2, abs=DT + 1e-9)  # a whole cycle late
+    assert before[1:] == lifted[1:]
+    # A leg past the first half of its air window at the reset waits for its next cycle.
+    late = crawl.replace(phase_offsets=(0.85, 0.5, 0.75, 0.25))  # LF at phase 0.15 of 0.25
+    assert _first_lift_offs(WalkerConfig(), late, 1.5)[0] == pytest.approx(1.02, abs=DT + 1e-9)
+    # Standing on all feet (β = 1) nothing lifts.
+    standing = crawl.replace(beta=1.0)
+    assert _first_lift_offs(WalkerConfig(), standing, 0.5) == [math.inf] * 4
+    with pytest.raises(ConfigError, match="lift_at_reset must be True or False"):
+        WalkerConfig(lift_at_reset=1)  # type: ignore[arg-type]
+
+
+def test_a_fast_start_keeps_the_stance_feet_nearer_their_usual_reach() -> None:
+    # crawl_fast at full speed from a reset. Every foot starts at neutral, so a leg starting its
+    # stance walks a whole stance behind it (LH, 0.9 s); with LF's swing missed, LF stood from
+    # neutral until its first lift-off a cycle later (1.2 s), farther still.
+    crawl_fast = GaitParams.for_pattern("crawl", beta=0.75, cycle_time_s=1.2)
+
+    def farthest_behind(config: WalkerConfig) -> tuple[float, float]:
+        """(the first 2 s, the 4 s after): the farthest a stance foot is behind neutral, m."""
+        walker = Walker(params=crawl_fast, config=config)
+        neutral_x = walker.params.neutral_b()[:, 0]
+        walker.request(velocity=(0.35, 0.0, 0.0))
+        worst = []
+        for _ in range(round(6.0 / DT)):
+            out = walker.tick(DT)
+            worst.append(float((neutral_x - out.feet_b[:, 0])[out.down].max(initial=0.0)))
+        start = round(2.0 / DT)
+        return max(worst[:start]), max(worst[start:])
+
+    margin = {"swing_speed_margin": 1.2}
+    start, steady = farthest_behind(WalkerConfig(**margin))
+    missed, steady_before = farthest_behind(WalkerConfig(**margin, lift_at_reset=False))
+    assert steady == steady_before  # the same walk once started
+    assert start < 1.9 * steady and missed > 2.4 * steady

@@ -22,12 +22,24 @@ import numpy.typing as npt
 from quadgait_env.constants import N_LEGS
 from quadgait_env.gait.air_path import AirPath
 
-__all__ = ["LegState", "Legs", "LegsSnapshot", "PlanSwing"]
+__all__ = ["LegState", "Legs", "LegsSnapshot", "PlanSwing", "start_cycles"]
 
 FloatArray = npt.NDArray[np.float64]
 
 #: Plans leg ``i``'s air path at lift-off, ``frac`` cycles into its new cycle already.
 PlanSwing = Callable[[int, float], AirPath]
+
+
+def start_cycles(psi: Sequence[float], air_fraction: float) -> list[int]:
+    """Each leg's cycle counter for a start with every foot down at the leg phases ``psi``:
+    ``floor(ψ)``, so that a leg lifts off when its phase next crosses into a cycle; one less for
+    a leg in the first half of its air window (``air_fraction`` = 1 − β; 0: none), which then
+    lifts off at the first step instead of standing through its swing and another stance."""
+    out = []
+    for v in psi:
+        n = math.floor(v)
+        out.append(n - 1 if v - n < 0.5 * air_fraction else n)
+    return out
 
 
 class LegState(IntEnum):

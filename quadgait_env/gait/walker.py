@@ -28,7 +28,7 @@ from quadgait_env.gait.air_path import AirPath
 from quadgait_env.gait.body_path import BodyPath, StitchReport
 from quadgait_env.gait.clock import GaitClock, SmoothRamp
 from quadgait_env.gait.kinematics import LegKinematics
-from quadgait_env.gait.legs import Legs, LegsSnapshot
+from quadgait_env.gait.legs import Legs, LegsSnapshot, start_cycles
 from quadgait_env.gait.params import GaitParams, check_params
 from quadgait_env.gait.schedule import scheduled_params
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
@@ -109,17 +109,15 @@ class Walker:
         for i, (nx, ny) in enumerate(p.neutral_rows()):
             dx, dy = to_world_xy(nx, ny, c, s)
             feet_w[i, :2] = x + dx, y + dy
-        psi = self._clock.leg_phases()
-        self._legs.reset(feet_w, [math.floor(v) for v in psi])
-        self._stitches = 0
-        self._clamped_requests = 0
-        self._clamped_ik = 0
-        self._rate_limited = 0
+        psi, cfg = self._clock.leg_phases(), self.config
+        lifting = cfg.lift_at_reset and 1.0 - p.beta >= cfg.min_swing_fraction
+        self._legs.reset(feet_w, start_cycles(psi, 1.0 - p.beta if lifting else 0.0))
+        self._stitches = self._clamped_requests = self._clamped_ik = self._rate_limited = 0
         self._swings.clamped_placements = self._swings.replanned = 0
         self._q = np.zeros(12)
         self._has_q = False
         # The ball-foot rolling's paw radius, 0 when off (the tick kernel rolls when > 0).
-        self._roll_radius = self.robot.paw_radius if self.config.ball_foot_rolling else 0.0
+        self._roll_radius = self.robot.paw_radius if cfg.ball_foot_rolling else 0.0
         return self._output(psi)
 
     @property

@@ -99,6 +99,12 @@ class WalkerConfig:
             its speed of them (a crawl switched to a trot on a fast request otherwise speeds
             up while its legs still crawl). Off by default: the path re-plans to the new
             gait's speed at once.
+        lift_at_reset: at a reset (standing on the neutral stance) a leg whose phase lies in the
+            first half of its air window is due in the air: it lifts off at the first tick
+            (the seed's crawl starts with LF at phase 0). Off: every leg waits for its next
+            cycle, and such a leg stands through its missed swing and a whole stance, twice
+            its usual reach behind neutral at a fast start (`crawl_fast` at full speed fell in
+            3 of 200 starts so, in none of 400 with it).
     """
 
     path: BodyPathLimits = field(default_factory=BodyPathLimits)
@@ -115,6 +121,7 @@ class WalkerConfig:
     retarget_swing: bool = True
     retarget_until: float = 1.0
     speed_up_after_change: bool = False
+    lift_at_reset: bool = True
 
     def __post_init__(self) -> None:
         check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
@@ -124,8 +131,9 @@ class WalkerConfig:
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
         check_choice("walker schedule", self.schedule, ("fixed", "seed"))
         check_choice("air path", self.air_path, AIR_PATHS)
-        if not isinstance(self.retarget_swing, bool):
-            raise ConfigError(f"retarget_swing must be True or False, got {self.retarget_swing!r}")
+        for name in ("retarget_swing", "lift_at_reset"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(f"{name} must be True or False, got {getattr(self, name)!r}")
         check_in_range("retarget_until", self.retarget_until, 0.0, 1.0)
         if not isinstance(self.speed_up_after_change, bool):
             raise ConfigError(
