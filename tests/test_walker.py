@@ -352,6 +352,12 @@ def test_a_leg_due_in_the_air_at_a_reset_lifts_off_at_the_first_tick() -> None:
     # A leg past the first half of its air window at the reset waits for its next cycle.
     late = crawl.replace(phase_offsets=(0.85, 0.5, 0.75, 0.25))  # LF at phase 0.15 of 0.25
     assert _first_lift_offs(WalkerConfig(), late, 1.5)[0] == pytest.approx(1.02, abs=DT + 1e-9)
+    # A trot's diagonal pair (LF, RH at phase 0) is due together: it waits for its next cycle,
+    # the other pair lifting off first, half a cycle in, as without the setting.
+    trot = GaitParams.for_pattern("trot", beta=0.5, cycle_time_s=0.4)
+    paired = _first_lift_offs(WalkerConfig(), trot, 1.0)
+    np.testing.assert_allclose(paired, [0.4, 0.2, 0.2, 0.4], atol=DT + 1e-9)
+    assert paired == _first_lift_offs(WalkerConfig(lift_at_reset=False), trot, 1.0)
     # Standing on all feet (β = 1) nothing lifts.
     standing = crawl.replace(beta=1.0)
     assert _first_lift_offs(WalkerConfig(), standing, 0.5) == [math.inf] * 4

@@ -100,11 +100,13 @@ class WalkerConfig:
             up while its legs still crawl). Off by default: the path re-plans to the new
             gait's speed at once.
         lift_at_reset: at a reset (standing on the neutral stance) a leg whose phase lies in the
-            first half of its air window is due in the air: it lifts off at the first tick
-            (the seed's crawl starts with LF at phase 0). Off: every leg waits for its next
-            cycle, and such a leg stands through its missed swing and a whole stance, twice
-            its usual reach behind neutral at a fast start (`crawl_fast` at full speed fell in
-            3 of 200 starts so, in none of 400 with it).
+            first half of its air window is due in the air: when it is the only one it lifts
+            off at the first tick, three feet staying down (the seed's crawl starts with LF at
+            phase 0; a trot's diagonal pair, due together, waits for its next cycle either
+            way: `legs.start_cycles`). Off: every leg waits for its next cycle, and such a
+            leg stands through its missed swing and a whole stance, twice its usual reach
+            behind neutral at a fast start (`crawl_fast` at full speed fell in 3 of 200 starts
+            so, in none of 400 with it).
     """
 
     path: BodyPathLimits = field(default_factory=BodyPathLimits)
