@@ -1,6 +1,10 @@
 # Black-box search over the walker's gait parameters (shared by cmaes, tpe and random), by env id.
 QuadGait-Speed-v0:
-  n_trials: 60
+  # 150 trials (about 75 s on 2 cores): at 60 the outcome followed ULP-level differences of the
+  # walker and its install (seed 0 found 1085 cm/min at trial 48 in one run and 874 at trial 10
+  # in a later one); at 150 CMA-ES seeds 0-3 reach 1067, 1017, 1077 and 945 on the training
+  # episodes.
+  n_trials: 150
   episodes: 3
   episode_steps: 312          # 10 s episodes
   preset: trot                # the hand-tuned trot; the fastest gaits are trots (seed §3)
