@@ -75,12 +75,13 @@ def as_vector(name: str, value: Any, size: int, labels: str = "") -> npt.NDArray
     try:
         arr = np.asarray(value, dtype=np.float64).reshape(-1)
     except (TypeError, ValueError):
-        what = f"{name} {labels}".rstrip()
-        raise QuadGaitError(f"{what} must be {size} numbers, got {value!r}") from None
-    if arr.shape != (size,):
-        what = f"{name} {labels}".rstrip()
-        raise QuadGaitError(f"{what} must have {size} entries, got {arr.shape[0]}: {value!r}")
-    if not np.isfinite(arr).all():
-        what = f"{name} {labels}".rstrip()
-        raise QuadGaitError(f"{what} must be finite, got {arr.tolist()}")
-    return arr
+        problem = f"must be {size} numbers, got {value!r}"
+    else:
+        if arr.shape != (size,):
+            problem = f"must have {size} entries, got {arr.shape[0]}: {value!r}"
+        elif not np.isfinite(arr).all():
+            problem = f"must be finite, got {arr.tolist()}"
+        else:
+            return arr
+    # (The message is built only here: this check runs on every request of the walker.)
+    raise QuadGaitError(f"{name} {labels}".rstrip() + f" {problem}") from None
