@@ -23,7 +23,9 @@ TRAIN_HELP = """Tune or learn the walker's parameters: SB3 agents or black-box s
 A run directory holds the resolved config (``config.json``), the artefact (``model.zip`` with
 ``vecnormalize.pkl``, or ``best_params.json`` and the study), and logs (TensorBoard, monitor
 files). Rerunning a search continues its study; ``--resume`` continues an RL run from its last
-checkpoint. Ctrl-C leaves a resumable run. Bad arguments or configs exit with code 2.
+checkpoint; with ``--eval-freq`` it keeps the best of periodic evaluations on training seeds
+(``evaluations.json``), the model an evaluation then loads. Ctrl-C leaves a resumable run. Bad
+arguments or configs exit with code 2.
 """
 
 EVALUATE_HELP = """Evaluate training runs and the baselines on the same tasks, seeds and commands.
@@ -84,7 +86,38 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         help="RL: processes stepping the config's n_envs environments, this one included "
         "(default 1; the same results, faster on several cores)",
     )
+    parser.add_argument(
+        "--eval-freq",
+        type=int,
+        default=0,
+        help="RL: evaluate the deterministic policy every this many env steps (and before "
+        "learning and at the end) on training seeds and keep the best as the run's model; "
+        "the evaluations' steps count in the run's env steps (default 0: the final model)",
+    )
+    parser.add_argument(
+        "--eval-episodes",
+        type=int,
+        default=4,
+        help="RL: episodes of each evaluation (default 4, the seeds a search's trials play)",
+    )
+    parser.add_argument(
+        "--eval-episode-steps",
+        type=int,
+        help="RL: the evaluation episodes' length (default: the training episodes')",
+    )
+    parser.add_argument(
+        "--start-at-origin",
+        action="store_true",
+        help="RL: the fresh policy acts 0 whatever it observes (its action layer zeroed): on "
+        "residual gait actions, the gait it starts from",
+    )
     ns = parser.parse_args(argv)
+    if ns.eval_freq < 0:
+        parser.error(f"--eval-freq must be >= 0 (0: no evaluations), got {ns.eval_freq}")
+    if ns.eval_episodes < 1:
+        parser.error(f"--eval-episodes must be >= 1, got {ns.eval_episodes}")
+    if ns.eval_episode_steps is not None and ns.eval_episode_steps < 1:
+        parser.error(f"--eval-episode-steps must be >= 1, got {ns.eval_episode_steps}")
     if ns.processes < 1:
         parser.error(f"--processes must be >= 1, got {ns.processes}")
     if ns.time_limit_min is not None and not ns.time_limit_min > 0:
@@ -112,6 +145,10 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         robot=ns.robot,
         time_limit_s=None if ns.time_limit_min is None else 60.0 * ns.time_limit_min,
         processes=ns.processes,
+        eval_freq=ns.eval_freq,
+        eval_episodes=ns.eval_episodes,
+        eval_episode_steps=ns.eval_episode_steps,
+        start_at_origin=ns.start_at_origin,
     )
 
 

@@ -165,15 +165,16 @@ def load_run(run_dir: Path) -> Policy:
 
 
 def _load_rl(run: RunDir, config: dict[str, Any], result: dict[str, Any]) -> Policy:
-    model = load_model(str(config["algo"]), run.trained_model())
+    path, normalize_path = run.trained_model()
+    model = load_model(str(config["algo"]), path)
     normalizer = None
-    if run.normalize_path.exists():
+    if normalize_path is not None:
         try:
-            with run.normalize_path.open("rb") as f:
+            with normalize_path.open("rb") as f:
                 normalizer = pickle.load(f)
         except Exception as exc:  # a truncated or foreign pickle
             raise QuadGaitError(
-                f"{run.normalize_path} cannot be loaded ({type(exc).__name__}: {exc})"
+                f"{normalize_path} cannot be loaded ({type(exc).__name__}: {exc})"
             ) from None
         normalizer.training = False
 

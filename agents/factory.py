@@ -11,7 +11,14 @@ from agents.config import TRAINING_SEED_BASE, RLConfig, algorithm_class
 from quadgait_env.errors import QuadGaitError
 from quadgait_env.io import atomic_path
 
-__all__ = ["atomic_save_model", "load_model", "make_env", "make_model", "make_vec_env"]
+__all__ = [
+    "atomic_save_model",
+    "load_model",
+    "make_env",
+    "make_model",
+    "make_vec_env",
+    "start_at_origin",
+]
 
 
 def make_env(env_id: str, seed: int, **env_kwargs: Any) -> gym.Env:
@@ -119,6 +126,28 @@ def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | N
         policy_kwargs=_policy_kwargs(config),
         **config.hyperparams,
     )
+
+
+def start_at_origin(model: Any) -> None:
+    """Zeroes the layer that outputs the policy's action (its mean, for a stochastic one), so
+    that the fresh policy acts 0 whatever it observes: on residual actions the walker it starts
+    from, exactly (residual policy learning's start; SB3's own initialisation of that layer
+    leaves a state-dependent offset of a few percent of each range, which re-plans the gait
+    every step). Learning moves the layer from there. PPO's ``action_net``, SAC's, TQC's and
+    TD3's ``actor.mu`` (TD3's target actor copied), ARS's linear ``action_net``."""
+    import torch
+
+    policy = model.policy
+    head = policy.action_net if hasattr(policy, "action_net") else policy.actor.mu
+    linear = [m for m in head.modules() if isinstance(m, torch.nn.Linear)]
+    if not linear:
+        raise QuadGaitError(f"{type(policy).__name__} has no linear action layer to start at 0")
+    with torch.no_grad():
+        linear[-1].weight.zero_()
+        if linear[-1].bias is not None:
+            linear[-1].bias.zero_()
+    if getattr(policy, "actor_target", None) is not None:
+        policy.actor_target.load_state_dict(policy.actor.state_dict())
 
 
 def load_model(algo: str, path: Path, venv: Any = None) -> Any:

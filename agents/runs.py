@@ -9,6 +9,8 @@
 | ``result.json`` | env steps, wall time, learning curve, the artefact's name |
 | ``model.zip``, ``checkpoint.zip`` | an RL run's final model and latest checkpoint |
 | ``vecnormalize.pkl`` | its VecNormalize statistics |
+| ``evaluations.json`` | with ``--eval-freq``: the periodic evaluations on training seeds |
+| ``best-<steps>.zip`` / ``.pkl`` | the best of them and its statistics (what an evaluation loads) |
 | ``best_params.json`` | a search's best parameter set; ``study.db`` its default storage |
 | ``monitor/``, ``tb/`` | SB3 monitor files (the learning curve) and TensorBoard logs |
 
@@ -59,6 +61,11 @@ class RunDir:
     def normalize_path(self) -> Path:
         """``vecnormalize.pkl``: the VecNormalize statistics of the model."""
         return self.path / "vecnormalize.pkl"
+
+    @property
+    def evaluations_path(self) -> Path:
+        """``evaluations.json``: an RL run's periodic evaluations and the best one's files."""
+        return self.path / "evaluations.json"
 
     @property
     def best_params_path(self) -> Path:
@@ -114,11 +121,29 @@ class RunDir:
             )
         return self._read(self.best_params_path)
 
-    def trained_model(self) -> Path:
-        """The model to evaluate: ``model.zip``, else the latest checkpoint."""
+    def evaluations(self) -> dict[str, Any]:
+        """The periodic evaluations of an RL run, ``{}`` when it has none."""
+        return self._read(self.evaluations_path) if self.evaluations_path.exists() else {}
+
+    def trained_model(self) -> tuple[Path, Path | None]:
+        """The model to evaluate and its VecNormalize statistics (None without): the best of
+        the periodic evaluations when the run has them, else ``model.zip``, else the latest
+        checkpoint."""
+        best = self.evaluations().get("best")
+        if best is not None:
+            model = self.path / str(best["model"])
+            normalize = self.path / str(best["normalize"]) if best.get("normalize") else None
+            for path in (model, normalize):
+                if path is not None and not path.exists():
+                    raise QuadGaitError(
+                        f"{self.evaluations_path} names {path.name}, which is missing; "
+                        "restore it or remove the run directory"
+                    )
+            return model, normalize
+        normalize = self.normalize_path if self.normalize_path.exists() else None
         for path in (self.model_path, self.checkpoint_path):
             if path.exists():
-                return path
+                return path, normalize
         raise QuadGaitError(f"{self.path}: no model.zip or checkpoint.zip")
 
     @staticmethod

@@ -1,8 +1,9 @@
 """Training runs: an SB3 agent or a black-box search, written into a `RunDir`.
 
 `train` resolves a method's config for an env id (``configs/``), applies overrides and runs it:
-an RL run checkpoints atomically and resumes from its last checkpoint; a search continues its
-study. Both write ``config.json`` and ``result.json`` through the run directory.
+an RL run checkpoints atomically and resumes from its last checkpoint (with ``eval_freq`` it
+also keeps the best of periodic evaluations on training seeds); a search continues its study.
+Both write ``config.json`` and ``result.json`` through the run directory.
 """
 
 from __future__ import annotations
@@ -15,9 +16,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from agents.config import RLConfig, SearchConfig, load_method_config
+from agents.config import TRAINING_SEED_BASE, RLConfig, SearchConfig, load_method_config
 from agents.runs import RunDir
-from quadgait_env.errors import QuadGaitError, check_choice
+from quadgait_env.errors import ConfigError, QuadGaitError, check_choice
 from quadgait_env.robots import ROBOTS
 
 __all__ = ["TrainRequest", "check_env_id", "resolve_config", "train", "train_rl", "train_search"]
@@ -46,6 +47,18 @@ class TrainRequest:
             steps reached.
         processes: RL: processes that step the config's ``n_envs`` environments, this one
             included (1: all here; the results are the same either way).
+        eval_freq: RL: evaluate the deterministic policy every this many env steps (and
+            before learning and at the end) on ``eval_episodes`` training seeds and keep the
+            best (`agents.callbacks.BestPolicySelection`); the run's model is then the best
+            one, and its evaluation steps count in its ``env_steps``. 0: no evaluations, the
+            final model.
+        eval_episodes: RL: episodes of each evaluation, seeds ``TRAINING_SEED_BASE + (0 ..
+            eval_episodes - 1)`` (a search's trials play the same ones).
+        eval_episode_steps: RL: the evaluation episodes' length (None: the training
+            episodes', the config's ``max_episode_steps`` or the id's).
+        start_at_origin: RL: a fresh policy acts 0 whatever it observes (its action layer
+            zeroed, `agents.factory.start_at_origin`): on residual actions, the gait it is the
+            residual of.
     """
 
     method: str
@@ -63,6 +76,21 @@ class TrainRequest:
     robot: str | None = None
     time_limit_s: float | None = None
     processes: int = 1
+    eval_freq: int = 0
+    eval_episodes: int = 4
+    eval_episode_steps: int | None = None
+    start_at_origin: bool = False
+
+    def __post_init__(self) -> None:
+        if self.eval_freq < 0:
+            raise ConfigError(f"eval_freq must be >= 0 (0: no evaluations), got {self.eval_freq}")
+        if self.eval_episodes < 1:
+            raise ConfigError(f"eval_episodes must be >= 1, got {self.eval_episodes}")
+        if self.eval_episode_steps is not None and self.eval_episode_steps < 1:
+            raise ConfigError(
+                f"eval_episode_steps must be >= 1 (None: the training episodes' length), "
+                f"got {self.eval_episode_steps}"
+            )
 
 
 def check_env_id(env_id: str) -> None:
@@ -110,16 +138,37 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
     """Trains (or resumes) an SB3 agent; writes the model, checkpoints and result."""
     from stable_baselines3.common.logger import configure
 
-    from agents.callbacks import CheckpointCallback, InfoLoggerCallback, WallClockLimit
-    from agents.factory import atomic_save_model, load_model, make_model, make_vec_env
+    from agents.callbacks import (
+        BestPolicySelection,
+        CheckpointCallback,
+        InfoLoggerCallback,
+        WallClockLimit,
+        remove_stale_best,
+    )
+    from agents.factory import (
+        atomic_save_model,
+        load_model,
+        make_model,
+        make_vec_env,
+        start_at_origin,
+    )
     from quadgait_env.gait.params import TUNABLE_FIELDS
 
     run = RunDir(request.out)
     checkpoint, normalize = run.checkpoint_path, run.normalize_path
     resolved = {"method": request.method, "seed": request.seed, **config.to_dict()}
+    evaluation = evaluation_settings(config, request)
+    if evaluation is not None:
+        resolved["evaluation"] = evaluation
+    if request.start_at_origin:
+        resolved["start_at_origin"] = True
     resume = _continues(run, resolved, request.resume)
     previous = run.result() if resume else {}
     spent = float(previous.get("wall_time_s", 0.0))
+    if not resume:
+        # A run started over keeps nothing of an earlier try's evaluations.
+        run.evaluations_path.unlink(missing_ok=True)
+        remove_stale_best(run)
     run.write_config(resolved)
     venv = make_vec_env(
         config,
@@ -135,16 +184,38 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
         print(f"continuing {run.path} from its checkpoint at {model.num_timesteps} steps")
     else:
         model = make_model(config, venv, request.seed, run.tensorboard_dir)
+        if request.start_at_origin:
+            start_at_origin(model)
     fields = tuple(config.env_kwargs.get("gait_fields", ())) or TUNABLE_FIELDS
     started = time.perf_counter()
+
+    selector = None
+    if evaluation is not None:
+        selector = BestPolicySelection(
+            run,
+            config.env_id,
+            {**config.env_kwargs, "max_episode_steps": evaluation["episode_steps"]},
+            evaluation["every"],
+            evaluation["seeds"],
+            evaluation["episode_steps"],
+        )
+
+    def steps_of(trained: int) -> dict[str, int]:
+        # The evaluations' episodes are env steps too: a run's cost is both.
+        played = selector.env_steps if selector is not None else 0
+        if not played:
+            return {"env_steps": trained}
+        return {"env_steps": trained + played, "train_env_steps": trained, "eval_env_steps": played}
 
     def partial(steps: int) -> None:
         # What a checkpoint holds, so that a killed run resumes its clock where it stopped.
         wall = spent + time.perf_counter() - started
-        run.write_result({"env_steps": steps, "wall_time_s": wall, "partial": True})
+        run.write_result({**steps_of(steps), "wall_time_s": wall, "partial": True})
 
     saver = CheckpointCallback(config.checkpoint_freq, checkpoint, normalize, partial)
     callbacks: list[Any] = [InfoLoggerCallback(fields), saver]
+    if selector is not None:
+        callbacks.append(selector)
     limit = None
     if request.time_limit_s is not None:
         limit = WallClockLimit(request.time_limit_s - spent)
@@ -167,14 +238,39 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
     atomic_save_model(model, run.model_path, model.get_vec_normalize_env(), normalize)
     wall = spent + time.perf_counter() - started
     result: dict[str, Any] = {
-        "env_steps": int(model.num_timesteps),
+        **steps_of(int(model.num_timesteps)),
         "wall_time_s": wall,
         "model": "model.zip",
     }
+    if selector is not None and selector.best is not None:
+        result["model"] = selector.best["model"]
+        result["best_eval"] = {k: selector.best[k] for k in ("steps", "return_mean")}
     if limit is not None and (limit.stopped or limit.seconds <= 0):
         result["stopped_by_time_limit_s"] = request.time_limit_s
     run.write_result(result)
     print(f"trained {config.algo} for {model.num_timesteps} steps: {run.model_path}")
+
+
+def evaluation_settings(config: RLConfig, request: TrainRequest) -> dict[str, Any] | None:
+    """The periodic evaluations of an RL run (None when ``eval_freq`` is 0): every, seeds and
+    episode length (``eval_episode_steps``, else the config's ``max_episode_steps``, else the
+    id's)."""
+    import gymnasium as gym
+
+    if request.eval_freq == 0:
+        return None
+    length = (
+        request.eval_episode_steps
+        or config.env_kwargs.get("max_episode_steps")
+        or gym.spec(config.env_id).max_episode_steps
+    )
+    if length is None:
+        raise ConfigError(f"{config.env_id} has no episode length; give max_episode_steps")
+    return {
+        "every": request.eval_freq,
+        "seeds": [TRAINING_SEED_BASE + i for i in range(request.eval_episodes)],
+        "episode_steps": int(length),
+    }
 
 
 def _continues(run: RunDir, resolved: dict[str, Any], resume: bool) -> bool:
