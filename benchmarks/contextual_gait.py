@@ -20,8 +20,13 @@ search episodes use seeds from 0), whole episodes of the id's length:
 - ``ppo_gait``, ``sac_gait``, ``tqc_gait``, ``ars_gait``: learned parameter policies (``train.py
   --method ppo|sac|tqc|ars --variant contextual``: residuals of β, cycle time, body height and
   the gait pattern, crawl to trot) on top of a CMA-ES gait found with half the budget (the same
-  search as ``constant_cmaes``'s; they learn with the other half and are charged both);
-- ``ppo_joints``: PPO on raw joint targets (``--variant joints``), the end-to-end baseline.
+  search as ``constant_cmaes``'s; they learn with the other half and are charged both), their
+  fresh policies acting 0 (``start_at_origin``: exactly that gait); each is evaluated on the
+  search's training episodes (whole ones, whatever it trains on) before learning and every
+  `EVAL_FREQ` steps (charged to it too), and the best of those policies is the one evaluated
+  here;
+- ``ppo_joints``: PPO on raw joint targets (``--variant joints``), the end-to-end baseline
+  (selected the same way).
 
 With ``--flat-run`` (on rough) a flat-ground search's gait is evaluated too, as
 ``constant_cmaes_flat``: the fixed gait tuned on flat ground. It writes
@@ -79,6 +84,9 @@ SWITCH_GAITS = {
 #: Episodes a search trial plays (the config's 2 let through gaits that fall from one start in a
 #: few: such a Track gait fell on 1 of 5 held-out seeds, a Rough one on 3 of 5).
 SEARCH_EPISODES = 4
+#: Env steps between a learner's evaluations on the search's training episodes (its best one is
+#: the policy evaluated here, the one before learning included; their steps are charged to it).
+EVAL_FREQ = 25_000
 #: Training seeds of the hand-tuned presets' ranking.
 RANKING_SEEDS = (0, 1, 2)
 #: Per method, the figures of the result file, from the evaluation's metrics.
@@ -157,6 +165,16 @@ def search(
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     train(TrainRequest("cmaes", env_id, run_dir, config=path))
+
+
+def learning_steps(remaining: int, every: int, episode_steps: int) -> int:
+    """The training steps that leave room, within ``remaining`` env steps, for the periodic
+    evaluations (before learning, every ``every`` steps and at the end, ``episode_steps`` each)."""
+    steps = remaining
+    for _ in range(20):  # decreasing to its fixed point in a few rounds
+        evaluations = 1 + math.ceil(steps / every)
+        steps = max(remaining - evaluations * episode_steps, 0)
+    return max(steps, 100)
 
 
 def evaluate(policy: Policy, env_id: str, seeds: list[int], steps: int) -> dict[str, Any]:
@@ -354,21 +372,26 @@ def main() -> None:
         else:
             algo, variant = LEARNERS[method]
             spent = origin_steps if variant == "contextual" else 0
+            every = 200 if args.smoke else EVAL_FREQ
             request = TrainRequest(
                 algo, env_id, run_dir, config=configs[algo], variant=variant,
-                total_timesteps=max(args.budget - spent, 100),
+                total_timesteps=learning_steps(args.budget - spent, every, episodes * steps),
                 time_limit_s=60.0 * args.time_limit_min,
+                eval_freq=every, eval_episodes=episodes, eval_episode_steps=steps,
+                start_at_origin=variant == "contextual",
             )  # fmt: skip
             train(request)
-            policy = load_run(run_dir)
+            policy = load_run(run_dir)  # its best evaluation (their steps in env_steps)
             policy.env_steps += spent  # the search that found their origin
         entry = evaluate(policy, env_id, seeds, steps)
         entry["env_steps"] = policy.env_steps
         entry["wall_time_s"] = policy.wall_time_s or time.perf_counter() - started
         entry["policy"] = policy.name
         if method in LEARNERS:
-            stopped = RunDir(run_dir).result().get("stopped_by_time_limit_s")
-            entry["stopped_by_time_limit"] = stopped is not None
+            result = RunDir(run_dir).result()
+            entry["stopped_by_time_limit"] = result.get("stopped_by_time_limit_s") is not None
+            entry["selected"] = result.get("best_eval")
+            entry["eval_env_steps"] = result.get("eval_env_steps", 0)
         results["methods"][method] = entry
         policies[method] = policy
         print(

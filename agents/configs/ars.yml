@@ -36,18 +36,18 @@ QuadGait-Rough-v0:
   learning_rate: 0.02
 
 # Contextual gait policies (benchmarks/contextual_gait.py, --variant contextual): a linear map
-# from the observation to residuals on the crawl and its pattern.
+# from the command to residuals on the crawl and its pattern.
 QuadGait-Track-v0-contextual:
   policy: LinearPolicy
   n_timesteps: 3.0e5
   n_envs: 1
   normalize: true             # ARS V2: the observation standardised (commands are ~0.05 m/s)
   # 10 s training episodes (4 command kinds each): 2 500 steps an update, 120 updates.
-  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m], max_episode_steps: 312}
+  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m], observation_entries: [command], max_episode_steps: 312}
   n_delta: 4
   n_top: 2
-  # Each weight's perturbation moves the action by about delta_std × sqrt(obs size) ≈ 7 × it.
-  delta_std: 0.01
+  # A perturbation moves the action by about delta_std × sqrt(3 command entries + bias) = 2 × it.
+  delta_std: 0.03
   learning_rate: 0.02
 
 QuadGait-Rough-v0-contextual:
@@ -56,9 +56,9 @@ QuadGait-Rough-v0-contextual:
   n_envs: 1
   normalize: true             # ARS V2: the observation standardised (commands are ~0.05 m/s)
   # 10 s training episodes (4 command kinds each): 2 500 steps an update, 120 updates.
-  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m], max_episode_steps: 312}
+  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m], observation_entries: [command], max_episode_steps: 312}
   n_delta: 4
   n_top: 2
-  # Each weight's perturbation moves the action by about delta_std × sqrt(obs size) ≈ 7 × it.
-  delta_std: 0.01
+  # A perturbation moves the action by about delta_std × sqrt(3 command entries + bias) = 2 × it.
+  delta_std: 0.03
   learning_rate: 0.02

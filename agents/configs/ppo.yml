@@ -93,13 +93,15 @@ QuadGait-Rough-v0:
 # Contextual gait policies (benchmarks/contextual_gait.py, --variant contextual): residuals of
 # beta, cycle time, body height and the gait pattern (crawl -> trot) on the crawl (the benchmark
 # puts them on a searched gait, gait_overrides), so that one policy can stand (beta 1) on a zero
-# command, crawl slow ones and trot fast ones.
+# command, crawl slow ones and trot fast ones. They observe the command only: a policy that sees
+# the in-cycle signals (IMU, joints, contacts, phases) moves the gait a little every step, and that
+# jitter alone cost PPO on Track about 240 of its origin's 1 192 (benchmarks/contextual_gait.py).
 QuadGait-Track-v0-contextual:
   policy: MlpPolicy
   n_timesteps: 3.0e5
   n_envs: 2
   normalize: true
-  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m]}
+  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m], observation_entries: [command]}
   n_steps: 1024
   batch_size: 256
   n_epochs: 10
@@ -116,7 +118,7 @@ QuadGait-Rough-v0-contextual:
   n_timesteps: 3.0e5
   n_envs: 2
   normalize: true
-  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m]}
+  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m], observation_entries: [command]}
   n_steps: 1024
   batch_size: 256
   n_epochs: 10

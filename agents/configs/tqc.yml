@@ -35,12 +35,13 @@ QuadGait-Rough-v0:
   gamma: 0.98
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.ReLU)"
 
-# Contextual gait policies (benchmarks/contextual_gait.py, --variant contextual).
+# Contextual gait policies (benchmarks/contextual_gait.py, --variant contextual), observing the
+# command only (configs/ppo.yml says why).
 QuadGait-Track-v0-contextual:
   policy: MlpPolicy
   n_timesteps: 3.0e5
-  normalize: false
-  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m]}
+  normalize: true             # the command alone is observed (~0.05 m/s): standardised
+  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m], observation_entries: [command]}
   learning_rate: 3.0e-4
   buffer_size: 300000
   learning_starts: 1000
@@ -55,8 +56,8 @@ QuadGait-Track-v0-contextual:
 QuadGait-Rough-v0-contextual:
   policy: MlpPolicy
   n_timesteps: 3.0e5
-  normalize: false
-  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m]}
+  normalize: true             # the command alone is observed (~0.05 m/s): standardised
+  env_kwargs: {action_mode: gait, preset: crawl, pattern_action: true, gait_fields: [beta, cycle_time_s, body_height_m], observation_entries: [command]}
   learning_rate: 3.0e-4
   buffer_size: 300000
   learning_starts: 1000
