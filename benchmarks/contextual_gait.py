@@ -32,10 +32,12 @@ With ``--flat-run`` (on rough) a flat-ground search's gait is evaluated too, as
 ``constant_cmaes_flat``: the fixed gait tuned on flat ground. It writes
 ``DIR/contextual_gait.json`` (``{"task", "budget", "methods": {name: {"return_mean",
 "return_ci95", "tracking_rmse_vx", "tracking_rmse_vy", "tracking_rmse_omega", "fall_rate",
-"cost_of_transport", "env_steps", "wall_time_s", ...}}}``) and ``DIR/schedule.png``: the gait
-the best learned policy walks (β, cycle time, step height, pattern) over the commanded speed,
-beside the seed's schedule. Runs live in ``DIR/runs/<method>`` and continue where they stopped
-(rerun the same command after an interruption). ``--smoke`` trains every method for a few
+"cost_of_transport", "env_steps", "wall_time_s", ...}}, "best_learned", "paired"}``, the
+last the best learned method's per-episode return differences against each fixed method on the
+same seeds) and ``DIR/schedule.png``: the gait the best learned policy walks (β, cycle time,
+step height, pattern) over the commanded speed, beside the seed's schedule. Runs live in
+``DIR/runs/<method>`` and continue where they stopped (rerun the same command after an
+interruption). ``--smoke`` trains every method for a few
 hundred steps on short episodes (seconds; the test suite runs it).
 """
 
@@ -424,8 +426,33 @@ def main() -> None:
             )
         plot_schedules(out / "schedule.png", traces)
         results["schedule_plot"] = "schedule.png"
+        results["paired"] = paired(results["methods"], best)
+        for name, diff in results["paired"].items():
+            print(
+                f"{best} - {name}: {diff['difference_mean']:+.1f} ± {diff['difference_ci95']:.1f} "
+                f"per episode, better in {diff['wins']} of {diff['episodes']}"
+            )
     write_json_atomic(result_path, results, default=_json_default)
     print(f"written {result_path}")
+
+
+def paired(entries: dict[str, dict[str, Any]], best: str) -> dict[str, dict[str, Any]]:
+    """The best learned method against every fixed one on the same held-out episodes: the mean
+    of the per-episode return differences, its 95 % interval and the episodes it wins."""
+    mine = np.asarray(entries[best]["returns"], dtype=np.float64)
+    out = {}
+    for name, entry in entries.items():
+        if name in LEARNERS:
+            continue
+        diff = mine - np.asarray(entry["returns"], dtype=np.float64)
+        agg = aggregate(diff.tolist())
+        out[name] = {
+            "difference_mean": agg["mean"],
+            "difference_ci95": agg["ci95"],
+            "wins": int((diff > 0).sum()),
+            "episodes": len(diff),
+        }
+    return out
 
 
 def _json_default(value: Any) -> Any:

@@ -23,7 +23,7 @@ KEYS = {
     "premise.py": {"bands", "distinct_best_gaits", "reversals"},
     "tune_program_preset.py": {"wide", "narrow", "finalists", "best"},
     "robot_costs.py": {"walker_tick", "env_overhead"},
-    "contextual_gait.py": {"task", "budget", "methods", "preset_ranking"},
+    "contextual_gait.py": {"task", "budget", "methods", "preset_ranking", "paired"},
     "tune_motions.py": {"shipped_score", "best_score", "best_table", "curve"},
     "servo_figures.py": {"robot", "presets"},
     "adversarial.py": {"minutes", "bang_bang_share", "walker_overrides", "presets"},

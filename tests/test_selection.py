@@ -228,3 +228,23 @@ def test_evaluations_may_play_longer_episodes_than_training(tmp_path: Path) -> N
     assert [r["env_steps"] for r in state["evaluations"]] == [80, 80]
     with pytest.raises(ConfigError, match="eval_episode_steps must be >= 1"):
         TrainRequest("ppo", "QuadGait-Speed-v0", run, eval_freq=1, eval_episode_steps=0)
+
+
+def test_the_paired_comparison_differences_the_same_episodes() -> None:
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        from contextual_gait import paired
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+    entries = {
+        "ppo_gait": {"returns": [10.0, 12.0, 14.0]},
+        "sac_gait": {"returns": [0.0, 0.0, 0.0]},
+        "constant_cmaes": {"returns": [9.0, 13.0, 11.0]},
+    }
+    out = paired(entries, "ppo_gait")
+    assert set(out) == {"constant_cmaes"}  # against the fixed methods only
+    diff = out["constant_cmaes"]
+    assert diff["difference_mean"] == pytest.approx(1.0)
+    # Differences 1, -1, 3: sd 2, t(2) 4.303, so 4.303 * 2 / sqrt(3).
+    assert diff["difference_ci95"] == pytest.approx(4.303 * 2.0 / np.sqrt(3.0), rel=1e-3)
+    assert (diff["wins"], diff["episodes"]) == (2, 3)
