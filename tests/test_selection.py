@@ -45,17 +45,20 @@ def _config(tmp_path: Path, steps: int) -> Path:
     return path
 
 
+def _trained(tmp_path: Path, steps: int, **selection: Any) -> Path:
+    """A PPO run of ``steps`` on short Speed episodes with the ``selection`` settings."""
+    run = tmp_path / "run"
+    config = _config(tmp_path, steps)
+    train(TrainRequest("ppo", "QuadGait-Speed-v0", run, config=config, **selection))
+    return run
+
+
 def _return(policy: Any, seed: int) -> float:
     return float(run_episode(policy, "QuadGait-Speed-v0", seed, 50)[0]["episode_return"])
 
 
 def test_the_best_evaluation_is_the_runs_model_and_its_steps_are_charged(tmp_path: Path) -> None:
-    run = tmp_path / "run"
-    request = TrainRequest(
-        "ppo", "QuadGait-Speed-v0", run, config=_config(tmp_path, 1024), eval_freq=256,
-        eval_episodes=2,
-    )  # fmt: skip
-    train(request)
+    run = _trained(tmp_path, 1024, eval_freq=256, eval_episodes=2)
     state = RunDir(run).evaluations()
     records = state["evaluations"]
     # Before learning, every 256 steps, at the end.
@@ -119,30 +122,19 @@ def test_a_killed_run_goes_on_from_its_evaluations(tmp_path: Path) -> None:
 
 
 def test_a_run_started_over_forgets_an_earlier_tries_evaluations(tmp_path: Path) -> None:
-    run = tmp_path / "run"
-    request = TrainRequest(
-        "ppo", "QuadGait-Speed-v0", run, config=_config(tmp_path, 256), eval_freq=128,
-        eval_episodes=1,
-    )  # fmt: skip
-    train(request)
+    run = _trained(tmp_path, 256, eval_freq=128, eval_episodes=1)
     # As after a kill before the first checkpoint: the run starts again from scratch.
     (run / "checkpoint.zip").unlink()
     stale = RunDir(run).evaluations()["best"]["model"]
     (run / stale).rename(run / "best-999999.zip")
-    train(request)
+    run = _trained(tmp_path, 256, eval_freq=128, eval_episodes=1)
     state = RunDir(run).evaluations()
     assert [r["steps"] for r in state["evaluations"]] == [0, 128, 256]
     assert not (run / "best-999999.zip").exists()
 
 
 def test_a_missing_best_file_is_named(tmp_path: Path) -> None:
-    run = tmp_path / "run"
-    train(
-        TrainRequest(
-            "ppo", "QuadGait-Speed-v0", run, config=_config(tmp_path, 128), eval_freq=128,
-            eval_episodes=1,
-        )
-    )  # fmt: skip
+    run = _trained(tmp_path, 128, eval_freq=128, eval_episodes=1)
     best = RunDir(run).evaluations()["best"]["model"]
     (run / best).unlink()
     with pytest.raises(QuadGaitError, match=best):
@@ -200,13 +192,7 @@ def test_a_run_started_at_the_origin_first_scores_the_gait_it_is_the_residual_of
 ) -> None:
     from agents.evaluation import Policy
 
-    run = tmp_path / "run"
-    train(
-        TrainRequest(
-            "ppo", "QuadGait-Speed-v0", run, config=_config(tmp_path, 128), eval_freq=128,
-            eval_episodes=2, start_at_origin=True,
-        )
-    )  # fmt: skip
+    run = _trained(tmp_path, 128, eval_freq=128, eval_episodes=2, start_at_origin=True)
     assert RunDir(run).config()["start_at_origin"] is True
     state = RunDir(run).evaluations()
     kwargs = RunDir(run).config()["env_kwargs"]
@@ -216,13 +202,7 @@ def test_a_run_started_at_the_origin_first_scores_the_gait_it_is_the_residual_of
 
 
 def test_evaluations_may_play_longer_episodes_than_training(tmp_path: Path) -> None:
-    run = tmp_path / "run"
-    train(
-        TrainRequest(
-            "ppo", "QuadGait-Speed-v0", run, config=_config(tmp_path, 128), eval_freq=128,
-            eval_episodes=1, eval_episode_steps=80,
-        )
-    )  # fmt: skip
+    run = _trained(tmp_path, 128, eval_freq=128, eval_episodes=1, eval_episode_steps=80)
     state = RunDir(run).evaluations()
     assert state["episode_steps"] == 80
     assert [r["env_steps"] for r in state["evaluations"]] == [80, 80]
