@@ -95,7 +95,7 @@ QuadGait-Rough-v0:
 # puts them on a searched gait, gait_overrides), so that one policy can stand (beta 1) on a zero
 # command, crawl slow ones and trot fast ones. They observe the command only: a policy that sees
 # the in-cycle signals (IMU, joints, contacts, phases) moves the gait a little every step, and that
-# jitter alone cost PPO on Track about 240 of its origin's 1 192 (benchmarks/contextual_gait.py).
+# jitter alone cost PPO on Track about 230 of its origin's 1 192 (benchmarks/contextual_gait.py).
 QuadGait-Track-v0-contextual:
   policy: MlpPolicy
   n_timesteps: 3.0e5
