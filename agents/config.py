@@ -74,10 +74,14 @@ _RL_KEYS = (
 def algorithm_class(algo: str) -> Any:
     """The Stable-Baselines3 class of an `RL_METHODS` name (the one algorithm table)."""
     check_choice("RL algorithm", algo, RL_METHODS)
-    if algo in ("tqc", "ars"):
-        from sb3_contrib import ARS, TQC
+    if algo == "ars":
+        from agents.paired_ars import PairedARS  # sb3-contrib's ARS, + and − on one episode
 
-        return {"tqc": TQC, "ars": ARS}[algo]
+        return PairedARS
+    if algo == "tqc":
+        from sb3_contrib import TQC
+
+        return TQC
     from stable_baselines3 import PPO, SAC, TD3
 
     return {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]

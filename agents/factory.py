@@ -70,6 +70,10 @@ def make_vec_env(
         vec_env_cls=vec_env_cls,
         vec_env_kwargs=vec_env_kwargs,
     )
+    if config.algo == "ars":
+        from agents.paired_ars import EpisodeSeedPlan
+
+        venv = EpisodeSeedPlan(venv)  # (PairedARS seeds each direction's two episodes alike)
     if config.normalize:
         if normalize_path is not None and normalize_path.exists():
             try:
@@ -114,9 +118,10 @@ def _single_thread_torch() -> None:
 
 
 def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | None) -> Any:
-    """A fresh model of the configured algorithm."""
+    """A fresh model of the configured algorithm, its training episodes from
+    ``TRAINING_SEED_BASE + seed`` (as `make_vec_env` seeds them)."""
     _single_thread_torch()
-    return algorithm_class(config.algo)(
+    model = algorithm_class(config.algo)(
         config.policy,
         venv,
         seed=seed,
@@ -126,6 +131,10 @@ def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | N
         policy_kwargs=_policy_kwargs(config),
         **config.hyperparams,
     )
+    # SB3 seeds the env with the model's own seed (the first episodes would be seeds 0, 1, ...:
+    # the evaluation's); the first reset of training takes the training seeds again.
+    venv.seed(TRAINING_SEED_BASE + seed)
+    return model
 
 
 def start_at_origin(model: Any) -> None:

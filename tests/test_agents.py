@@ -91,6 +91,12 @@ def test_training_and_search_episodes_are_apart_from_the_evaluation_seeds(
     rl = RLConfig("ppo", "QuadGait-Speed-v0", n_timesteps=8, n_envs=2, normalize=False)
     venv = make_vec_env(rl, seed=3)
     assert venv._seeds == [TRAINING_SEED_BASE + 3, TRAINING_SEED_BASE + 4]
+    # ... and so are the model's first training episodes (SB3 seeds its env with the model's
+    # seed, 3 and 4 here: evaluation seeds).
+    from agents.factory import make_model
+
+    make_model(rl, venv, 3, None)
+    assert venv._seeds == [TRAINING_SEED_BASE + 3, TRAINING_SEED_BASE + 4]
     venv.close()
 
 
