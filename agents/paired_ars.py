@@ -5,7 +5,7 @@ episode of its environment. On this walker one episode's return moves by 3–6 %
 (start noise, command program, terrain) and by as much with a perturbation of the gait of a few
 thousandths, so with the two candidates on different episodes the difference is mostly the
 episodes'. `PairedARS` gives both candidates of a direction the same episode seed, a fresh one
-per direction and update (training seeds from `agents.config.TRAINING_SEED_BASE`), so that the
+per direction and update (training seeds, `PAIRED_SEED_BASE`), so that the
 difference is the perturbation's: the variance reduction of finite differences with common
 random numbers, as in PEGASUS-style policy search. Single-process evaluation only (``n_envs``
 1, no ``async_eval``), which is how this project runs ARS.
@@ -18,14 +18,14 @@ from typing import Any
 from sb3_contrib import ARS
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
-from agents.config import TRAINING_SEED_BASE
 from quadgait_env.errors import ConfigError
 
 __all__ = ["EpisodeSeedPlan", "PairedARS"]
 
-#: Seeds of the paired episodes: apart from the training envs' own (``TRAINING_SEED_BASE +
-#: seed``, then their RNG) and from the evaluation seeds below ``TRAINING_SEED_BASE``.
-PAIRED_SEED_BASE = TRAINING_SEED_BASE + 10_000_000
+#: Seeds of the paired episodes: ``agents.config.TRAINING_SEED_BASE`` + 10 000 000 (a literal:
+#: `agents.config` imports this module), apart from the training envs' own seeds and from the
+#: evaluation seeds below ``TRAINING_SEED_BASE`` (a test checks both).
+PAIRED_SEED_BASE = 11_000_000
 
 
 class EpisodeSeedPlan(VecEnvWrapper):

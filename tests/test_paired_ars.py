@@ -46,6 +46,10 @@ def test_each_directions_two_candidates_play_one_episode_seed(
     venv.close()
 
 
+def test_the_paired_seeds_are_training_seeds_apart_from_the_envs_own() -> None:
+    assert PAIRED_SEED_BASE == TRAINING_SEED_BASE + 10_000_000
+
+
 def test_paired_ars_refuses_several_envs() -> None:
     venv = make_vec_env(_config(n_envs=2), 0)
     model = make_model(_config(n_envs=2), venv, 0, None)
