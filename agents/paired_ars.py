@@ -24,7 +24,7 @@ __all__ = ["EpisodeSeedPlan", "PairedARS"]
 
 #: Seeds of the paired episodes: ``agents.config.TRAINING_SEED_BASE`` + 10 000 000 (a literal:
 #: `agents.config` imports this module), apart from the training envs' own seeds and from the
-#: evaluation seeds below ``TRAINING_SEED_BASE`` (a test checks both).
+#: evaluation seeds below ``TRAINING_SEED_BASE`` (a test ties it to ``TRAINING_SEED_BASE``).
 PAIRED_SEED_BASE = 11_000_000
 
 
