@@ -129,7 +129,8 @@ class BestPolicySelection(BaseCallback):
     Args:
         run: the run directory.
         env_id: the Gymnasium id.
-        env_kwargs: the run's ``gym.make`` keywords.
+        env_kwargs: the run's ``gym.make`` keywords (its ``max_episode_steps`` gives way to
+            ``max_steps``, as in every evaluation).
         every: env steps between evaluations.
         seeds: one episode per seed.
         max_steps: the episodes' length.

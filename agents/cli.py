@@ -10,7 +10,7 @@ from pathlib import Path
 
 from agents.config import METHODS
 from agents.training import TrainRequest, train
-from quadgait_env.errors import QuadGaitError
+from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.viz.video import ensure_gl_backend
 
 __all__ = ["evaluate_main", "parse_evaluate", "parse_train", "train_main"]
@@ -112,12 +112,6 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         "residual gait actions, the gait it starts from",
     )
     ns = parser.parse_args(argv)
-    if ns.eval_freq < 0:
-        parser.error(f"--eval-freq must be >= 0 (0: no evaluations), got {ns.eval_freq}")
-    if ns.eval_episodes < 1:
-        parser.error(f"--eval-episodes must be >= 1, got {ns.eval_episodes}")
-    if ns.eval_episode_steps is not None and ns.eval_episode_steps < 1:
-        parser.error(f"--eval-episode-steps must be >= 1, got {ns.eval_episode_steps}")
     if ns.processes < 1:
         parser.error(f"--processes must be >= 1, got {ns.processes}")
     if ns.time_limit_min is not None and not ns.time_limit_min > 0:
@@ -129,27 +123,30 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
     if ns.n_jobs < 1:
         parser.error(f"--n-jobs must be >= 1, got {ns.n_jobs}")
     suffix = f"-{ns.robot}" if ns.robot not in (None, "ers210") else ""
-    return TrainRequest(
-        method=ns.method,
-        env_id=ns.env_id,
-        out=ns.out or Path("runs") / f"{ns.env_id}-{ns.method}{suffix}",
-        config=ns.config,
-        variant=ns.variant,
-        total_timesteps=ns.total_timesteps,
-        n_trials=ns.n_trials,
-        seed=ns.seed,
-        resume=ns.resume,
-        storage=ns.storage,
-        n_jobs=ns.n_jobs,
-        population=ns.population,
-        robot=ns.robot,
-        time_limit_s=None if ns.time_limit_min is None else 60.0 * ns.time_limit_min,
-        processes=ns.processes,
-        eval_freq=ns.eval_freq,
-        eval_episodes=ns.eval_episodes,
-        eval_episode_steps=ns.eval_episode_steps,
-        start_at_origin=ns.start_at_origin,
-    )
+    try:
+        return TrainRequest(
+            method=ns.method,
+            env_id=ns.env_id,
+            out=ns.out or Path("runs") / f"{ns.env_id}-{ns.method}{suffix}",
+            config=ns.config,
+            variant=ns.variant,
+            total_timesteps=ns.total_timesteps,
+            n_trials=ns.n_trials,
+            seed=ns.seed,
+            resume=ns.resume,
+            storage=ns.storage,
+            n_jobs=ns.n_jobs,
+            population=ns.population,
+            robot=ns.robot,
+            time_limit_s=None if ns.time_limit_min is None else 60.0 * ns.time_limit_min,
+            processes=ns.processes,
+            eval_freq=ns.eval_freq,
+            eval_episodes=ns.eval_episodes,
+            eval_episode_steps=ns.eval_episode_steps,
+            start_at_origin=ns.start_at_origin,
+        )
+    except ConfigError as exc:  # (TrainRequest checks the evaluation settings)
+        parser.error(str(exc))
 
 
 def train_main(argv: list[str] | None = None) -> int:

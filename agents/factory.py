@@ -141,9 +141,10 @@ def start_at_origin(model: Any) -> None:
     """Zeroes the layer that outputs the policy's action (its mean, for a stochastic one), so
     that the fresh policy acts 0 whatever it observes: on residual actions the walker it starts
     from, exactly (residual policy learning's start; SB3's own initialisation of that layer
-    leaves a state-dependent offset of a few percent of each range, which re-plans the gait
-    every step). Learning moves the layer from there. PPO's ``action_net``, SAC's, TQC's and
-    TD3's ``actor.mu`` (TD3's target actor copied), ARS's linear ``action_net``."""
+    leaves a fresh PPO acting 0.005 on average and up to 0.02, varying with the observation,
+    which re-plans the gait every step). Learning moves the layer from there. PPO's
+    ``action_net``, SAC's, TQC's and TD3's ``actor.mu`` (TD3's target actor copied), ARS's
+    linear ``action_net``."""
     import torch
 
     policy = model.policy

@@ -194,7 +194,7 @@ def train_rl(config: RLConfig, request: TrainRequest) -> None:
         selector = BestPolicySelection(
             run,
             config.env_id,
-            {**config.env_kwargs, "max_episode_steps": evaluation["episode_steps"]},
+            config.env_kwargs,
             evaluation["every"],
             evaluation["seeds"],
             evaluation["episode_steps"],
