@@ -170,13 +170,15 @@ def search(
 
 
 def learning_steps(remaining: int, every: int, episode_steps: int) -> int:
-    """The training steps that leave room, within ``remaining`` env steps, for the periodic
-    evaluations (before learning, every ``every`` steps and at the end, ``episode_steps`` each)."""
-    steps = remaining
-    for _ in range(20):  # decreasing to its fixed point in a few rounds
-        evaluations = 1 + math.ceil(steps / every)
-        steps = max(remaining - evaluations * episode_steps, 0)
-    return max(steps, 100)
+    """The most training steps that leave room, within ``remaining`` env steps, for the
+    periodic evaluations (before learning, every ``every`` steps and at the end,
+    ``episode_steps`` each): with k evaluations, at most ``(k - 1) every`` steps and what the k
+    leave of ``remaining``; the best k."""
+    best, k = 0, 1
+    while remaining - k * episode_steps > 0:
+        best = max(best, min(remaining - k * episode_steps, (k - 1) * every))
+        k += 1
+    return max(best, 100)
 
 
 def evaluate(policy: Policy, env_id: str, seeds: list[int], steps: int) -> dict[str, Any]:
