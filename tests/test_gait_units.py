@@ -163,6 +163,54 @@ def test_the_gait_speed_limit_follows_the_air_path_s_peak() -> None:
         WalkerConfig(air_path="fast")
 
 
+def test_the_compiled_speed_limit_is_its_formula_on_the_array_jacobian() -> None:
+    """`GaitSpeedLimit.scale` (its compiled kernels) against the docstring's formula written out
+    with `LegKinematics`' array IK and Jacobian: every joint's rate over its servo limit at the
+    neutral stance, the air path's peak, the lift's share of the margin and the reach."""
+    kin = LegKinematics(ERS210)
+    config = WalkerConfig(air_path="held", lift_servo_share=0.5)
+    limit = GaitSpeedLimit(kin, config)
+    speed_max = ERS210.servo_speed_max[:12].reshape(4, 3)
+    rng = np.random.default_rng(5)
+    checked = 0
+    for _ in range(60):
+        params = GaitParams(
+            beta=float(rng.uniform(0.5, 0.85)),
+            cycle_time_s=float(rng.uniform(0.4, 1.5)),
+            body_height_m=float(rng.uniform(0.10, 0.13)),
+            body_pitch_rad=float(rng.uniform(-0.05, 0.15)),
+            spread_m=float(rng.uniform(-0.005, 0.01)),
+        )
+        cp, sp = math.cos(params.body_pitch_rad), math.sin(params.body_pitch_rad)
+        lz = ERS210.paw_radius - params.body_height_m
+        neutral = params.neutral_b()
+        feet = np.array([[cp * x - sp * lz, y, sp * x + cp * lz] for x, y in neutral])
+        ik = kin.inverse(feet)
+        if ik.clamped.any():
+            continue
+        # Columns: the level x axis, y and the vertical, in the pitched trunk frame.
+        directions = np.array([[cp, 0.0, -sp], [0.0, 1.0, 0.0], [sp, 0.0, cp]])
+        rates = np.linalg.solve(kin.jacobian(ik.q), directions) / speed_max[:, :, None]
+        limit.update(params)
+        _, lift_peak = limit._lifted(params)
+        peak = 1.0 / (1.0 - params.air_ramp / 3.0) / (1.0 - params.beta) - 1.0
+        for twist in rng.uniform(-1.0, 1.0, (5, 3)) * [0.2, 0.1, 1.5]:
+            vx, vy, w = twist
+            spread = spread_factor(params.turn_spread, w, limit.fastest_turn(params))
+            expected = 1.0
+            for (nx, ny), leg in zip(neutral, rates, strict=True):
+                u = np.array([vx - w * ny * spread, vy + w * nx])
+                speed = float(np.linalg.norm(u))
+                joint = np.abs(leg[:, :2] @ (u / speed))
+                left = config.swing_speed_margin - np.abs(leg[:, 2]) * lift_peak
+                expected = min(expected, *(left / (joint * speed * peak)))
+                stance_s = params.beta * params.cycle_time_s
+                expected = min(expected, 2.0 * config.max_reach_m / (speed * stance_s))
+            assert limit.scale(twist, params) == pytest.approx(max(expected, 0.0), rel=1e-9)
+            checked += 1
+    assert checked >= 150
+
+
 def test_placement_puts_the_foot_at_neutral_at_t2() -> None:
     path = BodyPath()
     path.request_velocity(0.0, (0.05, 0.01, 0.3))

@@ -184,7 +184,8 @@ def test_compiled_tick_kernel_ik_equals_the_array_ik(kin: LegKinematics) -> None
 def test_compiled_stance_rates_are_the_inverse_jacobian_or_the_clamped_ik_derivative(
     kin: LegKinematics,
 ) -> None:
-    from quadgait_env.gait._kernel import pack_leg_constants, stance_rates_kernel
+    from quadgait_env.gait._kernel import pack_leg_constants
+    from quadgait_env.gait._stance_kernel import stance_rates_kernel
 
     KIN = kin
     rng = np.random.default_rng(11)

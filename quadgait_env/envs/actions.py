@@ -32,7 +32,6 @@ from quadgait_env.gait.motion import MotionState
 from quadgait_env.gait.params import (
     GAIT_PATTERNS,
     GaitParams,
-    from_normalized,
     param_bounds,
     to_normalized,
 )
@@ -130,6 +129,7 @@ class ActionLayout:
         self.base_params = base_params
         #: The robot's gait-parameter bounds (`param_bounds`): what ±1 of a gait entry spans.
         self.bounds = param_bounds(config.robot)
+        self._field_bounds = [self.bounds[name] for name in config.gait_fields]
         self.max_velocity = np.asarray(max_velocity, dtype=np.float64)
         mode, k = config.action_mode, len(config.gait_fields)
         entries: list[tuple[str, int]] = []
@@ -203,11 +203,25 @@ class ActionLayout:
                     x = x * self._residual_scale + self.gait_origin
                 y = [min(1.0, max(-1.0, v)) for v in x.tolist()]
                 # Fields at the origin keep the base value exactly (no normalisation round trip).
-                origin = self._origin
-                moved = [i for i in range(k) if y[i] != origin[i]]
-                fields = tuple(cfg.gait_fields[i] for i in moved)
-                gait = from_normalized([y[i] for i in moved], self.base_params, fields, self.bounds)
-                gait_norm = to_normalized(gait, cfg.gait_fields, self.bounds)
+                # `from_normalized` and `to_normalized` written out for the layout's own fields
+                # (every agent step; the entries are clipped and finite already).
+                origin, names, bounds = self._origin, cfg.gait_fields, self._field_bounds
+                changes: dict[str, float] = {}
+                for i in range(k):
+                    v = y[i]
+                    if v != origin[i]:
+                        low, high = bounds[i]
+                        changes[names[i]] = min(
+                            high, max(low, ((1.0 - v) * low + (1.0 + v) * high) / 2.0)
+                        )
+                gait = self.base_params.replace(**changes)
+                values = gait.__dict__
+                gait_norm = np.array(
+                    [
+                        (2.0 * values[name] - low - high) / (high - low)
+                        for name, (low, high) in zip(names, bounds, strict=True)
+                    ]
+                )
                 if cfg.pattern_action:
                     gait = gait.replace(phase_offsets=blend_pattern(y[k]))
                     gait_norm = np.append(gait_norm, y[k])

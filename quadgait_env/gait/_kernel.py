@@ -18,7 +18,7 @@ import numpy.typing as npt
 if TYPE_CHECKING:
     from quadgait_env.gait.kinematics import LegKinematics
 
-__all__ = ["LC_SIZE", "OUT", "OUT_SIZE", "pack_leg_constants", "stance_rates_kernel", "tick_kernel"]
+__all__ = ["LC_SIZE", "OUT", "OUT_SIZE", "pack_leg_constants", "tick_kernel"]
 
 # ---------------------------------------------------------------- the buffers, named once
 # Output buffer (one per tick, float64): the start of each field. `OUT` gives them as slices.
@@ -141,97 +141,6 @@ def _leg_ik(
     elif k > hi:
         k, clamped = hi, True
     return r, e, k, clamped
-
-
-@numba.njit(cache=True, nogil=True)
-def _leg_jacobian(
-    r: float, e: float, k: float, k_: npt.NDArray[np.float64], J: npt.NDArray[np.float64]
-) -> None:
-    """Fills ``J`` (3, 3) with d paw / d (rotator, elevator, knee) of one leg, body frame (the
-    formulas of `LegKinematics.jacobian`, its test oracle, for either chain order)."""
-    ux, uy, uz = k_[_LC_UPPER], k_[_LC_UPPER + 1], k_[_LC_UPPER + 2]
-    lx_, ly_, lz_ = k_[_LC_LOWER], k_[_LC_LOWER + 1], k_[_LC_LOWER + 2]
-    ck, sk = math.cos(k), math.sin(k)
-    ce, se = math.cos(e), math.sin(e)
-    cr, sr = math.cos(r), math.sin(r)
-    wx = ux + ck * lx_ - sk * lz_
-    wy = uy + ly_
-    wz = uz + sk * lx_ + ck * lz_
-    uz_ = se * wy + ce * wz
-    duy_e, duz_e = -se * wy - ce * wz, ce * wy - se * wz
-    dwx, dwz = -sk * lx_ - ck * lz_, ck * lx_ - sk * lz_
-    duy_k, duz_k = -se * dwz, ce * dwz
-    mx, my = k_[_LC_MIRROR], k_[_LC_MIRROR + 1]
-    if k_[_LC_ROLL_FIRST] > 0.5:
-        # D (S + Rx(e) (H + Ry(-r) w(k))).
-        az, ay = sr * wx + cr * wz, wy + k_[_LC_HIP_Y]
-        drx, drz = -sr * wx - cr * wz, cr * wx - sr * wz
-        bx, bz = cr * dwx - sr * dwz, sr * dwx + cr * dwz
-        J[0, 0], J[1, 0], J[2, 0] = mx * drx, my * (-se * drz), ce * drz
-        J[0, 1], J[1, 1], J[2, 1] = 0.0, my * (-se * ay - ce * az), ce * ay - se * az
-        J[0, 2], J[1, 2], J[2, 2] = mx * bx, my * (-se * bz), ce * bz
-        return
-    J[0, 0], J[1, 0], J[2, 0] = mx * (-sr * wx - cr * uz_), 0.0, cr * wx - sr * uz_
-    J[0, 1], J[1, 1], J[2, 1] = mx * (-sr * duz_e), my * duy_e, cr * duz_e
-    J[0, 2], J[1, 2], J[2, 2] = mx * (cr * dwx - sr * duz_k), my * duy_k, sr * dwx + cr * duz_k
-
-
-@numba.njit(cache=True, nogil=True)
-def stance_rates_kernel(
-    feet_b: npt.NDArray[np.float64],
-    directions: npt.NDArray[np.float64],
-    consts: npt.NDArray[np.float64],
-    out: npt.NDArray[np.float64],
-) -> int:
-    """Fills ``out`` (4, 3, n) with the joint rates per unit paw velocity along each of the
-    body-frame ``directions`` (3, n) at the paw targets ``feet_b`` (4, 3): ``J⁻¹ d`` from the
-    analytic Jacobian where the IK reaches the target; where it clamps (the map then projects
-    onto the workspace), central differences of the clamped IK. Returns the clamped legs."""
-    J = np.empty((3, 3))
-    n_clamped = 0
-    h = 1e-6
-    for i in range(4):
-        k_ = consts[i]
-        bx, by, bz = feet_b[i, 0], feet_b[i, 1], feet_b[i, 2]
-        r, e, k, clamped = _leg_ik(bx, by, bz, k_)
-        _leg_jacobian(r, e, k, k_, J)
-        det = (
-            J[0, 0] * (J[1, 1] * J[2, 2] - J[1, 2] * J[2, 1])
-            - J[0, 1] * (J[1, 0] * J[2, 2] - J[1, 2] * J[2, 0])
-            + J[0, 2] * (J[1, 0] * J[2, 1] - J[1, 1] * J[2, 0])
-        )
-        scale = 0.0
-        for a in range(3):
-            for b in range(3):
-                scale = max(scale, abs(J[a, b]))
-        singular = abs(det) < 1e-9 * scale * scale * scale
-        n_clamped += clamped
-        for j in range(directions.shape[1]):
-            dx, dy, dz = directions[0, j], directions[1, j], directions[2, j]
-            if clamped or singular:
-                rp, ep, kp, _ = _leg_ik(bx + h * dx, by + h * dy, bz + h * dz, k_)
-                rm, em, km, _ = _leg_ik(bx - h * dx, by - h * dy, bz - h * dz, k_)
-                out[i, 0, j] = (rp - rm) / (2.0 * h)
-                out[i, 1, j] = (ep - em) / (2.0 * h)
-                out[i, 2, j] = (kp - km) / (2.0 * h)
-                continue
-            # Cramer's rule for J x = d.
-            for c in range(3):
-                m00, m01, m02 = J[0, 0], J[0, 1], J[0, 2]
-                m10, m11, m12 = J[1, 0], J[1, 1], J[1, 2]
-                m20, m21, m22 = J[2, 0], J[2, 1], J[2, 2]
-                if c == 0:
-                    m00, m10, m20 = dx, dy, dz
-                elif c == 1:
-                    m01, m11, m21 = dx, dy, dz
-                else:
-                    m02, m12, m22 = dx, dy, dz
-                out[i, c, j] = (
-                    m00 * (m11 * m22 - m12 * m21)
-                    - m01 * (m10 * m22 - m12 * m20)
-                    + m02 * (m10 * m21 - m11 * m20)
-                ) / det
-    return n_clamped
 
 
 @numba.njit(cache=True, nogil=True)

@@ -26,8 +26,11 @@ def phase_step(start: float, end: float) -> float:
 def retarget_phases(
     ramps: Sequence[Ramp | SmoothRamp], t: float, phases: Sequence[float], duration_s: float
 ) -> None:
-    """Each (unwrapped) phase ramp toward its new phase the shorter way round the cycle."""
+    """Each (unwrapped) phase ramp toward its new phase the shorter way round the cycle (one
+    already at rest on it stays as it is: the same ramp, without the work at every gait action)."""
     for ramp, new in zip(ramps, phases, strict=True):
+        if ramp.target == new and t >= ramp.end_time:
+            continue
         now = ramp(t)
         ramp.retarget(t, now + phase_step(now, new), duration_s)
 

@@ -18,7 +18,7 @@ import numpy.typing as npt
 from quadgait_env.frames import to_body_xy, to_world_xy
 from quadgait_env.gait.body_path import BodyPath
 
-__all__ = ["Placement", "place_foot", "spread_factor"]
+__all__ = ["Placement", "place_between", "place_foot", "spread_factor"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -65,10 +65,18 @@ def place_foot(
         nx, ny = float(neutral_b[0]), float(neutral_b[1])
     else:
         nx, ny = (float(v) for v in np.asarray(neutral_b, dtype=np.float64).reshape(2))
-    x2, y2, th2 = path.pose_velocity(t2)[:3]
+    return place_between(path.pose_velocity(t2), path.pose_velocity(t1), nx, ny, max_reach_m)
+
+
+def place_between(
+    at_t2: tuple[float, ...], at_t1: tuple[float, ...], nx: float, ny: float, max_reach_m: float
+) -> Placement:
+    """`place_foot` from the body path's poses ``(x, y, θ, ...)`` at ``t2`` and ``t1`` (the
+    swing planner has them already) and the neutral point ``(nx, ny)``."""
+    x2, y2, th2 = at_t2[:3]
     dx, dy = to_world_xy(nx, ny, math.cos(th2), math.sin(th2))
     tx, ty = x2 + dx, y2 + dy
-    x1, y1, th1 = path.pose_velocity(t1)[:3]
+    x1, y1, th1 = at_t1[:3]
     c1, s1 = math.cos(th1), math.sin(th1)
     bx, by = to_body_xy(tx - x1, ty - y1, c1, s1)
     ox, oy = bx - nx, by - ny

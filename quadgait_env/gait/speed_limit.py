@@ -12,8 +12,9 @@ come from the analytic leg Jacobian at the neutral stance (`LegKinematics.jacobi
 trunk frame of the gait's body height and pitch, divided by the servo speed limits in force
 (`RobotDescription.servo_speed_max`). Where a neutral point is out of reach (a trunk pitched or
 lowered so far that the IK clamps), the rates are those of the clamped IK, by central
-differences (the projection onto the workspace has no simple closed-form derivative). Both are
-compiled (`gait._kernel.stance_rates_kernel`): a gait action may change the stance every step.
+differences (the projection onto the workspace has no simple closed-form derivative). The rates
+and the factor are compiled (`gait._stance_kernel`): a gait
+action may change the stance every step.
 
 The seed widens the stance in fast turns (§2.3, `placement.spread_factor`), by ``turn_spread``
 at the fastest turn the gait accepts, so a turn's lateral lever arms here are the spread ones:
@@ -30,7 +31,8 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
-from quadgait_env.gait._kernel import pack_leg_constants, stance_rates_kernel
+from quadgait_env.gait._kernel import pack_leg_constants
+from quadgait_env.gait._stance_kernel import neutral_rates_kernel, speed_scale_kernel
 from quadgait_env.gait.air_path import peak_speed_factor
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.params import GaitParams
@@ -60,16 +62,18 @@ class GaitSpeedLimit:
         self._kin = kinematics
         self._config = config
         self._consts = pack_leg_constants(kinematics) if leg_constants is None else leg_constants
-        self._speed_max = kinematics.robot.servo_speed_max[: 3 * N_LEGS]
+        # (leg, joint): each servo's speed limit.
+        self._speed_max = np.ascontiguousarray(
+            kinematics.robot.servo_speed_max[: 3 * N_LEGS].reshape(N_LEGS, 3)
+        )
         self._key: tuple[tuple[tuple[float, float], ...], float, float] | None = None
         #: The neutral (x, y) of each leg, body frame, m (no spread with turning).
         self.neutral: list[tuple[float, float]] = []
-        # Per leg, the joint rates (over each servo's limit) per m/s of foot velocity along the
-        # trunk-level x and y axes.
-        self._rates_x: list[tuple[float, ...]] = []
-        self._rates_y: list[tuple[float, ...]] = []
-        # ... and along the vertical, and the largest of those over the legs and joints.
-        self._rates_z: list[tuple[float, ...]] = []
+        self._neutral = np.zeros((N_LEGS, 2))
+        # (leg, joint, direction): the joint rates (over each servo's limit) per m/s of foot
+        # velocity along the trunk-level x and y axes and the vertical; the largest vertical one
+        # over the legs and joints.
+        self._rates = np.zeros((N_LEGS, 3, 3))
         self._lift_load = 0.0
         # `_lifted` by (air time, step height, pickup and set-down speeds).
         self._lift: dict[tuple[float, float, float, float], tuple[float, float]] = {}
@@ -88,20 +92,15 @@ class GaitSpeedLimit:
         self.neutral = neutral
         # The feet at neutral on the ground, in the trunk frame (the tick's transform of height
         # and pitch): level (x, y, paw radius - height) pitched nose down by the body pitch.
-        cp, sp = math.cos(params.body_pitch_rad), math.sin(params.body_pitch_rad)
-        lz = self._kin.robot.paw_radius - params.body_height_m
-        feet_b = np.array([(cp * x - sp * lz, y, sp * x + cp * lz) for x, y in neutral])
-        # A foot velocity along the level x axis is (cos p, 0, sin p) in the trunk frame, along
-        # the vertical (-sin p, 0, cos p).
-        directions = np.array([[cp, 0.0, -sp], [0.0, 1.0, 0.0], [sp, 0.0, cp]])
-        rates = np.empty((N_LEGS, 3, 3))
-        stance_rates_kernel(feet_b, directions, self._consts, rates)
-        rates /= self._speed_max.reshape(N_LEGS, 3, 1)
-        legs = rates.tolist()  # [leg][joint][direction]
-        self._rates_x = [tuple(joint[0] for joint in leg) for leg in legs]
-        self._rates_y = [tuple(joint[1] for joint in leg) for leg in legs]
-        self._rates_z = [tuple(joint[2] for joint in leg) for leg in legs]
-        self._lift_load = max(abs(c) for rates_z in self._rates_z for c in rates_z)
+        self._neutral[:] = neutral
+        self._lift_load = neutral_rates_kernel(
+            self._neutral,
+            params.body_pitch_rad,
+            self._kin.robot.paw_radius - params.body_height_m,
+            self._consts,
+            self._speed_max,
+            self._rates,
+        )
         self._lift.clear()
 
     def lift(self, params: GaitParams, air_s: float | None = None) -> tuple[float, float]:
@@ -164,7 +163,7 @@ class GaitSpeedLimit:
         Scaling the whole twist keeps the requested arc. β near 1 (standing) gives 0: a robot
         whose feet do not lift cannot move. Call `update` with ``params`` first.
         """
-        vx, vy, w = (float(v) for v in np.asarray(twist, dtype=np.float64).reshape(3))
+        vx, vy, w = np.asarray(twist, dtype=np.float64).reshape(3).tolist()
         if vx == 0.0 and vy == 0.0 and w == 0.0:
             return 1.0
         spread = 1.0
@@ -181,28 +180,21 @@ class GaitSpeedLimit:
         if swing < cfg.min_swing_fraction:
             return 0.0
         ramp = params.air_ramp if cfg.air_path == "held" else None
-        peak = peak_speed_factor(ramp) / swing - 1.0
-        stance_s = params.beta * params.cycle_time_s
-        lift_peak = self._lifted(params)[1]  # 0 when the lift is the gait's
-        scale = 1.0
-        for (nx, ny), rates_x, rates_y, rates_z in zip(
-            self.neutral, self._rates_x, self._rates_y, self._rates_z, strict=True
-        ):
+        legs: list[float] = []
+        for nx, ny in self.neutral:
             ux, uy = vx - w * ny * spread, vy + w * nx
-            speed = math.hypot(ux, uy)
-            if speed < 1e-12:
-                continue
-            dx, dy = ux / speed, uy / speed
-            # Each joint's rate per m/s of foot speed in this direction, over its servo's limit.
-            for a, b, c in zip(rates_x, rates_y, rates_z, strict=True):
-                left = cfg.swing_speed_margin - abs(c) * lift_peak
-                if left <= 0.0:
-                    return 0.0
-                rate = abs(a * dx + b * dy)
-                if rate > 1e-9:  # zero only where the neutral point is out of reach
-                    scale = min(scale, left / (rate * speed * peak))
-            scale = min(scale, 2.0 * cfg.max_reach_m / (speed * stance_s))
-        return scale
+            legs += (ux, uy, math.hypot(ux, uy))
+        return float(
+            speed_scale_kernel(
+                self._rates,
+                tuple(legs),
+                cfg.swing_speed_margin,
+                self._lifted(params)[1],  # 0 when the lift is the gait's
+                peak_speed_factor(ramp) / swing - 1.0,
+                cfg.max_reach_m,
+                params.beta * params.cycle_time_s,
+            )
+        )
 
 
 def _lift_speed_peak(air_s: float, height: float, lift: float, touchdown: float) -> float:

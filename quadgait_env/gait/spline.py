@@ -134,6 +134,15 @@ class PolySegment:
         """Like calling the segment, as a list of floats: cheaper for a few components."""
         s = (t - self.t0) / self.duration
         rows = self._rows[nu] or self._rows_of(nu)
+        if len(rows[0]) == 3:  # the body path's and air paths' (x, y, θ or z): Horner unrolled
+            it = iter(rows)
+            x, y, z = next(it)
+            for a, b, c in it:
+                x, y, z = x * s + a, y * s + b, z * s + c
+            if nu:
+                k = self._scale[nu]
+                return [x * k, y * k, z * k]
+            return [x, y, z]
         out = rows[0]
         for row in rows[1:]:
             out = [o * s + r for o, r in zip(out, row, strict=True)]

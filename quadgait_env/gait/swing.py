@@ -26,7 +26,7 @@ from quadgait_env.gait.body_path import BodyPath
 from quadgait_env.gait.clock import GaitClock
 from quadgait_env.gait.legs import Legs
 from quadgait_env.gait.params import GaitParams
-from quadgait_env.gait.placement import Placement, place_foot, spread_factor
+from quadgait_env.gait.placement import Placement, place_between, spread_factor
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
 from quadgait_env.gait.spline import cubic_hermite_fast
 from quadgait_env.gait.walker_types import WalkerConfig
@@ -116,10 +116,11 @@ class SwingPlanner:
 
     def _placement(self, i: int, params: GaitParams, t1: float, t2: float) -> Placement:
         nx, ny = self._limit.neutral[i]
-        omega = self._path.pose_velocity(t2)[5]
+        path = self._path
+        at_t2 = path.pose_velocity(t2)
         fastest = self._limit.fastest_turn(params)
-        neutral = (nx, ny * spread_factor(params.turn_spread, omega, fastest))
-        return place_foot(self._path, t1, t2, neutral, self._config.max_reach_m)
+        ny *= spread_factor(params.turn_spread, at_t2[5], fastest)
+        return place_between(at_t2, path.pose_velocity(t1), nx, ny, self._config.max_reach_m)
 
     def _target(self, i: int, params: GaitParams, t1: float, t2: float) -> npt.NDArray[np.float64]:
         """The air target of a swing being planned (a clamped one counted)."""
