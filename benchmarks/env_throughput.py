@@ -110,6 +110,69 @@ def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
     return 1e6 * spent[0] / steps, 1e6 * (total - spent[0]) / steps
 
 
+#: The parts of an agent step that `step_profile` times: label, the object (a path of
+#: attributes from the unwrapped env) and its methods. Indented labels run inside the one above.
+PROFILE_PARTS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
+    ("physics (the simulated robot's step)", "sim", ("step",)),
+    ("walker ticks", "walker", ("tick",)),
+    ("gait change or request (Walker.set_params, .request)", "walker", ("set_params", "request")),
+    ("  speed limit (stance rates, factor)", "walker._speed_limit", ("update", "scale")),
+    ("  body-path stitch", "walker._path", ("request_velocity",)),
+    ("  swing re-plans", "walker._swings", ("replan",)),
+    ("  clock, height, pitch and sway ramps", "walker", ("_retime",)),
+    ("action check and decode", "actions", ("check", "decode")),
+    ("observation", "", ("_observe",)),
+)
+
+
+def step_profile(env: gym.Env, steps: int, policy: str) -> dict[str, float]:
+    """µs per agent step spent in each of `PROFILE_PARTS` (and the ``rest`` of ``env.step``),
+    inside the same env steps, resets excluded. Each timed call adds the timer's own cost (about
+    0.2 µs), so the parts read a little high against `step_split`."""
+    unwrapped: Any = env.unwrapped
+    spent: dict[str, float] = {}
+    patched: list[tuple[Any, str]] = []
+    for label, path, methods in PROFILE_PARTS:
+        owner = unwrapped
+        for name in filter(None, path.split(".")):
+            owner = getattr(owner, name, None)
+        if owner is None:
+            continue  # e.g. no walker in the joints mode
+        spent[label] = 0.0
+        for method in methods:
+            inner = getattr(owner, method)
+
+            def timed(*args: Any, _inner: Any = inner, _label: str = label, **kwargs: Any) -> Any:
+                start = time.perf_counter()
+                try:
+                    return _inner(*args, **kwargs)
+                finally:
+                    spent[_label] += time.perf_counter() - start
+
+            setattr(owner, method, timed)
+            patched.append((owner, method))
+    inner_reset = env.reset
+
+    def reset(*args: Any, **kwargs: Any) -> Any:
+        before = dict(spent)
+        try:
+            return inner_reset(*args, **kwargs)
+        finally:
+            spent.update(before)
+
+    env.reset = reset  # type: ignore[method-assign]
+    try:
+        total = steps / env_rate(env, steps, policy, 1)
+    finally:
+        del env.reset
+        for owner, method in patched:
+            delattr(owner, method)
+    out = {label: 1e6 * t / steps for label, t in spent.items()}
+    top = sum(v for k, v in out.items() if not k.startswith(" "))
+    out["rest of env.step (rewards, metrics, info, the loop)"] = 1e6 * total / steps - top
+    return out
+
+
 def record_controls(env: gym.Env, steps: int, policy: str) -> tuple[Any, list[np.ndarray]]:
     """The state after a reset, and the controls of each control tick of a run."""
     unwrapped: Any = env.unwrapped
@@ -272,6 +335,7 @@ def main() -> None:
             rows.append((raw, replay, inside))
         raw, replay, inside = (statistics.median(col) for col in zip(*rows, strict=True))
         physics_us, rest_us = step_split(env, args.steps, policy) if ours else (math.nan,) * 2
+        profile = step_profile(env, args.steps, policy) if ours else {}
         results[label] = {
             "physics_us_per_step": physics_us,
             "env_and_controller_us_per_step": rest_us,
@@ -280,12 +344,15 @@ def main() -> None:
             "env_physics_steps_per_s": inside,
             "ratio": raw / inside,
             "ratio_vs_replay": replay / inside,
+            "profile_us_per_step": profile,
         }
         print(
             f"{label:<44} raw {raw:7.0f}/s  replay {replay:7.0f}/s  env {inside:7.0f}/s  "
             f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}  per step: physics "
             f"{physics_us:.0f} us, env and controller {rest_us:.0f} us"
         )
+        for part, us in profile.items():
+            print(f"    {part:<54} {us:6.1f} us")
         env.close()
     results["vec_env"] = vec_env_scaling(args.steps, args.robot, args.repeats)
     v = results["vec_env"]

@@ -79,3 +79,29 @@ def test_a_motion_search_result_is_scored_held_out(tmp_path: Path) -> None:
     # The search's trial 0 is the shipped table, so its best scores at least the shipped one.
     search = json.loads(found.read_text())
     assert search["best_score"] >= search["shipped_score"]
+
+
+def test_the_step_profile_times_the_walker_s_parts_inside_env_steps() -> None:
+    """`env_throughput.step_profile`: a random gait action spends time in each re-planning part,
+    the parts inside the gait change add up to less than it, the held action re-plans nothing,
+    and the timers are gone afterwards."""
+    import gymnasium as gym
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        import env_throughput
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+    env = gym.make("QuadGait-Speed-v0", action_mode="gait")
+    walker = env.unwrapped.walker  # type: ignore[attr-defined]
+    change = "gait change or request (Walker.set_params, .request)"
+    random = env_throughput.step_profile(env, 40, "random")
+    inner = [v for k, v in random.items() if k.startswith("  ")]
+    assert len(inner) == 4 and all(v > 0.0 for v in inner)
+    assert random[change] > sum(inner)
+    assert random["physics (the simulated robot's step)"] > 0.0
+    held = env_throughput.step_profile(env, 40, "hold")
+    assert held["  swing re-plans"] == 0.0 and held["  body-path stitch"] == 0.0
+    assert not {"set_params", "request", "tick"} & set(vars(walker))
+    assert "step" not in vars(env.unwrapped.sim) and "reset" not in vars(env)  # type: ignore[attr-defined]
+    env.close()
