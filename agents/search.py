@@ -66,6 +66,8 @@ def study_name(config: SearchConfig) -> str:
 #: worker that died (``kill -9``, a lost machine): it is failed and its point tried again.
 HEARTBEAT_S = 2
 GRACE_PERIOD_S = 10
+#: How many times a worker goes on after finding that another worker finished its trial first.
+MAX_TOLD_ELSEWHERE = 10
 
 
 def _storage(url: str, attempts: int = 8) -> optuna.storages.RDBStorage:
@@ -297,12 +299,22 @@ def run_search(
         return result.score(config.objective)
 
     complete = optuna.trial.TrialState.COMPLETE
-    if len(study.get_trials(states=(complete,))) < config.n_trials:
-        study.optimize(
-            objective,
-            n_jobs=n_jobs,
-            callbacks=[optuna.study.MaxTrialsCallback(config.n_trials, states=(complete,))],
-        )
+    for attempt in range(MAX_TOLD_ELSEWHERE + 1):
+        if len(study.get_trials(states=(complete,))) >= config.n_trials:
+            break
+        try:
+            study.optimize(
+                objective,
+                n_jobs=n_jobs,
+                callbacks=[optuna.study.MaxTrialsCallback(config.n_trials, states=(complete,))],
+            )
+            break
+        except ValueError as exc:
+            # Two workers on SQLite can pop the same waiting trial (the enqueued preset, a
+            # retried one: optuna/optuna#4002); the one that tells it second finds it finished.
+            # Its result is the other's: nothing is lost, the search goes on.
+            if not str(exc).startswith("Cannot tell a") or attempt == MAX_TOLD_ELSEWHERE:
+                raise
     _wait_for_running(study)
     best = study.best_trial
     params = from_normalized([best.params[f] for f in config.fields], base, config.fields, bounds)

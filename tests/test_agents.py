@@ -374,3 +374,34 @@ def test_search_objective_speed_scores_a_fallen_episode_zero() -> None:
     )  # fmt: skip
     assert hopped.fall_rate == 0.0 and hopped.speed_cm_per_min > 800.0
     assert hopped.score("followed_speed") < 0.5 * hopped.score("speed")
+
+
+def test_a_search_goes_on_when_another_worker_finished_its_trial(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Two workers on SQLite can both pop the same waiting trial (optuna/optuna#4002): the
+    second to tell it finds it complete. The search must go on, not crash, and keep the other's
+    result: here the other worker is played by a second handle on the study that completes the
+    first trial while this worker still scores it."""
+    from agents import search
+
+    real = search.evaluate_params
+    url = f"sqlite:///{tmp_path / 'study.db'}"
+    calls = [0]
+
+    def raced(*args, **kwargs):  # type: ignore[no-untyped-def]
+        result = real(*args, **kwargs)
+        calls[0] += 1
+        if calls[0] == 1:
+            other = optuna.load_study(study_name="QuadGait-Speed-v0-random", storage=url)
+            (running,) = other.get_trials(states=(optuna.trial.TrialState.RUNNING,))
+            other.tell(running.number, 1e6)
+        return result
+
+    monkeypatch.setattr(search, "evaluate_params", raced)
+    config = SearchConfig("random", "QuadGait-Speed-v0", n_trials=3, episodes=1, episode_steps=5)
+    study = search.run_search(config, tmp_path / "run", storage=url)
+    complete = study.get_trials(states=(optuna.trial.TrialState.COMPLETE,))
+    assert len(complete) == 3 and complete[0].value == 1e6
+    assert calls[0] == 3  # the raced trial was not scored again
+    assert json.loads((tmp_path / "run" / "best_params.json").read_text())["trial"] == 0
