@@ -107,6 +107,28 @@ def test_joint_targets_are_continuous_across_every_motion_switch() -> None:
     assert switches >= 20
 
 
+def test_a_motion_that_ends_on_the_stand_pose_goes_on_without_a_stand_blend() -> None:
+    """A get-up or kick that ends exactly on the stand pose goes on to the walk requested next
+    at the next tick; one whose return the servos could not follow (the shipped head kick ends
+    0.26 rad off) blends to the stand pose first, over ``stand_blend_s``."""
+    from quadgait_env.gait.motion import Keyframe, KeyframeMotion, MotionConfig
+
+    gentle = KeyframeMotion((Keyframe(0.3), Keyframe(0.1)), max_tilt_deg=75.0)
+    for motion, blend in ((gentle, 0.0), (None, MotionConfig().stand_blend_s)):
+        config = MotionConfig(motions={} if motion is None else {S.HEAD_KICK_LEFT: motion})
+        engine = MotionEngine(Walker(), config)
+        engine.reset()
+        engine.request(S.HEAD_KICK_LEFT)
+        engine.tick(DT, UPRIGHT)
+        engine.request(S.WALK, (0.04, 0.0, 0.0))
+        for _ in range(int(3.0 / DT)):
+            engine.tick(DT, UPRIGHT)
+        times = {state: t for t, state in engine.history}
+        kick = engine.motions[S.HEAD_KICK_LEFT].duration_s
+        assert times[S.STAND] == pytest.approx(times[S.HEAD_KICK_LEFT] + kick, abs=DT)
+        assert times[S.WALK] - times[S.STAND] == pytest.approx(blend, abs=DT + 1e-9)
+
+
 @pytest.mark.parametrize(
     ("up", "side"),
     [

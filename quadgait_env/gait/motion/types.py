@@ -28,7 +28,8 @@ class MotionConfig:
         motions: the keyframe motion of each procedural state (kicks and get-ups).
         detector: the fall detector's settings.
         stand_neck_rad: (3,) neck tilt, pan, roll while standing and walking.
-        stand_blend_s: the blend from the walker's last targets to the stand pose.
+        stand_blend_s: the blend from the walker's last targets (or a fall's) to the stand pose
+            (none after a kick or a get-up, which end on it).
         fallen_settle_s: a fallen robot waits until it has been at rest this long (the side it
             lies on known), servos holding, before its get-up starts...
         fallen_wait_max_s: ... but no longer than this after the fall. A robot shoved hard
