@@ -105,3 +105,32 @@ def test_the_step_profile_times_the_walker_s_parts_inside_env_steps() -> None:
     assert not {"set_params", "request", "tick"} & set(vars(walker))
     assert "step" not in vars(env.unwrapped.sim) and "reset" not in vars(env)  # type: ignore[attr-defined]
     env.close()
+
+
+def test_the_adversary_can_change_or_hold_the_gait(monkeypatch: pytest.MonkeyPatch) -> None:
+    """`adversarial.py --gait-scale`: the gait part of each action is drawn within ± the scale,
+    at every step, or once per episode with ``hold_gait``."""
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        import adversarial
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+    draws: list[np.ndarray] = []
+    real = adversarial._draw
+
+    def spy(rng, size, scale):  # type: ignore[no-untyped-def]
+        out = real(rng, size, scale)
+        if size == 6:
+            assert scale == 0.3 and np.all(np.abs(out) <= 0.3)
+            draws.append(out)
+        return out
+
+    monkeypatch.setattr(adversarial, "_draw", spy)
+    changed = adversarial.adversarial("crawl", 2.0 / 60.0, gait_scale=0.3)
+    # One at the reset and one per 32 ms step of the 2 s: 63 steps.
+    assert changed["episodes"] == 1 and len(draws) == 1 + 63
+    draws.clear()
+    held = adversarial.adversarial("crawl", 2.0 / 60.0, gait_scale=0.3, hold_gait=True)
+    assert held["episodes"] == 1 and len(draws) == 1
