@@ -20,6 +20,9 @@ gait change at any moment: a fall here that the held gaits of the same range do 
 transition the walker does not make safely.
 
     python benchmarks/adversarial.py --minutes 10 --gait-scale 0.3 [--hold-gait]
+
+``--gait JSON`` holds one given gait instead, residuals by field (e.g. '{"step_height_m": 1}':
+the largest step height, every other field at the preset's).
 """
 
 from __future__ import annotations
@@ -54,12 +57,20 @@ def adversarial(
     walker: dict[str, Any] | None = None,
     gait_scale: float | None = None,
     hold_gait: bool = False,
+    gait: dict[str, float] | None = None,
 ) -> dict[str, Any]:
-    mode = "command" if gait_scale is None else "full"
+    mode = "command" if gait_scale is None and gait is None else "full"
     env = gym.make(
         "QuadGait-Track-v0", action_mode=mode, preset=preset, walker_overrides=walker or {}
     )
     n_gait = int(env.action_space.shape[0]) - 3  # type: ignore[index]
+    fields = list(env.unwrapped.config.gait_fields)  # type: ignore[attr-defined]
+    given = np.zeros(n_gait)
+    for name, value in (gait or {}).items():
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if name not in fields or not number or not -1.0 <= float(value) <= 1.0:
+            raise ValueError(f"--gait: {name}={value!r}; allowed: {fields}, each in [-1, 1]")
+        given[fields.index(name)] = float(value)
     rng = np.random.default_rng(seed)
     budget_s, spent_s, episodes = 60.0 * minutes, 0.0, 0
     falls: list[dict[str, float]] = []
@@ -68,11 +79,12 @@ def adversarial(
         env.reset(seed=seed + episodes)
         episodes += 1
         done, t = False, 0.0
-        gait = np.zeros(n_gait) if gait_scale is None else _draw(rng, n_gait, gait_scale)
+        held = gait_scale is None or hold_gait
+        step_gait = given if gait_scale is None else _draw(rng, n_gait, gait_scale)
         while not done:
-            if gait_scale is not None and not hold_gait:
-                gait = _draw(rng, n_gait, gait_scale)
-            action = np.concatenate([gait, _draw(rng, 3, 1.0)])
+            if not held:
+                step_gait = _draw(rng, n_gait, gait_scale)  # type: ignore[arg-type]
+            action = np.concatenate([step_gait, _draw(rng, 3, 1.0)])
             _, _, terminated, truncated, info = env.step(action.astype(np.float32))
             t = float(info["t"])
             done = terminated or truncated or spent_s + t >= budget_s
@@ -115,6 +127,12 @@ def main() -> None:
     parser.add_argument(
         "--hold-gait", action="store_true", help="with --gait-scale: one gait per episode, held"
     )
+    parser.add_argument(
+        "--gait",
+        type=json.loads,
+        default=None,
+        help="a held gait, residuals by field (JSON, e.g. '{\"step_height_m\": 1}')",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: one preset, 10 s")
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/adversarial.json"))
     args = parser.parse_args()
@@ -122,6 +140,8 @@ def main() -> None:
         parser.error(f"--gait-scale must be in (0, 1], got {args.gait_scale}")
     if args.hold_gait and args.gait_scale is None:
         parser.error("--hold-gait needs --gait-scale")
+    if args.gait is not None and (args.gait_scale is not None or not isinstance(args.gait, dict)):
+        parser.error("--gait takes a JSON object of residuals by field, without --gait-scale")
     presets, minutes = (["crawl"], 10.0 / 60.0) if args.smoke else (args.presets, args.minutes)
     wall = time.perf_counter()
     results: dict[str, Any] = {
@@ -130,13 +150,17 @@ def main() -> None:
         "walker_overrides": args.walker_overrides,
         "gait_scale": args.gait_scale,
         "hold_gait": args.hold_gait,
+        "gait": args.gait,
         "presets": {},
     }
     for name in presets:
-        r = results["presets"][name] = adversarial(
-            name, minutes, walker=args.walker_overrides, gait_scale=args.gait_scale,
-            hold_gait=args.hold_gait,
-        )  # fmt: skip
+        try:
+            r = results["presets"][name] = adversarial(
+                name, minutes, walker=args.walker_overrides, gait_scale=args.gait_scale,
+                hold_gait=args.hold_gait, gait=args.gait,
+            )  # fmt: skip
+        except ValueError as exc:
+            parser.error(str(exc))
         print(
             f"{name:<11} {r['simulated_s'] / 60:.1f} simulated min, {r['episodes']} episodes:"
             f" {r['falls']} falls; rate-limited {100 * r['rate_limited_share']:.1f} % of"
