@@ -109,7 +109,8 @@ def test_the_step_profile_times_the_walker_s_parts_inside_env_steps() -> None:
 
 def test_the_adversary_can_change_or_hold_the_gait(monkeypatch: pytest.MonkeyPatch) -> None:
     """`adversarial.py --gait-scale`: the gait part of each action is drawn within ± the scale,
-    at every step, or once per episode with ``hold_gait``."""
+    at every step, or once per episode with ``hold_gait``; ``--gait`` holds a given one and
+    refuses an unknown field or a residual outside [-1, 1]."""
     import numpy as np
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -134,3 +135,10 @@ def test_the_adversary_can_change_or_hold_the_gait(monkeypatch: pytest.MonkeyPat
     draws.clear()
     held = adversarial.adversarial("crawl", 2.0 / 60.0, gait_scale=0.3, hold_gait=True)
     assert held["episodes"] == 1 and len(draws) == 1
+    draws.clear()
+    given = adversarial.adversarial("crawl", 1.0 / 60.0, gait={"step_height_m": 0.5})
+    assert given["episodes"] == 1 and not draws  # the given gait, never drawn
+    with pytest.raises(ValueError, match=r"allowed: .*'step_height_m'"):
+        adversarial.adversarial("crawl", 1.0 / 60.0, gait={"step_height": 1.0})
+    with pytest.raises(ValueError, match=r"each in \[-1, 1\]"):
+        adversarial.adversarial("crawl", 1.0 / 60.0, gait={"beta": 2.0})
