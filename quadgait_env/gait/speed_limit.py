@@ -13,8 +13,8 @@ trunk frame of the gait's body height and pitch, divided by the servo speed limi
 (`RobotDescription.servo_speed_max`). Where a neutral point is out of reach (a trunk pitched or
 lowered so far that the IK clamps), the rates are those of the clamped IK, by central
 differences (the projection onto the workspace has no simple closed-form derivative). The rates
-and the factor are compiled (`gait._stance_kernel`): a gait
-action may change the stance every step.
+and the factor are compiled (`gait._stance_kernel`): a gait action may change the stance every
+step.
 
 The seed widens the stance in fast turns (§2.3, `placement.spread_factor`), by ``turn_spread``
 at the fastest turn the gait accepts, so a turn's lateral lever arms here are the spread ones:
@@ -69,11 +69,11 @@ class GaitSpeedLimit:
         self._key: tuple[tuple[tuple[float, float], ...], float, float] | None = None
         #: The neutral (x, y) of each leg, body frame, m (no spread with turning).
         self.neutral: list[tuple[float, float]] = []
-        self._neutral = np.zeros((N_LEGS, 2))
+        self._neutral = np.zeros((N_LEGS, 2))  # the same, as the kernels' array
         # (leg, joint, direction): the joint rates (over each servo's limit) per m/s of foot
-        # velocity along the trunk-level x and y axes and the vertical; the largest vertical one
-        # over the legs and joints.
+        # velocity along the trunk-level x and y axes and the vertical.
         self._rates = np.zeros((N_LEGS, 3, 3))
+        # The largest vertical rate over the legs and joints.
         self._lift_load = 0.0
         # `_lifted` by (air time, step height, pickup and set-down speeds).
         self._lift: dict[tuple[float, float, float, float], tuple[float, float]] = {}

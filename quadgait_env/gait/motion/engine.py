@@ -335,8 +335,9 @@ class MotionEngine:
         self.history.append((self._t, state))
         self._walker_out = None
         motion = self.motions.get(state)
+        # Standing blends to the stand pose, unless the targets are on it already (a kick or a
+        # get-up that ended there: no blend left to play).
         if motion is None and state is S.STAND and np.abs(self._q - self.stand_pose).max() > 1e-9:
-            # A kick or a get-up ends on the stand pose and holds it: no blend left to play.
             motion = KeyframeMotion((Keyframe(self.config.stand_blend_s),))
         # Walking has no player; a fallen robot holds the targets of the moment (the servos
         # stiffen where the fall left them).
