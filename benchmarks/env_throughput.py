@@ -86,28 +86,8 @@ def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
     simulated robot's ``step`` (the servos' targets and ``mj_step``) is timed apart from the
     rest of the env and the controller. Resets (and their settling physics) count in neither:
     a gait that falls more often is not charged for its restarts."""
-    sim = env.unwrapped.sim  # type: ignore[attr-defined]
-    inner, inner_reset = sim.step, env.reset
-    spent = [0.0]
-
-    def timed(*args: Any, **kwargs: Any) -> None:
-        start = time.perf_counter()
-        inner(*args, **kwargs)
-        spent[0] += time.perf_counter() - start
-
-    def reset(*args: Any, **kwargs: Any) -> Any:
-        before = spent[0]
-        try:
-            return inner_reset(*args, **kwargs)
-        finally:
-            spent[0] = before
-
-    sim.step, env.reset = timed, reset  # type: ignore[method-assign]
-    try:
-        total = steps / env_rate(env, steps, policy, 1)  # the time inside env.step only
-    finally:
-        del sim.step, env.reset
-    return 1e6 * spent[0] / steps, 1e6 * (total - spent[0]) / steps
+    parts, total = timed_parts(env, steps, policy, (("physics", "sim", ("step",)),))
+    return parts["physics"], total - parts["physics"]
 
 
 #: The parts of an agent step that `step_profile` times: label, the object (a path of
@@ -129,10 +109,22 @@ def step_profile(env: gym.Env, steps: int, policy: str) -> dict[str, float]:
     """µs per agent step spent in each of `PROFILE_PARTS` (and the ``rest`` of ``env.step``),
     inside the same env steps, resets excluded. Each timed call adds the timer's own cost (about
     0.2 µs), so the parts read a little high against `step_split`."""
+    out, total = timed_parts(env, steps, policy, PROFILE_PARTS)
+    top = sum(v for k, v in out.items() if not k.startswith(" "))
+    out["rest of env.step (rewards, metrics, info, the loop)"] = total - top
+    return out
+
+
+def timed_parts(
+    env: gym.Env, steps: int, policy: str, parts: tuple[tuple[str, str, tuple[str, ...]], ...]
+) -> tuple[dict[str, float], float]:
+    """µs per agent step inside each of ``parts`` (label, attribute path from the unwrapped
+    env, methods; a part whose object the env lacks is left out) and inside ``env.step`` in all,
+    over ``steps`` agent steps; what a reset spends counts in none of them."""
     unwrapped: Any = env.unwrapped
     spent: dict[str, float] = {}
     patched: list[tuple[Any, str]] = []
-    for label, path, methods in PROFILE_PARTS:
+    for label, path, methods in parts:
         owner = unwrapped
         for name in filter(None, path.split(".")):
             owner = getattr(owner, name, None)
@@ -162,15 +154,12 @@ def step_profile(env: gym.Env, steps: int, policy: str) -> dict[str, float]:
 
     env.reset = reset  # type: ignore[method-assign]
     try:
-        total = steps / env_rate(env, steps, policy, 1)
+        total = steps / env_rate(env, steps, policy, 1)  # the time inside env.step only
     finally:
         del env.reset
         for owner, method in patched:
             delattr(owner, method)
-    out = {label: 1e6 * t / steps for label, t in spent.items()}
-    top = sum(v for k, v in out.items() if not k.startswith(" "))
-    out["rest of env.step (rewards, metrics, info, the loop)"] = 1e6 * total / steps - top
-    return out
+    return {label: 1e6 * t / steps for label, t in spent.items()}, 1e6 * total / steps
 
 
 def record_controls(env: gym.Env, steps: int, policy: str) -> tuple[Any, list[np.ndarray]]:
