@@ -32,6 +32,8 @@ from quadgait_env.gait.motion import MotionState
 from quadgait_env.gait.params import (
     GAIT_PATTERNS,
     GaitParams,
+    denormalize,
+    normalize,
     param_bounds,
     to_normalized,
 )
@@ -203,24 +205,16 @@ class ActionLayout:
                     x = x * self._residual_scale + self.gait_origin
                 y = [min(1.0, max(-1.0, v)) for v in x.tolist()]
                 # Fields at the origin keep the base value exactly (no normalisation round trip).
-                # `from_normalized` and `to_normalized` written out for the layout's own fields
-                # (every agent step; the entries are clipped and finite already).
+                # `from_normalized` and `to_normalized`'s maps on the layout's own fields, without
+                # their checks (every agent step; the entries are clipped and finite already).
                 origin, names, bounds = self._origin, cfg.gait_fields, self._field_bounds
-                changes: dict[str, float] = {}
-                for i in range(k):
-                    v = y[i]
-                    if v != origin[i]:
-                        low, high = bounds[i]
-                        changes[names[i]] = min(
-                            high, max(low, ((1.0 - v) * low + (1.0 + v) * high) / 2.0)
-                        )
+                changes = {
+                    names[i]: denormalize(y[i], *bounds[i]) for i in range(k) if y[i] != origin[i]
+                }
                 gait = self.base_params.replace(**changes)
                 values = gait.__dict__
                 gait_norm = np.array(
-                    [
-                        (2.0 * values[name] - low - high) / (high - low)
-                        for name, (low, high) in zip(names, bounds, strict=True)
-                    ]
+                    [normalize(values[name], *b) for name, b in zip(names, bounds, strict=True)]
                 )
                 if cfg.pattern_action:
                     gait = gait.replace(phase_offsets=blend_pattern(y[k]))

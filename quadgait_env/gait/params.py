@@ -38,7 +38,9 @@ __all__ = [
     "Bounds",
     "GaitParams",
     "check_params",
+    "denormalize",
     "from_normalized",
+    "normalize",
     "param_bounds",
     "to_normalized",
 ]
@@ -279,8 +281,7 @@ def to_normalized(
     _check_fields(fields)
     out = np.empty(len(fields))
     for i, name in enumerate(fields):
-        low, high = bounds[name]
-        out[i] = (2.0 * getattr(params, name) - low - high) / (high - low)
+        out[i] = normalize(getattr(params, name), *bounds[name])
     return out
 
 
@@ -311,7 +312,16 @@ def from_normalized(
         raise QuadGaitError(f"normalised parameter vector must be finite, got {values}")
     changes = {}
     for name, x in zip(fields, (min(1.0, max(-1.0, v)) for v in values), strict=True):
-        low, high = bounds[name]
-        # A convex combination, so that ±1 land exactly on the bounds.
-        changes[name] = min(high, max(low, ((1.0 - x) * low + (1.0 + x) * high) / 2.0))
+        changes[name] = denormalize(x, *bounds[name])
     return (base or GaitParams()).replace(**changes)
+
+
+def normalize(value: float, low: float, high: float) -> float:
+    """``value`` mapped linearly from ``[low, high]`` onto [-1, 1] (`to_normalized`'s map)."""
+    return (2.0 * value - low - high) / (high - low)
+
+
+def denormalize(x: float, low: float, high: float) -> float:
+    """``x`` in [-1, 1] mapped linearly onto ``[low, high]`` (`from_normalized`'s map): a convex
+    combination, so that ±1 land exactly on the bounds."""
+    return min(high, max(low, ((1.0 - x) * low + (1.0 + x) * high) / 2.0))
