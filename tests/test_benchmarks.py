@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -81,17 +83,22 @@ def test_a_motion_search_result_is_scored_held_out(tmp_path: Path) -> None:
     assert search["best_score"] >= search["shipped_score"]
 
 
+def _benchmark(name: str) -> Any:
+    """The module of ``benchmarks/<name>.py``, imported from its folder."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        return importlib.import_module(name)
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+
+
 def test_the_step_profile_times_the_walker_s_parts_inside_env_steps() -> None:
     """`env_throughput.step_profile`: a random gait action spends time in each re-planning part,
     the parts inside the gait change add up to less than it, the held action re-plans nothing,
     and the timers are gone afterwards."""
     import gymnasium as gym
 
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    try:
-        import env_throughput
-    finally:
-        sys.path.remove(str(ROOT / "benchmarks"))
+    env_throughput = _benchmark("env_throughput")
     env = gym.make("QuadGait-Speed-v0", action_mode="gait")
     walker = env.unwrapped.walker  # type: ignore[attr-defined]
     change = "gait change or request (Walker.set_params, .request)"
@@ -113,11 +120,7 @@ def test_the_adversary_can_change_or_hold_the_gait(monkeypatch: pytest.MonkeyPat
     refuses an unknown field or a residual outside [-1, 1]."""
     import numpy as np
 
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    try:
-        import adversarial
-    finally:
-        sys.path.remove(str(ROOT / "benchmarks"))
+    adversarial = _benchmark("adversarial")
     draws: list[np.ndarray] = []
     real = adversarial._draw
 
