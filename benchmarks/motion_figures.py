@@ -9,6 +9,12 @@
    fall detector, and when the robot is walking again (walk state, and upright for the next
    second). A trial succeeds when the fall is detected within 0.3 s of its onset and the robot
    walks within 5 s of the detection. A push that does not topple the robot is drawn again.
+   To bound what any get-up could do, each push is played once more on a robot left lying as
+   it falls (no get-up): its last touchdown (the last tick after the detection touching
+   nothing), and the share of trials in which the shortest get-up, played from that instant,
+   return and hold included, would end within 5 s of the detection (``bound_within_5_s``; the
+   get-up of the side the robot comes to lie on: ``bound_own_getup_within_5_s``). A
+   hard shove throws the robot: a get-up cannot finish before it is down for good.
 2. Kicks: a ball placed at each kick's spot (± 1 cm), ten trials per kick: how far it went along
    the kick's direction, and how far off that direction.
 3. False falls: the walker issue's transition program (scripted tour + 60 s of random
@@ -28,7 +34,8 @@ import numpy as np
 from quadgait_env.constants import GRAVITY
 from quadgait_env.envs.robot import SimOptions
 from quadgait_env.envs.runner import MotionSim, WalkerSimOptions
-from quadgait_env.gait.motion import BALL_SPOTS, KICK_DIRECTIONS_DEG, MotionState
+from quadgait_env.gait.motion import BALL_SPOTS, KICK_DIRECTIONS_DEG, MotionConfig, MotionState
+from quadgait_env.gait.motion.graph import FALLEN_STATE, GETUP_STATE, GETUP_STATES
 from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.io import write_json_atomic
 from quadgait_env.robots.mjcf import MjcfOptions
@@ -47,24 +54,36 @@ PUSHES: dict[str, tuple[tuple[float, float], float, tuple[float, float]]] = {
 
 
 def knock_over(
-    ms: MotionSim, rng: np.random.Generator, horizon_s: float = 8.0, push: str = "standard"
+    ms: MotionSim,
+    rng: np.random.Generator,
+    horizon_s: float = 8.0,
+    push: str = "standard",
+    held: MotionSim | None = None,
 ) -> dict[str, Any]:
-    """One randomised knock-over; returns its times (s, from the push) and outcome."""
+    """One randomised knock-over; returns its times (s, from the push) and outcome.
+
+    ``held``: a `MotionSim` whose get-ups never start (`HOLD_FALLEN`); the same push played
+    there gives the last touchdown of the robot left lying as it fell (``airborne_until_s``).
+    """
     for redraws in range(20):
-        trial = _push_once(ms, rng, horizon_s, push)
+        draw = _draw_push(ms, rng, push)
+        trial = _play_push(ms, draw, horizon_s)
         if trial is not None:
+            if held is not None:
+                trial["airborne_until_s"], trial["lies_on"] = _last_touchdown(held, draw, horizon_s)
             return {**trial, "redraws": redraws}
     raise RuntimeError("20 pushes in a row did not topple the robot")
 
 
-def _push_once(
-    ms: MotionSim, rng: np.random.Generator, horizon_s: float, push: str = "standard"
-) -> dict[str, Any] | None:
-    ms.reset()
+#: Motion settings under which a fallen robot lies as it fell: the get-up never starts.
+HOLD_FALLEN = MotionConfig(fallen_settle_s=10.0, fallen_wait_max_s=30.0)
+
+
+def _draw_push(ms: MotionSim, rng: np.random.Generator, push: str) -> dict[str, Any]:
+    """The random parts of one knock-over: walking or standing, when, and the push."""
     walking = bool(rng.random() < 0.5)
-    if walking:
-        ms.engine.request("walk", (float(rng.uniform(0.0, 0.06)), 0.0, 0.0))
-    ms.run(float(rng.uniform(0.8, 1.6)))
+    speed = float(rng.uniform(0.0, 0.06)) if walking else None
+    lead_s = float(rng.uniform(0.8, 1.6))
     angle = float(rng.uniform(0.0, 2.0 * math.pi))
     (low, high), duration, (up_low, up_high) = PUSHES[push]
     weight = float(ms.sim.model.body_subtreemass[ms.sim.model.body("torso").id]) * GRAVITY
@@ -73,7 +92,63 @@ def _push_once(
     else:
         force = weight * float(rng.uniform(low, high))
     elevation = math.radians(float(rng.uniform(up_low, up_high)))
-    t_push = ms.sim.time
+    horizontal = force * math.cos(elevation)
+    vector = (
+        horizontal * math.cos(angle),
+        horizontal * math.sin(angle),
+        force * math.sin(elevation),
+    )
+    return {
+        "walking": walking,
+        "speed": speed,
+        "lead_s": lead_s,
+        "angle": angle,
+        "force": force,
+        "weight": weight,
+        "elevation": elevation,
+        "vector": vector,
+        "duration": duration,
+    }
+
+
+def _start_push(ms: MotionSim, draw: dict[str, Any]) -> float:
+    """Resets, walks or stands for the draw's lead time; returns the push's start time."""
+    ms.reset()
+    if draw["walking"]:
+        ms.engine.request("walk", (draw["speed"], 0.0, 0.0))
+    ms.run(draw["lead_s"])
+    return float(ms.sim.time)
+
+
+def _last_touchdown(
+    held: MotionSim, draw: dict[str, Any], horizon_s: float
+) -> tuple[float | None, str | None]:
+    """The push played on ``held``: the last tick touching nothing, s after the detection,
+    and the get-up of the side the robot lies on at the end (None, None if this robot's fall
+    was not detected)."""
+    t_push = _start_push(held, draw)
+    detected: float | None = None
+    last = 0.0
+
+    def watch(out: Any) -> None:
+        nonlocal detected, last
+        t = held.sim.time - t_push
+        if detected is None and out.counters.falls > 0:
+            detected = t
+        if detected is not None and held.sim.data.ncon == 0:
+            last = t - detected
+
+    held.push(draw["vector"], draw["duration"], watch)
+    while held.sim.time - t_push < horizon_s:
+        watch(held.tick())
+    side = held.engine.detector.side
+    if detected is None or side is None:
+        return None, None
+    return last, GETUP_STATE[FALLEN_STATE[side]].value
+
+
+def _play_push(ms: MotionSim, draw: dict[str, Any], horizon_s: float) -> dict[str, Any] | None:
+    t_push = _start_push(ms, draw)
     onset = detected = walking_again = None
     states: list[str] = []
 
@@ -93,13 +168,7 @@ def _push_once(
         if not states or states[-1] != out.state.value:
             states.append(out.state.value)
 
-    horizontal = force * math.cos(elevation)
-    vector = (
-        horizontal * math.cos(angle),
-        horizontal * math.sin(angle),
-        force * math.sin(elevation),
-    )
-    ms.push(vector, duration, watch)
+    ms.push(draw["vector"], draw["duration"], watch)
     while ms.sim.time - t_push < horizon_s:
         watch(ms.tick())
         if walking_again is not None and ms.sim.time - t_push - walking_again > 1.0:
@@ -111,11 +180,11 @@ def _push_once(
     in_time = delay is not None and delay <= 0.3
     recovered = recovery is not None and recovery <= 5.0
     return {
-        "walking_before": walking,
-        "force_n": force,
-        "force_body_weights": force / weight,
-        "elevation_deg": math.degrees(elevation),
-        "direction_deg": math.degrees(angle),
+        "walking_before": draw["walking"],
+        "force_n": draw["force"],
+        "force_body_weights": draw["force"] / draw["weight"],
+        "elevation_deg": math.degrees(draw["elevation"]),
+        "direction_deg": math.degrees(draw["angle"]),
         "onset_s": onset,
         "detected_s": detected,
         "walking_s": walking_again,
@@ -207,10 +276,15 @@ def main() -> None:
         parser.error("--trials and --kick-trials must be >= 1")
     wall = time.perf_counter()
     rng = np.random.default_rng(args.seed)
-    ms = MotionSim()
-    trials = [knock_over(ms, rng, push=args.push) for _ in range(args.trials)]
+    ms, held = MotionSim(), MotionSim(motion=HOLD_FALLEN)
+    trials = [knock_over(ms, rng, push=args.push, held=held) for _ in range(args.trials)]
     delays = [t["detection_delay_s"] for t in trials if t["detection_delay_s"] is not None]
     recoveries = [t["recovery_s"] for t in trials if t["recovery_s"] is not None]
+    landed = [t for t in trials if t["airborne_until_s"] is not None]
+    landings = [t["airborne_until_s"] for t in landed]
+    # Get-ups' durations, return to the stand pose and hold included.
+    getup_s = {s.value: ms.engine.motions[s].duration_s for s in GETUP_STATES}
+    shortest = min(getup_s.values())
     knock = {
         "push": args.push,
         "trials": len(trials),
@@ -221,6 +295,12 @@ def main() -> None:
         "max_detection_delay_s": max(delays) if delays else None,
         "median_recovery_s": _median(recoveries),
         "max_recovery_s": max(recoveries) if recoveries else None,
+        "median_airborne_until_s": _median(landings),
+        "shortest_getup_s": shortest,
+        "bound_within_5_s": float(np.mean([a + shortest <= 5.0 for a in landings])),
+        "bound_own_getup_within_5_s": float(
+            np.mean([t["airborne_until_s"] + getup_s[t["lies_on"]] <= 5.0 for t in landed])
+        ),
         "redraws": int(sum(t["redraws"] for t in trials)),
     }
     print(
@@ -229,7 +309,11 @@ def main() -> None:
         f" walking <= 5 s: {100 * knock['walking_within_5_s']:.0f} %);"
         f" median detection delay {knock['median_detection_delay_s']:.3f} s,"
         f" median recovery {knock['median_recovery_s']:.2f} s"
-        f" (max {knock['max_recovery_s']:.2f} s)"
+        f" (max {knock['max_recovery_s']:.2f} s); left lying, the robot last touches down a"
+        f" median {knock['median_airborne_until_s']:.2f} s after the detection: the shortest"
+        f" get-up ({shortest:.2f} s) played from then ends within 5 s in"
+        f" {100 * knock['bound_within_5_s']:.0f} %, the get-up of the side it comes to lie on"
+        f" in {100 * knock['bound_own_getup_within_5_s']:.0f} %"
     )
     ball = MotionSim(options=WalkerSimOptions(sim=SimOptions(mjcf=MjcfOptions(ball=True))))
     kicks: dict[str, Any] = {}

@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -145,3 +146,19 @@ def test_the_adversary_can_change_or_hold_the_gait(monkeypatch: pytest.MonkeyPat
         adversarial.adversarial("crawl", 1.0 / 60.0, gait={"step_height": 1.0})
     with pytest.raises(ValueError, match=r"each in \[-1, 1\]"):
         adversarial.adversarial("crawl", 1.0 / 60.0, gait={"beta": 2.0})
+
+
+def test_a_hard_shove_throws_the_robot_for_seconds_which_bounds_any_get_up() -> None:
+    """`motion_figures`' bound: the same shove played on a robot left lying (no get-up) is
+    still airborne seconds after the detection, on a floor with no other contact; a standard
+    push is down at once. The draw replays identically, so the bound is of the same falls."""
+    figures = _benchmark("motion_figures")
+    from quadgait_env.envs.runner import MotionSim
+
+    ms, held = MotionSim(), MotionSim(motion=figures.HOLD_FALLEN)
+    hard = figures.knock_over(ms, np.random.default_rng(3), push="hard", held=held)
+    assert hard["airborne_until_s"] > 1.0 and hard["lies_on"].startswith("getup_")
+    standard = figures.knock_over(ms, np.random.default_rng(3), push="standard", held=held)
+    assert standard["airborne_until_s"] < 0.5
+    again = figures.knock_over(ms, np.random.default_rng(3), push="hard", held=held)
+    assert again == hard

@@ -93,10 +93,12 @@ class MotionEngine:
 
     # ---------------------------------------------------------------- state
     def reset(self, params: GaitParams | None = None) -> MotionOutput:
-        """Standing on the walker's neutral stance, target stand, detector upright."""
+        """Standing on the walker's neutral stance, target stand, detector upright, at time 0
+        (as `Walker.reset`: an episode replays the same whatever ran before it)."""
         if params is not None:
             check_params(params)
             self._params = params
+        self.walker.reset(self._params, t=0.0)
         self._stand_legs = self._stand_pose(self._params)
         self._stand_neck = np.array(self.config.stand_neck_rad, dtype=np.float64)
         self._q = np.concatenate([self._stand_legs, self._stand_neck])
