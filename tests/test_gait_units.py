@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 from quadgait_env.constants import LEGS
@@ -17,6 +18,7 @@ from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
 from quadgait_env.gait.placement import place_foot, spread_factor
 from quadgait_env.gait.program import ProgramPlayer, walker_program
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
+from quadgait_env.gait.sway import support_shift, unit_neutrals
 from quadgait_env.gait.walker import Walker
 from quadgait_env.gait.walker_types import WalkerConfig
 from quadgait_env.robots import ERS210
@@ -163,14 +165,36 @@ def test_the_gait_speed_limit_follows_the_air_path_s_peak() -> None:
         WalkerConfig(air_path="fast")
 
 
-def test_the_compiled_speed_limit_is_its_formula_on_the_array_jacobian() -> None:
+def _rates_at(
+    kin: LegKinematics, params: GaitParams, widen: float
+) -> npt.NDArray[np.float64] | None:
+    """(4, 3, 3) joint rates over the servo limits per m/s of foot velocity along the level x
+    axis, y and the vertical, at the neutral stance with its y widened by ``widen`` (None where
+    the IK clamps), from the array IK and Jacobian."""
+    cp, sp = math.cos(params.body_pitch_rad), math.sin(params.body_pitch_rad)
+    lz = ERS210.paw_radius - params.body_height_m
+    feet = np.array(
+        [[cp * x - sp * lz, y * widen, sp * x + cp * lz] for x, y in params.neutral_b()]
+    )
+    ik = kin.inverse(feet)
+    if ik.clamped.any():
+        return None
+    # Columns: the level x axis, y and the vertical, in the pitched trunk frame.
+    directions = np.array([[cp, 0.0, -sp], [0.0, 1.0, 0.0], [sp, 0.0, cp]])
+    out: npt.NDArray[np.float64] = np.linalg.solve(kin.jacobian(ik.q), directions)
+    return out / ERS210.servo_speed_max[:12].reshape(4, 3)[:, :, None]
+
+
+@pytest.mark.parametrize("share", [None, 0.5])
+def test_the_compiled_speed_limit_is_its_formula_on_the_array_jacobian(share: float | None) -> None:
     """`GaitSpeedLimit.scale` (its compiled kernels) against the docstring's formula written out
     with `LegKinematics`' array IK and Jacobian: every joint's rate over its servo limit at the
-    neutral stance, the air path's peak, the lift's share of the margin and the reach."""
+    neutral stance, the air path's peak and the reach; planning within the servos, the lift's
+    share of the margin, the rates at the stance widened by the turn's spread and the sway's
+    share (the trunk's shift velocity by central differences of `sway.support_shift`)."""
     kin = LegKinematics(ERS210)
-    config = WalkerConfig(air_path="held", lift_servo_share=0.5)
+    config = WalkerConfig(air_path="held", lift_servo_share=share)
     limit = GaitSpeedLimit(kin, config)
-    speed_max = ERS210.servo_speed_max[:12].reshape(4, 3)
     rng = np.random.default_rng(5)
     checked = 0
     for _ in range(60):
@@ -180,33 +204,42 @@ def test_the_compiled_speed_limit_is_its_formula_on_the_array_jacobian() -> None
             body_height_m=float(rng.uniform(0.10, 0.13)),
             body_pitch_rad=float(rng.uniform(-0.05, 0.15)),
             spread_m=float(rng.uniform(-0.005, 0.01)),
+            sway_m=float(rng.uniform(0.0, 0.012)),
         )
-        cp, sp = math.cos(params.body_pitch_rad), math.sin(params.body_pitch_rad)
-        lz = ERS210.paw_radius - params.body_height_m
         neutral = params.neutral_b()
-        feet = np.array([[cp * x - sp * lz, y, sp * x + cp * lz] for x, y in neutral])
-        ik = kin.inverse(feet)
-        if ik.clamped.any():
+        if (
+            _rates_at(kin, params, 1.0) is None
+            or _rates_at(kin, params, 1 + params.turn_spread) is None
+        ):
             continue
-        # Columns: the level x axis, y and the vertical, in the pitched trunk frame.
-        directions = np.array([[cp, 0.0, -sp], [0.0, 1.0, 0.0], [sp, 0.0, cp]])
-        rates = np.linalg.solve(kin.jacobian(ik.q), directions) / speed_max[:, :, None]
         limit.update(params)
         _, lift_peak = limit._lifted(params)
         peak = 1.0 / (1.0 - params.air_ramp / 3.0) / (1.0 - params.beta) - 1.0
         for twist in rng.uniform(-1.0, 1.0, (5, 3)) * [0.2, 0.1, 1.5]:
             vx, vy, w = twist
             spread = spread_factor(params.turn_spread, w, limit.fastest_turn(params))
+            rates = _rates_at(kin, params, spread if share is not None else 1.0)
+            assert rates is not None
+            sway = np.zeros((4, 3))
+            if share is not None and params.sway_m > 0.0:
+                dirs, h = unit_neutrals(params), 1e-6
+                for phase in np.arange(64) / 64:
+                    psi = [phase + d - o for o in params.phase_offsets for d in (h, -h)]
+                    ahead = support_shift(params.sway_m, params.beta, dirs, psi[0::2])
+                    behind = support_shift(params.sway_m, params.beta, dirs, psi[1::2])
+                    v = (np.array(ahead) - np.array(behind)) / (2 * h * params.cycle_time_s)
+                    sway = np.maximum(sway, np.abs(rates[:, :, :2] @ v))
             expected = 1.0
-            for (nx, ny), leg in zip(neutral, rates, strict=True):
+            for (nx, ny), leg, leg_sway in zip(neutral, rates, sway, strict=True):
                 u = np.array([vx - w * ny * spread, vy + w * nx])
                 speed = float(np.linalg.norm(u))
                 joint = np.abs(leg[:, :2] @ (u / speed))
-                left = config.swing_speed_margin - np.abs(leg[:, 2]) * lift_peak
+                left = config.swing_speed_margin - np.abs(leg[:, 2]) * lift_peak - leg_sway
                 expected = min(expected, *(left / (joint * speed * peak)))
                 stance_s = params.beta * params.cycle_time_s
                 expected = min(expected, 2.0 * config.max_reach_m / (speed * stance_s))
-            assert limit.scale(twist, params) == pytest.approx(max(expected, 0.0), rel=1e-9)
+            tolerance = 1e-9 if share is None else 1e-6
+            assert limit.scale(twist, params) == pytest.approx(max(expected, 0.0), rel=tolerance)
             checked += 1
     assert checked >= 150
 
@@ -291,6 +324,53 @@ def test_a_lift_planned_within_the_servos_leaves_the_rate_limit_almost_idle(
     assert 0.0 < k < 1.0 and used == pytest.approx(0.5)
 
 
+def test_planning_within_the_servos_counts_the_sway_and_the_turn_s_wider_stance() -> None:
+    """The crawl's 12 mm sway alone asks half the hind elevators' speed (the stance feet seen
+    from a swaying trunk): planning within the servos, the sway is scaled to what the lift
+    leaves, the turn's rates are those of the widened stance, and the crawl turning at its
+    fastest accepted rate keeps every joint within its servo (it clipped 2 % of joint-ticks when
+    the limit counted neither)."""
+    params = GaitParams()  # the seed's crawl, sway 12 mm
+    config = WalkerConfig(lift_servo_share=0.5)
+    limit = GaitSpeedLimit(LegKinematics(ERS210), config)
+    limit.update(params)
+    scaled = limit.within_servos(params)
+    assert 0.0 < scaled.sway_m < 0.5 * params.sway_m
+    assert scaled.replace(sway_m=params.sway_m) == params
+    # Not planning within the servos: the gait as it is.
+    plain = GaitSpeedLimit(LegKinematics(ERS210), WalkerConfig())
+    plain.update(params)
+    assert plain.within_servos(params) is params
+    walker = Walker(params=params, config=config)
+    assert walker.params.sway_m == scaled.sway_m
+    walker.request(velocity=(0.0, 0.0, 2.0))
+    _run(walker, 4.0)
+    assert 0.05 < walker.last.body_velocity[2] < 0.3
+    before = walker.counters.rate_limited
+    _run(walker, 8.0)
+    assert walker.counters.rate_limited - before == 0
+
+
+def test_a_late_re_target_within_the_servos_moves_only_as_far_as_they_follow() -> None:
+    """Planning within the servos, a swing re-targeted late moves its target only as far as
+    half the servos' spare speed covers in the time left (`GaitSpeedLimit.retarget_speed`);
+    otherwise to the new target whatever the time left."""
+    from quadgait_env.gait.swing import SwingPlanner
+
+    params = GaitParams()
+    for share, bounded in ((0.5, True), (None, False)):
+        walker = Walker(params=params, config=WalkerConfig(lift_servo_share=share))
+        planner: SwingPlanner = walker._swings
+        old, new = np.array([0.06, 0.08, 0.0]), np.array([0.06, 0.10, 0.0])
+        moved = planner._within_servos(0, walker.params, old, new, 0.016)
+        speed = walker._speed_limit.retarget_speed(walker.params, 0, 0.0, 1.0)
+        if bounded:
+            assert moved[1] - old[1] == pytest.approx(0.016 * speed)
+            assert 0.0 < moved[1] - old[1] < 0.005 and moved[0] == old[0]
+        else:
+            assert speed == math.inf and np.array_equal(moved, new)
+
+
 def test_lift_servo_share_is_checked() -> None:
     with pytest.raises(ConfigError, match="lift_servo_share"):
         WalkerConfig(lift_servo_share=1.5)
@@ -372,6 +452,30 @@ def test_a_swing_re_planned_mid_air_is_c1_with_the_foot_and_lands_at_rest(u: flo
     else:
         assert len(new.pieces) == 1
     assert min(zs) >= -1e-12 and np.allclose(new.start_w, 0.0)
+
+
+def test_a_swing_re_planned_at_every_tick_to_the_same_target_keeps_its_path() -> None:
+    """Re-planned every 8 ms to the target and landing time it already has, a swing follows its
+    lift-off plan (a cubic from the foot's position and velocity to the same apex at the same
+    time is the rest of the same cubic; within 16 ms of the apex one cubic to the target takes
+    over, 1.9 mm off): the apex's time counts from the lift-off, so it is not pushed half the
+    rest ahead at each re-plan, which held the foot near the step height and dropped it in the
+    last ticks (44 mm off the plan, set down at 0.81 m/s against the plan's 0.19)."""
+    from quadgait_env.gait.swing import replan_air_path
+
+    duration, dt = 0.3, 0.008
+    target = np.array([0.08, 0.01, 0.0])
+    plan = plan_air_path(np.zeros(3), target, duration, 0.02, 0.08, 0.06)
+    path, t0, worst, fastest_down = plan, 0.0, 0.0, 0.0
+    for k in range(1, round(duration / dt)):
+        t = k * dt
+        u = (t - t0) / path.duration_s
+        path = replan_air_path(path, u, target, duration - t, 0.06)
+        t0 = t
+        worst = max(worst, float(np.max(np.abs(path(0.0) - plan(t / duration)))))
+        fastest_down = max(fastest_down, -float(path(0.0, 1)[2]))
+    assert worst < 2.5e-3
+    assert fastest_down < 1.01 * max(-float(plan(u, 1)[2]) for u in np.linspace(0, 1, 301))
 
 
 def test_re_targeting_moves_the_footholds_toward_the_latest_request() -> None:

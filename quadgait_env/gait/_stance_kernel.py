@@ -21,7 +21,12 @@ from quadgait_env.gait._kernel import (
     _leg_ik,
 )
 
-__all__ = ["neutral_rates_kernel", "speed_scale_kernel", "stance_rates_kernel"]
+__all__ = [
+    "neutral_rates_kernel",
+    "speed_scale_kernel",
+    "stance_rates_kernel",
+    "sway_load_kernel",
+]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -149,6 +154,50 @@ def neutral_rates_kernel(
     return load
 
 
+#: Phases per cycle at which `sway_load_kernel` samples the sway's velocity.
+SWAY_SAMPLES = 64
+
+
+@numba.njit(cache=True, nogil=True)
+def sway_load_kernel(
+    rates: npt.NDArray[np.float64],
+    amplitude: float,
+    beta: float,
+    cycle_s: float,
+    offsets: npt.NDArray[np.float64],
+    dirs: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+) -> None:
+    """Fills ``out`` (4, 3) with each joint's largest rate over its servo limit that the sway
+    (`sway.support_shift`) alone asks of a foot fixed in the world (stance) or moving on a world
+    path (air): the trunk's shift velocity, seen by every foot the other way, sampled at
+    `SWAY_SAMPLES` phases of a cycle. ``rates`` as `speed_scale_kernel`'s; ``offsets`` (4,) the
+    legs' phase offsets, ``dirs`` (4, 2) their `sway.unit_neutrals`."""
+    for i in range(4):
+        for j in range(3):
+            out[i, j] = 0.0
+    if amplitude == 0.0:
+        return
+    centre = (1.0 - beta) / 2.0
+    two_pi = 2.0 * math.pi
+    for n in range(SWAY_SAMPLES):
+        phase = n / SWAY_SAMPLES
+        # d shift / dt: bump = ((1 + cos a) / 2)², d bump / d phase = -π sin a (1 + cos a).
+        vx = vy = 0.0
+        for leg in range(4):
+            a = two_pi * (phase - offsets[leg] - centre)
+            dbump = -math.pi * math.sin(a) * (1.0 + math.cos(a))
+            vx -= dbump * dirs[leg, 0]
+            vy -= dbump * dirs[leg, 1]
+        vx *= amplitude / cycle_s
+        vy *= amplitude / cycle_s
+        for i in range(4):
+            for j in range(3):
+                load = abs(rates[i, j, 0] * vx + rates[i, j, 1] * vy)
+                if load > out[i, j]:
+                    out[i, j] = load
+
+
 @numba.njit(cache=True, nogil=True)
 def speed_scale_kernel(
     rates: npt.NDArray[np.float64],
@@ -158,13 +207,15 @@ def speed_scale_kernel(
     peak: float,
     max_reach: float,
     stance_s: float,
+    sway: npt.NDArray[np.float64],
 ) -> float:
     """The gait speed limit's factor for one twist (`GaitSpeedLimit.scale`, its formulas):
     ``rates`` (4, 3, 3) each leg's joint rates over the servo limits per m/s of foot velocity
     along x, y and z; ``legs`` each leg's stance velocity relative to the body and its speed,
     ``(ux, uy, |u|)`` four times (the caller's ``math.hypot``: the interpreter's rounding, which
     the compiled one does not always match); ``lift_peak`` the vertical foot speed's peak,
-    ``peak`` the air path's peak-speed factor over the stance speed."""
+    ``peak`` the air path's peak-speed factor over the stance speed; ``sway`` (4, 3) the share
+    of each servo the sway takes (`sway_load_kernel`; zeros where it is not counted)."""
     scale = 1.0
     for i in range(4):
         ux, uy, speed = legs[3 * i], legs[3 * i + 1], legs[3 * i + 2]
@@ -172,7 +223,7 @@ def speed_scale_kernel(
             continue
         dx, dy = ux / speed, uy / speed
         for j in range(3):
-            left = margin - abs(rates[i, j, 2]) * lift_peak
+            left = margin - abs(rates[i, j, 2]) * lift_peak - sway[i, j]
             if left <= 0.0:
                 return 0.0
             rate = abs(rates[i, j, 0] * dx + rates[i, j, 1] * dy)

@@ -54,6 +54,8 @@ class AirPath:
         start_w, apex_w, target_w: (3,) lift-off, apex and target positions, odometry frame.
         pieces: the cubic segments in time order (the two halves for the seed's profile; ramp,
             hold, hold, ramp for the held one).
+        lifted_s: how long the foot had been in the air when this path starts, s (0 for a path
+            planned at lift-off; a mid-air re-plan's time since the lift-off).
     """
 
     first: PolySegment
@@ -63,6 +65,7 @@ class AirPath:
     apex_w: FloatArray
     target_w: FloatArray
     pieces: tuple[PolySegment, ...] = ()
+    lifted_s: float = 0.0
 
     def __call__(self, u: float, nu: int = 0) -> FloatArray:
         """Position (``nu=0``) or velocity per second of planned time (1) at fraction ``u``."""

@@ -21,7 +21,7 @@ from quadgait_env.gait.params import GaitParams
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
 from quadgait_env.gait.walker_types import WalkerConfig
 
-__all__ = ["SCHEDULES", "scheduled_params", "walk_fraction"]
+__all__ = ["SCHEDULES", "gait_in_force", "scheduled_params", "walk_fraction"]
 
 #: Walker schedules: ``fixed`` (the gait's own β and cycle time) or ``seed``.
 SCHEDULES = ("fixed", "seed")
@@ -57,3 +57,12 @@ def scheduled_params(
     if fraction <= 0.0:
         return base.replace(beta=1.0, cycle_time_s=slowest, sway_m=0.0)
     return base.replace(cycle_time_s=slowest - (slowest - fastest) * fraction)
+
+
+def gait_in_force(
+    twist: npt.ArrayLike, base: GaitParams, limit: GaitSpeedLimit, config: WalkerConfig
+) -> GaitParams:
+    """The gait a walker walks for the request ``twist``: ``base`` with the seed's schedule
+    (`scheduled_params`) and, planning within the servos, the sway they afford
+    (`GaitSpeedLimit.within_servos`)."""
+    return limit.within_servos(scheduled_params(twist, base, limit, config))

@@ -32,16 +32,26 @@ import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
 from quadgait_env.gait._kernel import pack_leg_constants
-from quadgait_env.gait._stance_kernel import neutral_rates_kernel, speed_scale_kernel
+from quadgait_env.gait._stance_kernel import (
+    neutral_rates_kernel,
+    speed_scale_kernel,
+    sway_load_kernel,
+)
 from quadgait_env.gait.air_path import peak_speed_factor
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.params import GaitParams
 from quadgait_env.gait.placement import spread_factor
+from quadgait_env.gait.sway import unit_neutrals
 from quadgait_env.gait.walker_types import WalkerConfig
 
-__all__ = ["GaitSpeedLimit"]
+__all__ = ["SWAY_SERVO_SHARE", "GaitSpeedLimit"]
 
 FloatArray = npt.NDArray[np.float64]
+
+#: Planning within the servos: the sway's amplitude is scaled down so that its motion takes at
+#: most this share of what the lift leaves of each servo's margin (the rest is the horizontal
+#: speed limit's), at the neutral stance and at the stance widened by the whole turn spread.
+SWAY_SERVO_SHARE = 0.5
 
 
 class GaitSpeedLimit:
@@ -78,8 +88,16 @@ class GaitSpeedLimit:
         # `_lifted` by (air time, step height, pickup and set-down speeds).
         self._lift: dict[tuple[float, float, float, float], tuple[float, float]] = {}
         # `fastest_turn` by the gait fields it depends on (β, cycle time, turn spread, air ramp,
-        # the lift's), for the stance of `_key`.
+        # the lift's, the sway's), for the stance of `_key`.
         self._fastest_turn: dict[tuple[float, ...], float] = {}
+        # Planning within the servos (`WalkerConfig.lift_servo_share` set): the rates at the
+        # stance widened by a turn's spread, by spread factor, and the sway's share of each
+        # servo by (spread factor, sway fields); no sway share otherwise.
+        self._within = config.lift_servo_share is not None
+        self._spread_rates: dict[float, tuple[FloatArray, float]] = {}
+        self._sway: dict[tuple[float, ...], FloatArray] = {}
+        self._sway_factor: dict[tuple[float, ...], float] = {}
+        self._no_sway = np.zeros((N_LEGS, 3))
 
     def update(self, params: GaitParams) -> None:
         """Re-derives the joint rates at the neutral stance of ``params`` if it changed."""
@@ -89,6 +107,9 @@ class GaitSpeedLimit:
             return
         self._key = key
         self._fastest_turn.clear()
+        self._spread_rates.clear()
+        self._sway.clear()
+        self._sway_factor.clear()
         self.neutral = neutral
         # The feet at neutral on the ground, in the trunk frame (the tick's transform of height
         # and pitch): level (x, y, paw radius - height) pitched nose down by the body pitch.
@@ -131,6 +152,58 @@ class GaitSpeedLimit:
             cached = self._lift[key] = (k, k * peak)
         return cached
 
+    def within_servos(self, params: GaitParams) -> GaitParams:
+        """``params`` with the sway the servos afford when the walker plans within them
+        (`WalkerConfig.lift_servo_share` set): its amplitude scaled so that the sway takes at
+        most `SWAY_SERVO_SHARE` of what the lift leaves of each servo's margin, at the neutral
+        stance and at the stance widened by the whole turn spread; ``params`` itself otherwise.
+        Call `update` with ``params`` first."""
+        if not self._within or params.sway_m == 0.0:
+            return params
+        key = (
+            params.sway_m,
+            params.beta,
+            params.cycle_time_s,
+            params.turn_spread,
+            params.step_height_m,
+            params.lift_velocity_mps,
+            params.touchdown_velocity_mps,
+            *params.phase_offsets,
+        )
+        k = self._sway_factor.get(key)
+        if k is None:
+            k = 1.0
+            lift_peak = self._lifted(params)[1]
+            margin = self._config.swing_speed_margin
+            for spread in {1.0, 1.0 + params.turn_spread}:
+                rates, sway = self._servo_loads(params, spread)
+                left = margin - np.abs(rates[:, :, 2]) * lift_peak
+                for budget, load in zip(left.ravel().tolist(), sway.ravel().tolist(), strict=True):
+                    if load > 0.0:
+                        k = min(k, max(0.0, SWAY_SERVO_SHARE * budget / load))
+            if len(self._sway_factor) > 64:
+                self._sway_factor.clear()
+            self._sway_factor[key] = k
+        return params if k >= 1.0 else params.replace(sway_m=k * params.sway_m)
+
+    def retarget_speed(self, params: GaitParams, i: int, dx: float, dy: float) -> float:
+        """Planning within the servos: how fast, m/s, leg ``i``'s air target may move along the
+        unit direction ``(dx, dy)`` when a swing is re-targeted, so that the extra motion (a
+        cubic from rest to rest peaks at 1.5 times its mean speed) takes at most half of what
+        the lift and the sway leave of each of its servos' margin; inf when not planning within
+        the servos. Call `update` with ``params`` first."""
+        if not self._within:
+            return math.inf
+        rates, sway = self._servo_loads(params, 1.0)
+        lift_peak = self._lifted(params)[1]
+        speed = math.inf
+        for j in range(3):
+            left = self._config.swing_speed_margin - abs(rates[i, j, 2]) * lift_peak - sway[i, j]
+            rate = abs(rates[i, j, 0] * dx + rates[i, j, 1] * dy)
+            if rate > 1e-9:
+                speed = min(speed, max(0.0, 0.5 * left) / (1.5 * rate))
+        return speed
+
     def fastest_turn(self, params: GaitParams) -> float:
         """``ω*``, rad/s: the fastest turn in place the gait walks (within the body path's limit),
         its stance widened by the whole ``turn_spread``; 0 for a gait whose feet do not lift.
@@ -143,6 +216,8 @@ class GaitSpeedLimit:
             params.step_height_m,
             params.lift_velocity_mps,
             params.touchdown_velocity_mps,
+            params.sway_m,
+            *params.phase_offsets,
         )
         cached = self._fastest_turn.get(key)
         if cached is None:
@@ -184,17 +259,63 @@ class GaitSpeedLimit:
         for nx, ny in self.neutral:
             ux, uy = vx - w * ny * spread, vy + w * nx
             legs += (ux, uy, math.hypot(ux, uy))
+        rates, sway = self._rates, self._no_sway
+        if self._within:
+            rates, sway = self._servo_loads(params, spread)
         return float(
             speed_scale_kernel(
-                self._rates,
+                rates,
                 tuple(legs),
                 cfg.swing_speed_margin,
                 self._lifted(params)[1],  # 0 when the lift is the gait's
                 peak_speed_factor(ramp) / swing - 1.0,
                 cfg.max_reach_m,
                 params.beta * params.cycle_time_s,
+                sway,
             )
         )
+
+    def _servo_loads(self, params: GaitParams, spread: float) -> tuple[FloatArray, FloatArray]:
+        """Planning within the servos: the joint rates at the stance widened by ``spread`` (the
+        feet of a fast turn stand wider, where the elevators work harder), and each servo's
+        share taken by the sway (`_stance_kernel.sway_load_kernel`), which moves stance and air
+        feet alike relative to the trunk."""
+        cached = self._spread_rates.get(spread)
+        if cached is None:
+            if spread == 1.0:
+                cached = (self._rates, self._lift_load)
+            else:
+                rates = np.zeros((N_LEGS, 3, 3))
+                wide = self._neutral.copy()
+                wide[:, 1] *= spread
+                _, height, pitch = self._key or ((), params.body_height_m, params.body_pitch_rad)
+                load = neutral_rates_kernel(
+                    wide,
+                    pitch,
+                    self._kin.robot.paw_radius - height,
+                    self._consts,
+                    self._speed_max,
+                    rates,
+                )
+                cached = (rates, load)
+            if len(self._spread_rates) > 64:
+                self._spread_rates.clear()
+            self._spread_rates[spread] = cached
+        rates = cached[0]
+        key = (spread, params.sway_m, params.beta, params.cycle_time_s, *params.phase_offsets)
+        sway = self._sway.get(key)
+        if sway is None:
+            sway = np.zeros((N_LEGS, 3))
+            if params.sway_m != 0.0:
+                dirs = np.array(unit_neutrals(params))
+                offsets = np.array(params.phase_offsets, dtype=np.float64)
+                sway_load_kernel(
+                    rates, params.sway_m, params.beta, params.cycle_time_s, offsets, dirs, sway
+                )
+            if len(self._sway) > 64:
+                self._sway.clear()
+            self._sway[key] = sway
+        return rates, sway
 
 
 def _lift_speed_peak(air_s: float, height: float, lift: float, touchdown: float) -> float:

@@ -18,6 +18,8 @@ single-spline form). Both start with the foot's velocity: the foot path stays CÂ
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import numpy.typing as npt
 
@@ -65,17 +67,19 @@ def replan_air_path(
     lift-off point (a second re-plan keeps the same apex).
 
     Before the apex: two segments through an apex at the planned step height over the midpoint
-    of the lift-off point and the (new) target, reached halfway in time from the start of
-    ``path`` (the lift-off, or the last re-plan) to the landing; after it: one cubic Hermite to
-    the target, setting down at ``touchdown_velocity_mps``. Either is the seed's cubic form,
-    whatever profile ``path`` had.
+    of the lift-off point and the (new) target, reached halfway in time from the lift-off to
+    the (new) landing; after it: one cubic Hermite to the target, setting down at
+    ``touchdown_velocity_mps``. Either is the seed's cubic form, whatever profile ``path`` had.
+    (The apex's time counts from the lift-off, not from the last re-plan: a swing re-planned at
+    every tick would otherwise chase an apex always half its rest ahead, hover near the step
+    height and drop in its last few ticks.)
     """
     rest = max(float(rest_s), MIN_REST_S)
     here = path.values(u)
     velocity = path.values(u, 1)
     target: list[float] = np.asarray(target_w, dtype=np.float64).reshape(3).tolist()
     start = path.start_w.tolist()
-    elapsed = u * path.duration_s
+    elapsed = path.lifted_s + u * path.duration_s
     to_apex = (elapsed + rest) / 2.0 - elapsed
     if to_apex > MIN_REST_S:
         step = float(path.apex_w[2]) - (start[2] + float(path.target_w[2])) / 2.0
@@ -87,12 +91,12 @@ def replan_air_path(
         first = cubic_hermite_fast(0.0, to_apex, here, apex, velocity, v_apex)
         second = cubic_hermite_fast(to_apex, rest - to_apex, apex, target, v_apex, end_v)
         ends = np.array(start), np.array(apex), np.array(target)
-        return AirPath(first, second, rest, *ends, pieces=(first, second))
+        return AirPath(first, second, rest, *ends, pieces=(first, second), lifted_s=elapsed)
     only = cubic_hermite_fast(
         0.0, rest, here, target, velocity, [0.0, 0.0, -touchdown_velocity_mps]
     )
     ends = np.array(start), path.apex_w.copy(), np.array(target)
-    return AirPath(only, only, rest, *ends, pieces=(only,))
+    return AirPath(only, only, rest, *ends, pieces=(only,), lifted_s=elapsed)
 
 
 class SwingPlanner:
@@ -128,6 +132,28 @@ class SwingPlanner:
         if placement.clamped:
             self.clamped_placements += 1
         return placement.target_w
+
+    def _within_servos(
+        self,
+        i: int,
+        params: GaitParams,
+        old: npt.NDArray[np.float64],
+        new: npt.NDArray[np.float64],
+        rest_s: float,
+    ) -> npt.NDArray[np.float64]:
+        """A re-targeted swing's target, moved from ``old`` toward ``new`` only as far as the
+        servos can follow in the ``rest_s`` left (`GaitSpeedLimit.retarget_speed`; all the way
+        unless the walker plans within the servos)."""
+        dx, dy = float(new[0] - old[0]), float(new[1] - old[1])
+        dist = math.hypot(dx, dy)
+        if dist < 1e-12:
+            return new
+        cap = rest_s * self._limit.retarget_speed(params, i, dx / dist, dy / dist)
+        if dist <= cap:
+            return new
+        out = new.copy()
+        out[0], out[1] = old[0] + dx * cap / dist, old[1] + dy * cap / dist
+        return out
 
     def touchdown_target(
         self, clock: GaitClock, params: GaitParams, t: float, i: int
@@ -170,6 +196,8 @@ class SwingPlanner:
             dt1, t1, t2 = swing_timing(clock, t, frac, params.neutral_phase)
             placement = self._placement(i, params, t1, t2) if aim else None
             target = path.target_w if placement is None else placement.target_w
+            if placement is not None:
+                target = self._within_servos(i, params, path.target_w, target, dt1)
             (ax, ay), (bx, by) = target[:2].tolist(), path.target_w[:2].tolist()
             moved = max(abs(ax - bx), abs(ay - by))
             if not late and moved < REPLAN_TOLERANCE_M and abs(dt1 - rest) < REPLAN_TOLERANCE_S:

@@ -30,7 +30,7 @@ from quadgait_env.gait.clock import GaitClock, SmoothRamp
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.legs import Legs, LegsSnapshot, start_cycles
 from quadgait_env.gait.params import GaitParams, check_params
-from quadgait_env.gait.schedule import scheduled_params
+from quadgait_env.gait.schedule import gait_in_force
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
 from quadgait_env.gait.sway import Sway
 from quadgait_env.gait.swing import SwingPlanner
@@ -93,7 +93,7 @@ class Walker:
             self._base = params
         self._speed_limit.update(self._base)
         # With the seed's schedule a robot with no request stands on all four feet (β = 1).
-        self.params = p = scheduled_params(np.zeros(3), self._base, self._speed_limit, self.config)
+        self.params = p = gait_in_force(np.zeros(3), self._base, self._speed_limit, self.config)
         self._path.reset(t, pose)
         self._t = float(t)
         self._clock = GaitClock(p.beta, p.cycle_time_s, p.phase_offsets, t)
@@ -227,7 +227,7 @@ class Walker:
         request for a new gait (a stitch, but not a new clamped request)."""
         twist, clamped = self._path.clamp_velocity(velocity)
         if not replan and self.config.schedule != "fixed":
-            timed = scheduled_params(twist, self._base, self._speed_limit, self.config)
+            timed = gait_in_force(twist, self._base, self._speed_limit, self.config)
             if timed != self.params:  # (with retarget_swing the stitch below re-plans swings)
                 self._retime(timed, not self.config.retarget_swing)
         if scale is None:
@@ -286,7 +286,7 @@ class Walker:
         self._base = params
         self._speed_limit.update(params)
         request = np.zeros(3) if self._requested is None else self._requested
-        timed = scheduled_params(request, params, self._speed_limit, self.config)
+        timed = gait_in_force(request, params, self._speed_limit, self.config)
         if timed == self.params:
             return
         retarget = self.config.retarget_swing  # (then swings re-plan once, after the path)
