@@ -47,6 +47,22 @@ QuadGait-Speed-v0-record_crawl:
   walker_fields: [swing_speed_margin]
   bounds: {beta: [0.75, 1.0]}
 
+# The crawl's record with the held air path (--variant record_crawl_held; the presets'
+# record_crawl): the first record crawl (above, found with the seed's air path, the presets'
+# record_crawl_first) walks 616 cm/min with the held one as it is; this search goes on from it
+# under the held path (the same space, σ 0.05).
+QuadGait-Speed-v0-record_crawl_held:
+  n_trials: 150
+  episodes: 3
+  episode_steps: 625
+  preset: record_crawl_first
+  objective: followed_speed
+  sigma0: 0.05
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  bounds: {beta: [0.75, 1.0]}
+  env_kwargs: {walker_overrides: {air_path: held}}
+
 # The crawl with its cycle kept at 0.8 s or more, scored by speed (--variant record_crawl_walk):
 # the search before followed_speed, bounded to the cycles at which the hand-tuned crawls keep
 # their feet down (560 cm/min in the search, 422 +- 38 over benchmarks/robustness.py's draws).

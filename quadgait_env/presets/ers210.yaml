@@ -49,9 +49,20 @@ record_trot:
 
 record_crawl:
   description: >-
-    The crawl's speed record, one foot at a time in the air (β 0.75): `train.py --method cmaes
+    The crawl's speed record, one foot at a time in the air in the plan (β 0.75) and the held
+    air path (the foot speed held through the apex): `train.py --method cmaes --variant
+    record_crawl_held` (150 trials of three 20 s episodes from `record_crawl_first`, the same
+    space, σ 0.05, scored by the speed the walker plans and walks; best at trial 144). A crawl
+    of a 0.53 s cycle with its swings planned up to 1.59 times the servos.
+  params: {pattern: crawl, beta: 0.7506, cycle_time_s: 0.5337, step_height_m: 0.0109, spread_m: 0.0027, body_height_m: 0.1243, body_pitch_rad: -0.0118, neutral_front_x_m: 0.0685, neutral_hind_x_m: -0.0697, neutral_front_y_m: 0.0679, neutral_hind_y_m: 0.0661, lift_velocity_mps: 0.2712, touchdown_velocity_mps: 0.06, neutral_phase: 0.3288}
+  walker: {air_path: held, swing_speed_margin: 1.587}
+
+record_crawl_first:
+  description: >-
+    The first crawl record, with the seed's air path (β 0.75): `train.py --method cmaes
     --variant record_crawl` (300 trials of three 20 s episodes from `crawl_fast`, the record's
     space with β bounded to [0.75, 1], scored by the speed the walker plans and walks; best at
-    trial 291). A crawl of a 0.74 s cycle with its swings planned up to 1.53 times the servos.
+    trial 291). A crawl of a 0.74 s cycle with its swings planned up to 1.53 times the servos;
+    where `record_crawl`'s search starts.
   params: {pattern: crawl, beta: 0.7508, cycle_time_s: 0.7401, step_height_m: 0.0111, spread_m: 0.004, body_height_m: 0.1229, body_pitch_rad: 0.0069, neutral_front_x_m: 0.0671, neutral_hind_x_m: -0.0722, neutral_front_y_m: 0.07, neutral_hind_y_m: 0.0647, lift_velocity_mps: 0.2605, touchdown_velocity_mps: 0.0336, neutral_phase: 0.344}
   walker: {swing_speed_margin: 1.527}
