@@ -352,9 +352,9 @@ def test_planning_within_the_servos_counts_the_sway_and_the_turn_s_wider_stance(
 
 
 def test_a_late_re_target_within_the_servos_moves_only_as_far_as_they_follow() -> None:
-    """Planning within the servos, a swing re-targeted late moves its target only as far as
-    half the servos' spare speed covers in the time left (`GaitSpeedLimit.retarget_speed`);
-    otherwise to the new target whatever the time left."""
+    """Planning within the servos, a swing re-targeted late by a request moves its target only
+    as far as half the servos' spare speed covers in the time left
+    (`GaitSpeedLimit.retarget_speed`); otherwise to the new target whatever the time left."""
     from quadgait_env.gait.swing import SwingPlanner
 
     params = GaitParams()

@@ -188,8 +188,8 @@ class GaitSpeedLimit:
 
     def retarget_speed(self, params: GaitParams, i: int, dx: float, dy: float) -> float:
         """Planning within the servos: how fast, m/s, leg ``i``'s air target may move along the
-        unit direction ``(dx, dy)`` when a swing is re-targeted, so that the extra motion (a
-        cubic from rest to rest peaks at 1.5 times its mean speed) takes at most half of what
+        unit direction ``(dx, dy)`` when a request re-targets a swing, so that the extra motion
+        (a cubic from rest to rest peaks at 1.5 times its mean speed) takes at most half of what
         the lift and the sway leave of each of its servos' margin; inf when not planning within
         the servos. Call `update` with ``params`` first."""
         if not self._within:

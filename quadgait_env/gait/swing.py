@@ -141,14 +141,14 @@ class SwingPlanner:
         new: npt.NDArray[np.float64],
         rest_s: float,
     ) -> npt.NDArray[np.float64]:
-        """A re-targeted swing's target, moved from ``old`` toward ``new`` only as far as the
-        servos can follow in the ``rest_s`` left (`GaitSpeedLimit.retarget_speed`; all the way
-        unless the walker plans within the servos)."""
+        """A swing re-targeted by a request: its target moved from ``old`` toward ``new`` only as
+        far as the servos can follow in the ``rest_s`` left (`GaitSpeedLimit.retarget_speed`;
+        all the way unless the walker plans within the servos)."""
         dx, dy = float(new[0] - old[0]), float(new[1] - old[1])
         dist = math.hypot(dx, dy)
         if dist < 1e-12:
             return new
-        cap = rest_s * self._limit.retarget_speed(params, i, dx / dist, dy / dist)
+        cap = max(rest_s, MIN_REST_S) * self._limit.retarget_speed(params, i, dx / dist, dy / dist)
         if dist <= cap:
             return new
         out = new.copy()
@@ -177,10 +177,21 @@ class SwingPlanner:
             ramp=params.air_ramp if self._config.air_path == "held" else None,
         )
 
-    def replan(self, clock: GaitClock, params: GaitParams, t: float, retarget: bool) -> None:
+    def replan(
+        self,
+        clock: GaitClock,
+        params: GaitParams,
+        t: float,
+        retarget: bool,
+        request: bool = False,
+    ) -> None:
         """After a gait change or a request at ``t``: each swing that would now land after its
         own next lift-off is re-timed to land when its phase reaches ``1 - β``; with
-        ``retarget`` every swing in its first ``retarget_until`` is re-timed and re-targeted."""
+        ``retarget`` every swing in its first ``retarget_until`` is re-timed and re-targeted.
+        ``request``: a new request (not a gait change) re-targets; planning within the servos
+        its targets then move only as far as the servos follow in the time left (a gait change
+        re-targets all the way: capped there too, the crawl fell in 24 of 72 episodes of
+        random whole-range gait actions against 2 of 61)."""
         psi = clock.leg_phases()
         for i in range(len(psi)):
             swing = self._legs.swing_of(i, t)
@@ -196,7 +207,7 @@ class SwingPlanner:
             dt1, t1, t2 = swing_timing(clock, t, frac, params.neutral_phase)
             placement = self._placement(i, params, t1, t2) if aim else None
             target = path.target_w if placement is None else placement.target_w
-            if placement is not None:
+            if placement is not None and request:
                 target = self._within_servos(i, params, path.target_w, target, dt1)
             (ax, ay), (bx, by) = target[:2].tolist(), path.target_w[:2].tolist()
             moved = max(abs(ax - bx), abs(ay - by))

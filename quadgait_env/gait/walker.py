@@ -248,7 +248,7 @@ class Walker:
         report = stitch()
         self._stitches += 1
         if self.config.retarget_swing:
-            self._swings.replan(self._clock, self.params, self._t, True)
+            self._swings.replan(self._clock, self.params, self._t, True, request=not replan)
         if listener is not None and before is not None:
             after = self._path.evaluate(self._t, 1)
             listener(StitchEvent(self._t, self._path.evaluate(self._t), before, after, replan))

@@ -81,10 +81,13 @@ class WalkerConfig:
             (`gait.air_path`; the gait speed limit uses each profile's own peak).
         lift_servo_share: None (default): the air path lifts the foot as the gait asks and the
             gait speed limit counts its horizontal speed only; a fraction in [0.05, 0.95]: the
-            lift is planned within the servos (`gait.speed_limit`): the step height and the
+            walker plans within the servos (`gait.speed_limit`): the step height and the
             pickup / set-down speeds are scaled down so that the vertical motion alone takes at
-            most this share of the servos' speed at the neutral stance, and the horizontal
-            speed limit gets what the lift leaves of ``swing_speed_margin``.
+            most this share of the servos' speed at the neutral stance, the sway's amplitude so
+            that it takes at most half of what the lift leaves (`SWAY_SERVO_SHARE`), and the
+            horizontal speed limit gets the rest of ``swing_speed_margin``, with the rates of
+            the stance widened by a turn's spread; a request's re-target of a swing moves only
+            as far as the servos follow in the time left.
         retarget_swing: re-plan each swing (up to ``retarget_until`` of it, default the whole)
             at every gait change and request: to the landing time and target the clock and body
             path give now, C¹ from where the foot is (`gait.swing`). On by default: under random
