@@ -160,16 +160,7 @@ class GaitSpeedLimit:
         Call `update` with ``params`` first."""
         if not self._within or params.sway_m == 0.0:
             return params
-        key = (
-            params.sway_m,
-            params.beta,
-            params.cycle_time_s,
-            params.turn_spread,
-            params.step_height_m,
-            params.lift_velocity_mps,
-            params.touchdown_velocity_mps,
-            *params.phase_offsets,
-        )
+        key = _gait_key(params)
         k = self._sway_factor.get(key)
         if k is None:
             k = 1.0
@@ -208,17 +199,7 @@ class GaitSpeedLimit:
         """``ω*``, rad/s: the fastest turn in place the gait walks (within the body path's limit),
         its stance widened by the whole ``turn_spread``; 0 for a gait whose feet do not lift.
         Call `update` with ``params`` first."""
-        key = (
-            params.beta,
-            params.cycle_time_s,
-            params.turn_spread,
-            params.air_ramp,
-            params.step_height_m,
-            params.lift_velocity_mps,
-            params.touchdown_velocity_mps,
-            params.sway_m,
-            *params.phase_offsets,
-        )
+        key = _gait_key(params)
         cached = self._fastest_turn.get(key)
         if cached is None:
             limit = self._config.path.max_velocity[2]
@@ -316,6 +297,22 @@ class GaitSpeedLimit:
                 self._sway.clear()
             self._sway[key] = sway
         return rates, sway
+
+
+def _gait_key(params: GaitParams) -> tuple[float, ...]:
+    """The gait fields that the fastest turn and the sway the servos afford depend on, for one
+    stance (β, cycle time, turn spread, air ramp, the lift's and the sway's)."""
+    return (
+        params.beta,
+        params.cycle_time_s,
+        params.turn_spread,
+        params.air_ramp,
+        params.step_height_m,
+        params.lift_velocity_mps,
+        params.touchdown_velocity_mps,
+        params.sway_m,
+        *params.phase_offsets,
+    )
 
 
 def _lift_speed_peak(air_s: float, height: float, lift: float, touchdown: float) -> float:
