@@ -190,8 +190,8 @@ class SwingPlanner:
         ``retarget`` every swing in its first ``retarget_until`` is re-timed and re-targeted.
         ``request``: a new request (not a gait change) re-targets; planning within the servos
         its targets then move only as far as the servos follow in the time left (a gait change
-        re-targets all the way: capped there too, the crawl fell in 24 of 72 episodes of
-        random whole-range gait actions against 2 of 61)."""
+        re-targets all the way: capped there too, at the servos' whole spare speed, the crawl
+        fell in 24 of 72 episodes of random whole-range gait actions against 2 of 61)."""
         psi = clock.leg_phases()
         for i in range(len(psi)):
             swing = self._legs.swing_of(i, t)
