@@ -94,7 +94,7 @@ class GaitSpeedLimit:
         # stance widened by a turn's spread, by spread factor, and the sway's share of each
         # servo by (spread factor, sway fields); no sway share otherwise.
         self._within = config.lift_servo_share is not None
-        self._spread_rates: dict[float, tuple[FloatArray, float]] = {}
+        self._spread_rates: dict[float, FloatArray] = {}
         self._sway: dict[tuple[float, ...], FloatArray] = {}
         self._sway_factor: dict[tuple[float, ...], float] = {}
         self._no_sway = np.zeros((N_LEGS, 3))
@@ -164,11 +164,9 @@ class GaitSpeedLimit:
         k = self._sway_factor.get(key)
         if k is None:
             k = 1.0
-            lift_peak = self._lifted(params)[1]
-            margin = self._config.swing_speed_margin
             for spread in {1.0, 1.0 + params.turn_spread}:
                 rates, sway = self._servo_loads(params, spread)
-                left = margin - np.abs(rates[:, :, 2]) * lift_peak
+                left = self._left_by_lift(params, rates)
                 for budget, load in zip(left.ravel().tolist(), sway.ravel().tolist(), strict=True):
                     if load > 0.0:
                         k = min(k, max(0.0, SWAY_SERVO_SHARE * budget / load))
@@ -186,14 +184,21 @@ class GaitSpeedLimit:
         if not self._within:
             return math.inf
         rates, sway = self._servo_loads(params, 1.0)
-        lift_peak = self._lifted(params)[1]
+        left = (self._left_by_lift(params, rates) - sway)[i].tolist()
         speed = math.inf
         for j in range(3):
-            left = self._config.swing_speed_margin - abs(rates[i, j, 2]) * lift_peak - sway[i, j]
             rate = abs(rates[i, j, 0] * dx + rates[i, j, 1] * dy)
             if rate > 1e-9:
-                speed = min(speed, max(0.0, 0.5 * left) / (1.5 * rate))
+                speed = min(speed, max(0.0, 0.5 * left[j]) / (1.5 * rate))
         return speed
+
+    def _left_by_lift(self, params: GaitParams, rates: FloatArray) -> FloatArray:
+        """(4, 3) what the (scaled) lift leaves of each servo's margin, with the joint rates
+        ``rates`` (`speed_scale_kernel`'s ``margin - |rate_z| · lift_peak``)."""
+        left: FloatArray = (
+            self._config.swing_speed_margin - np.abs(rates[:, :, 2]) * self._lifted(params)[1]
+        )
+        return left
 
     def fastest_turn(self, params: GaitParams) -> float:
         """``ω*``, rad/s: the fastest turn in place the gait walks (within the body path's limit),
@@ -261,28 +266,22 @@ class GaitSpeedLimit:
         feet of a fast turn stand wider, where the elevators work harder), and each servo's
         share taken by the sway (`_stance_kernel.sway_load_kernel`), which moves stance and air
         feet alike relative to the trunk."""
-        cached = self._spread_rates.get(spread)
-        if cached is None:
-            if spread == 1.0:
-                cached = (self._rates, self._lift_load)
-            else:
-                rates = np.zeros((N_LEGS, 3, 3))
-                wide = self._neutral.copy()
-                wide[:, 1] *= spread
-                _, height, pitch = self._key or ((), params.body_height_m, params.body_pitch_rad)
-                load = neutral_rates_kernel(
-                    wide,
-                    pitch,
-                    self._kin.robot.paw_radius - height,
-                    self._consts,
-                    self._speed_max,
-                    rates,
-                )
-                cached = (rates, load)
+        rates = self._rates if spread == 1.0 else self._spread_rates.get(spread)
+        if rates is None:
+            rates = np.zeros((N_LEGS, 3, 3))
+            wide = self._neutral.copy()
+            wide[:, 1] *= spread
+            neutral_rates_kernel(
+                wide,
+                params.body_pitch_rad,
+                self._kin.robot.paw_radius - params.body_height_m,
+                self._consts,
+                self._speed_max,
+                rates,
+            )
             if len(self._spread_rates) > 64:
                 self._spread_rates.clear()
-            self._spread_rates[spread] = cached
-        rates = cached[0]
+            self._spread_rates[spread] = rates
         key = (spread, params.sway_m, params.beta, params.cycle_time_s, *params.phase_offsets)
         sway = self._sway.get(key)
         if sway is None:
