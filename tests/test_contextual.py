@@ -8,11 +8,13 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium.envs.registration import EnvSpec
 from gymnasium.utils.env_checker import check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from quadgait_env.envs.actions import blend_pattern, pattern_position
+from quadgait_env.envs.config import TRACK_COMMAND_KINDS
 from quadgait_env.envs.tasks.track import Command
 from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
@@ -55,6 +57,59 @@ def test_track_draws_fast_commands_that_only_the_trot_walks() -> None:
     speeds = np.array([c.twist[0] for c in fast])
     assert np.all(speeds >= 0.6 * ranges.fast_mps - 1e-12) and np.all(speeds <= ranges.fast_mps)
     assert speeds.max() > 1.5 * ranges.vx_mps  # beyond the straight commands, to the trot's limit
+
+
+def test_command_kinds_restrict_a_program_to_one_band() -> None:
+    env = gym.make("QuadGait-Track-v0")
+    env.reset(seed=3)
+    default = env.unwrapped.task.program
+    assert {c.kind for c in default[:7]} == set(TRACK_COMMAND_KINDS)  # every kind in a block
+    only = gym.make("QuadGait-Track-v0", command_ranges={"kinds": ["slow", "zero"]})
+    only.reset(seed=3)
+    program = only.unwrapped.task.program
+    assert {c.kind for c in program} == {"slow", "zero"} and len(program) > 100
+    ranges = only.unwrapped.config.command_ranges
+    assert ranges.kinds == ("slow", "zero")
+    for c in program:
+        assert c.twist[2] == 0.0 and math.hypot(*c.twist[:2]) <= ranges.slow_mps + 1e-12
+    # The order given does not matter, and the setting survives the spec's JSON round trip.
+    swapped = gym.make("QuadGait-Track-v0", command_ranges={"kinds": ["zero", "slow"]})
+    swapped.reset(seed=3)
+    assert swapped.unwrapped.task.program == program
+    again = gym.make(EnvSpec.from_json(only.spec.to_json()))
+    again.reset(seed=3)
+    assert again.unwrapped.task.program == program
+
+
+def test_a_held_twist_makes_a_program_of_one_command() -> None:
+    env = gym.make("QuadGait-Track-v0", command_ranges={"held_twist": [0.03, 0.0, 0.2]})
+    _, info = env.reset(seed=0)
+    assert env.unwrapped.task.program == [Command(0.0, (0.03, 0.0, 0.2), "held")]
+    for _ in range(5):
+        _, _, _, _, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+    np.testing.assert_array_equal(info["command"], [0.03, 0.0, 0.2])
+    assert info["command_kind"] == "held"
+    for bad, message in (
+        ([0.03, 0.0], "held_twist must be .vx, vy, omega. or None"),
+        ([0.03, 0.0, float("nan")], "held_twist omega"),
+        ("fast", "held_twist must be"),
+    ):
+        with pytest.raises(QuadGaitError, match=message):
+            gym.make("QuadGait-Track-v0", command_ranges={"held_twist": bad})
+
+
+@pytest.mark.parametrize(
+    ("kinds", "message"),
+    [
+        (["walk"], "unknown command_ranges.kinds entry 'walk'; allowed: 'straight'"),
+        ([], "must be a non-empty list of command kinds"),
+        ("fast", "must be a non-empty list of command kinds"),
+        (["fast", "fast"], "lists a kind twice"),
+    ],
+)
+def test_bad_command_kinds_are_refused(kinds: object, message: str) -> None:
+    with pytest.raises(ConfigError, match=message.replace("(", r"\(")):
+        gym.make("QuadGait-Track-v0", command_ranges={"kinds": kinds})
 
 
 def test_energy_now_weighs_against_tracking() -> None:
@@ -135,7 +190,7 @@ def test_gait_overrides_set_the_origin_of_residual_gait_actions() -> None:
     env.step(np.zeros(env.action_space.shape))
     assert u.walker.params == u.base_params
     # The ground stays the preset's: a third of the crawl's step height, not of the override.
-    assert u.terrain_height_m == pytest.approx(GaitParams().step_height_m / 3.0)
+    assert u.ground.height_m == pytest.approx(GaitParams().step_height_m / 3.0)
     # The spec round-trips through JSON with them.
     again = gym.make(env.spec)
     assert again.unwrapped.base_params == u.base_params

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 
-from quadgait_env.envs.terrain import FLAT_RADIUS_M, height_map
+from quadgait_env.envs.terrain import FLAT_RADIUS_M, ground_height, height_map
 from quadgait_env.errors import ConfigError
 
 
@@ -148,8 +149,67 @@ def test_check_env_passes_for_the_rough_task() -> None:
         ({"push_force_n": 5.0, "push_force_body_weights": 0.5}, "not both"),
         ({"trunk_mass_scale_range": (0.2, 1.0)}, "trunk_mass_scale_range low"),
         ({"trunk_mass_scale_range": (1.1, 0.9)}, "trunk_mass_scale_range must have low <= high"),
+        ({"terrain_height_range": (0.0, 0.01)}, "terrain_height_range needs a terrain other"),
+        (
+            {"terrain": "rough", "terrain_height_m": 0.01, "terrain_height_range": (0.0, 0.01)},
+            "and no terrain_height_m",
+        ),
+        ({"terrain": "rough", "terrain_height_range": (0.02, 0.01)}, "low <= high"),
+        ({"terrain": "rough", "terrain_height_range": (0.0, 0.5)}, "terrain_height_range high"),
+        ({"terrain_obs": "yes"}, "terrain_obs must be True or False"),
     ],
 )
 def test_bad_ranges_name_the_field(kwargs: dict, message: str) -> None:
     with pytest.raises(ConfigError, match=message):
         gym.make("QuadGait-Track-v0", **kwargs)
+
+
+def test_a_drawn_terrain_height_is_a_context_of_the_episode() -> None:
+    env = gym.make("QuadGait-Track-v0", terrain="rough", terrain_height_range=(0.0, 0.012))
+    u = env.unwrapped
+    assert float(u.model.hfield_size[0][2]) == pytest.approx(0.012)  # compiled for the top
+    tops = []
+    for seed in range(8):
+        env.reset(seed=seed)
+        tops.append(u.ground.height_m)
+        drawn = float(u.model.hfield_data.max()) * 0.012
+        assert 0.0 <= u.ground.height_m <= 0.012 and drawn == pytest.approx(u.ground.height_m)
+    assert len(set(tops)) == 8 and min(tops) < 0.004 and max(tops) > 0.008
+    env.reset(seed=5)
+    assert u.ground.height_m == tops[5]
+
+
+def test_terrain_heights_read_the_ground_under_and_ahead_of_the_paws() -> None:
+    flat = gym.make("QuadGait-Track-v0", terrain_obs=True)
+    obs, _ = flat.reset(seed=0)
+    index = flat.unwrapped.observation_structure["terrain_heights"]
+    assert len(index) == 8 and np.all(obs[index] == 0.0)
+    assert "terrain_heights" not in gym.make("QuadGait-Track-v0").unwrapped.observation_structure
+    env = gym.make("QuadGait-Rough-v0", terrain_obs=True, terrain_height_m=0.012)
+    u = env.unwrapped
+    obs, _ = env.reset(seed=4)
+    rng = np.random.default_rng(0)
+    seen = []
+    for _ in range(300):  # off the flat start, onto the bumps
+        obs, *_ = env.step(rng.uniform(-0.1, 0.1, env.action_space.shape).astype(np.float32))
+        seen.append(obs[index])
+    sim = u.sim
+    paws, trunk = sim.paw_positions()[:, :2], sim.torso_position()[:2]
+    size = u.ground.size_m
+    expected = ground_height(u.ground.heights, size, paws) - ground_height(
+        u.ground.heights, size, trunk[None, :]
+    )
+    np.testing.assert_allclose(obs[index][:4], expected, atol=1e-6)  # float32
+    assert np.ptp(np.array(seen)) > 0.003  # the bumps show
+    # The interpolated map is the ground MuJoCo collides with: a ray dropped at random points
+    # meets it within a fraction of a millimetre (MuJoCo triangulates each cell).
+    floor = u.model.geom("floor").id
+    points = rng.uniform(-0.5, 0.5, (40, 2))
+    z = ground_height(u.ground.heights, size, points)
+    geomid = np.zeros(1, dtype=np.int32)
+    for (x, y), want in zip(points, z, strict=True):
+        hit = mujoco.mj_ray(
+            u.model, u.data, np.array([x, y, 1.0]), np.array([0.0, 0.0, -1.0]), None, 1, -1, geomid
+        )
+        if geomid[0] == floor:
+            assert 1.0 - hit == pytest.approx(want, abs=5e-4)

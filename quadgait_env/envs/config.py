@@ -13,18 +13,19 @@ from enum import StrEnum
 from typing import Any
 
 from quadgait_env.constants import GRAVITY
+from quadgait_env.envs.commands import TRACK_COMMAND_KINDS, CommandRanges
 from quadgait_env.envs.observations import ENTRY_BOUNDS
 from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
 from quadgait_env.gait.motion import ROBOTS_WITH_MOTIONS
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
 from quadgait_env.gait.walker_types import WalkerConfig
 from quadgait_env.robots import ROBOTS, get_robot
-from quadgait_env.schema import check_keys, from_mapping
+from quadgait_env.schema import check_keys
 
 #: The fields `EnvConfig.walker_overrides` may set.
 WALKER_SETTINGS = tuple(f.name for f in dataclasses.fields(WalkerConfig))
 
-__all__ = ["ActionMode", "CommandRanges", "EnvConfig", "TaskName"]
+__all__ = ["TRACK_COMMAND_KINDS", "ActionMode", "CommandRanges", "EnvConfig", "TaskName"]
 
 
 class ActionMode(StrEnum):
@@ -45,59 +46,6 @@ class TaskName(StrEnum):
     TRACK = "track"
     WAYPOINTS = "waypoints"
     KICK = "kick"
-
-
-@dataclass(frozen=True)
-class CommandRanges:
-    """Ranges of the commands a task draws (body frame). The defaults are the ERS-210's; every
-    robot has its own (`EnvScales.command_ranges`; `from_value` puts overrides over them).
-
-    Attributes:
-        vx_mps, vy_mps, omega_radps: largest |command| of each component.
-        slow_mps: largest |linear command| of a "slow" command (a few cm/s).
-        fast_mps: largest forward speed of a "fast" command (about the hand-tuned trot's
-            limit: commands the crawl cannot walk).
-        hold_s: (shortest, longest) time a command holds before the next one.
-        waypoint_distance_m: (nearest, farthest) distance of a waypoint from the previous one.
-        waypoint_radius_m: a waypoint is reached within this distance.
-    """
-
-    vx_mps: float = 0.05
-    vy_mps: float = 0.025
-    omega_radps: float = 0.4
-    slow_mps: float = 0.02
-    fast_mps: float = 0.10
-    hold_s: tuple[float, float] = (1.5, 4.0)
-    waypoint_distance_m: tuple[float, float] = (0.15, 0.35)
-    waypoint_radius_m: float = 0.05
-
-    def __post_init__(self) -> None:
-        names = ("vx_mps", "vy_mps", "omega_radps", "slow_mps", "fast_mps", "waypoint_radius_m")
-        for name in names:
-            check_in_range(f"command_ranges.{name}", getattr(self, name), 0.0, 10.0)
-        for name in ("hold_s", "waypoint_distance_m"):
-            lo_hi = tuple(getattr(self, name))
-            if len(lo_hi) != 2:
-                raise ConfigError(f"command_ranges.{name} must be (low, high), got {lo_hi!r}")
-            check_finite(f"command_ranges.{name}", lo_hi)
-            if not 0.0 < lo_hi[0] <= lo_hi[1]:
-                raise ConfigError(
-                    f"command_ranges.{name} must satisfy 0 < low <= high, got {lo_hi!r}"
-                )
-            object.__setattr__(self, name, (float(lo_hi[0]), float(lo_hi[1])))
-
-    @classmethod
-    def from_value(
-        cls, value: CommandRanges | Mapping[str, Any] | None, robot: str = "ers210"
-    ) -> CommandRanges:
-        """From an instance, a mapping of field overrides over ``robot``'s ranges (unknown keys
-        rejected), or None (``robot``'s ranges)."""
-        if isinstance(value, CommandRanges):
-            return value
-        if value is not None and not isinstance(value, Mapping):
-            raise ConfigError(f"command_ranges must be a mapping or None, got {value!r}")
-        defaults = get_robot(robot).env.command_ranges
-        return from_mapping(cls, {**defaults, **(value or {})}, "command_ranges key")
 
 
 def _check_range(name: str, value: object, low: float, high: float) -> tuple[float, float] | None:
@@ -155,7 +103,9 @@ class EnvConfig:
             one of those patterns or a blend.
         joint_offset_rad: a ``joints`` action of ±1 moves a joint this far from neutral.
         reward_weights: overrides of the task's reward weights, by term name.
-        command_ranges: overrides of the task's command ranges (over the robot's).
+        command_ranges: overrides of the task's command ranges (over the robot's; `CommandRanges`'
+            fields, e.g. ``{"hold_s": [5, 10]}``, or ``{"kinds": ["fast"]}`` for a Track program
+            of fast commands only).
         obs_noise_std: standard deviation of Gaussian noise on the sensor observations.
         privileged_obs: include the measured trunk velocity (a simulation-only signal).
         observation_entries: the observation entries to keep (`quadgait_env.envs.observations`'
@@ -176,6 +126,11 @@ class EnvConfig:
         terrain_height_m: the bumps' highest point, the slope's top, each stair's rise, m
             (None: a third of the preset's step height, what the walker lifts its feet by; at
             most half the robot's highest body height).
+        terrain_height_range: (low, high): instead of ``terrain_height_m``, the height scale
+            drawn at each reset from the episode's seed (a low of 0 allows nearly flat
+            episodes): the ground is then a context of the episode, read with ``terrain_obs``.
+        terrain_obs: add the observation entry ``terrain_heights``: the ground's height under
+            each paw and ahead of it (`quadgait_env.envs.terrain.terrain_samples`).
         slope_grade: rise over run of the ``"slope"`` ground.
         friction_range: (low, high) paw and floor friction drawn at each reset (None: the
             model's 1.0).
@@ -219,6 +174,8 @@ class EnvConfig:
     recover: bool | None = None
     terrain: str = "flat"
     terrain_height_m: float | None = None
+    terrain_height_range: tuple[float, float] | None = None
+    terrain_obs: bool = False
     slope_grade: float = 0.05
     friction_range: tuple[float, float] | None = None
     payload_kg_range: tuple[float, float] | None = None
@@ -309,6 +266,18 @@ class EnvConfig:
         if self.terrain_height_m is not None:
             highest = 0.5 * get_robot(self.robot).gait_bounds["body_height_m"][1]
             check_in_range("terrain_height_m", self.terrain_height_m, 0.0, highest)
+        if self.terrain_height_range is not None:
+            highest = 0.5 * get_robot(self.robot).gait_bounds["body_height_m"][1]
+            drawn = _check_range("terrain_height_range", self.terrain_height_range, 0.0, highest)
+            object.__setattr__(self, "terrain_height_range", drawn)
+            if self.terrain == "flat" or self.terrain_height_m is not None:
+                raise ConfigError(
+                    "terrain_height_range needs a terrain other than 'flat' and no "
+                    f"terrain_height_m, got terrain {self.terrain!r}, terrain_height_m "
+                    f"{self.terrain_height_m!r}"
+                )
+        if not isinstance(self.terrain_obs, bool):
+            raise ConfigError(f"terrain_obs must be True or False, got {self.terrain_obs!r}")
         check_in_range("slope_grade", self.slope_grade, 1e-3, 0.5)
         for name, low, high in (
             ("friction_range", 0.0, 5.0),

@@ -38,7 +38,7 @@ from quadgait_env.envs.rewards import StepState, weighted_terms
 from quadgait_env.envs.robot import RobotSim, SimOptions
 from quadgait_env.envs.runner import ControlLoop
 from quadgait_env.envs.tasks import Task, make_task
-from quadgait_env.envs.terrain import height_map, peak_height, terrain_grid, write_terrain
+from quadgait_env.envs.terrain import Ground
 from quadgait_env.errors import ConfigError, check_choice
 from quadgait_env.frames import to_body_xy, wrap_angle
 from quadgait_env.gait.motion import MotionEngine
@@ -58,10 +58,6 @@ FALL_UPRIGHT = 0.5
 #: ... or the trunk origin outside this band of heights above the floor, m (the ERS-210's;
 #: every robot has its own, `EnvScales.fall_height_m`).
 FALL_HEIGHT_M = ERS210.env.fall_height_m
-
-#: Cells a side of the ERS-210's terrain height field (2.5 cm over ±3 m); other robots keep
-#: the cell size relative to their body length.
-TERRAIN_CELLS = 240
 
 _RENDER_CAMERA = {"type": 1, "elevation": -20.0, "azimuth": 135.0}
 _SENSORS = (("accelerometer", 3), ("gyro", 3), ("joint_angles", 12), ("paw_contacts", 4))
@@ -130,24 +126,21 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         robot = get_robot(cfg.robot).with_servo_speed_scale(cfg.servo_speed_scale)
         #: The robot's scales (fall band, reward scales, camera, terrain size).
         self.scales = robot.env
-        self._terrain_cells, self._length_scale = terrain_grid(robot, TERRAIN_CELLS)
         presets = load_gait_presets(cfg.robot)
         check_choice("preset", cfg.preset, presets)
         preset = presets[cfg.preset]
         self.base_params = preset.params.replace(**dict(cfg.gait_overrides))
         check_params(self.base_params, robot)
-        #: The terrain's height scale, m (bumps, the slope's top, a stair's rise).
-        self.terrain_height_m = (
-            cfg.terrain_height_m
-            if cfg.terrain_height_m is not None
-            else preset.params.step_height_m / 3.0
-        )
+        #: The floor: its kind, height scale (by default a third of the preset's step height)
+        #: and this episode's height map.
+        self.ground = Ground(
+            cfg.terrain, robot, cfg.slope_grade, cfg.terrain_height_range or cfg.terrain_height_m
+            or preset.params.step_height_m / 3.0,
+        )  # fmt: skip
         mjcf = MjcfOptions(
             timestep_s=cfg.physics_dt_s,
             ball=cfg.task is TaskName.KICK,
-            terrain_cells=0 if cfg.terrain == "flat" else self._terrain_cells,
-            terrain_size_m=robot.env.terrain_size_m,
-            terrain_height_m=max(peak_height(cfg.terrain, self.terrain_height_m), 1e-4),
+            **self.ground.mjcf_fields(),
         )
         self.sim = RobotSim(robot, SimOptions(mjcf=mjcf))
         self._nominal = Nominal.of(self.sim)
@@ -171,6 +164,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         entries = [*_SENSORS, *self.controller.obs_entries, *self.task.obs_entries]
         if cfg.privileged_obs:
             entries.append(("trunk_velocity", 3))
+        if cfg.terrain_obs:
+            entries.append(("terrain_heights", 8))
         self.layout = ObservationLayout(entries, cfg.observation_entries)
         #: ``{entry: [indices]}``: the observation's index table.
         self.observation_structure = self.layout.structure()
@@ -259,17 +254,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         """This episode's ground and randomised properties, from its seed (nothing is drawn for
         what the config leaves off, so those episodes stay as they were)."""
         cfg, rng = self.config, self.np_random
-        if cfg.terrain != "flat":
-            heights = height_map(
-                cfg.terrain,
-                rng,
-                self._terrain_cells,
-                self.sim.options.mjcf.terrain_size_m,
-                self.terrain_height_m,
-                cfg.slope_grade,
-                length_scale=self._length_scale,
-            )
-            write_terrain(self.model, heights)
+        self.ground.redraw(self.model, rng)
         ranges = cfg.randomization_ranges
         if any(r is not None for r in ranges):
             self.randomization = draw_randomization(rng, *ranges)
@@ -355,6 +340,10 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         }
         if cfg.privileged_obs:
             values["trunk_velocity"] = self._last_velocity
+        if cfg.terrain_obs:
+            values["terrain_heights"] = self.ground.samples(
+                sim.paw_positions()[:, :2], sim.torso_position()[:2], sim.torso_yaw()
+            )
         obs = self.layout.assemble(values)
         if cfg.obs_noise_std > 0.0:
             s = self.layout.sensor_slice

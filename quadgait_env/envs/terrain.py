@@ -17,7 +17,7 @@ blends in over ``BLEND_M``.
 from __future__ import annotations
 
 import math
-from typing import Final
+from typing import Any, Final
 
 import mujoco
 import numpy as np
@@ -32,9 +32,13 @@ __all__ = [
     "FLAT_RADIUS_M",
     "N_STEPS",
     "TERRAINS",
+    "TERRAIN_CELLS",
+    "Ground",
+    "ground_height",
     "height_map",
     "peak_height",
     "terrain_grid",
+    "terrain_samples",
     "write_terrain",
 ]
 
@@ -50,6 +54,11 @@ BLEND_M: Final = 0.08
 BUMP_M: Final = 0.05
 #: Stairs of the ``steps`` ground, each way.
 N_STEPS: Final = 5
+#: Cells a side of the ERS-210's terrain height field (2.5 cm over ±3 m); other robots keep
+#: the cell size relative to their body length.
+TERRAIN_CELLS: Final = 240
+#: `terrain_samples` looks this many body lengths ahead of each paw.
+AHEAD_BODY_LENGTHS: Final = 0.3
 
 
 def peak_height(kind: str, height_m: float) -> float:
@@ -118,3 +127,99 @@ def write_terrain(model: mujoco.MjModel, heights: FloatArray) -> None:
     top = float(field.size[2])
     start = int(model.hfield_adr[field.id])
     model.hfield_data[start : start + rows * cols] = np.clip(heights / top, 0.0, 1.0).reshape(-1)
+
+
+def ground_height(heights: FloatArray, size_m: float, xy: FloatArray) -> FloatArray:
+    """The ground's height at the world points ``xy`` ((n, 2), m) of the height map ``heights``
+    (`height_map`'s layout over ±``size_m``), bilinear between its grid points (MuJoCo collides
+    with two triangles a cell: on the rough ground of 2.5 cm cells the two differ by 0.2 mm at
+    most); points off the map read its nearest edge."""
+    cells = heights.shape[0] - 1
+    u = np.clip((np.asarray(xy, dtype=np.float64) + size_m) * (cells / (2.0 * size_m)), 0, cells)
+    i = np.minimum(u.astype(np.int64), cells - 1)  # the cell's lower corner (column x, row y)
+    f = u - i
+    (cx, cy), (fx, fy) = i.T, f.T
+    low = heights[cy, cx] * (1.0 - fx) + heights[cy, cx + 1] * fx
+    high = heights[cy + 1, cx] * (1.0 - fx) + heights[cy + 1, cx + 1] * fx
+    return np.asarray(low * (1.0 - fy) + high * fy)
+
+
+def terrain_samples(
+    heights: FloatArray | None,
+    size_m: float,
+    paws_xy: FloatArray,
+    trunk_xy: FloatArray,
+    heading: float,
+    body_length_m: float,
+) -> FloatArray:
+    """(8,) the ground's height under each paw (leg order LF, RF, LH, RH), then
+    `AHEAD_BODY_LENGTHS` body lengths ahead of each along the trunk's ``heading``, relative to
+    the ground under the trunk, m (the observation entry ``terrain_heights``; zeros on flat
+    ground, ``heights`` None)."""
+    if heights is None:
+        return np.zeros(8)
+    ahead = AHEAD_BODY_LENGTHS * body_length_m * np.array([math.cos(heading), math.sin(heading)])
+    points = np.vstack([paws_xy, paws_xy + ahead, trunk_xy[None, :]])
+    z = ground_height(heights, size_m, points)
+    return np.asarray(z[:8] - z[8])
+
+
+class Ground:
+    """An env's floor: its kind, its height scale and this episode's height map.
+
+    Args:
+        kind: one of `TERRAINS`.
+        robot: the robot (the grid and lengths scale with it, `terrain_grid`).
+        grade: the slope's rise over run.
+        height: the height scale, m (bumps' top, the slope's top, a stair's rise), or a
+            (low, high) range to draw it from at each `redraw`.
+    """
+
+    def __init__(
+        self,
+        kind: str,
+        robot: RobotDescription,
+        grade: float,
+        height: float | tuple[float, float],
+    ) -> None:
+        check_choice("terrain", kind, TERRAINS)
+        self.kind, self.grade = kind, grade
+        self.cells, self.length_scale = terrain_grid(robot, TERRAIN_CELLS)
+        self.size_m, self.body_length_m = robot.env.terrain_size_m, robot.body_length_m
+        if isinstance(height, tuple | list):
+            self.height_range: tuple[float, float] | None = (float(height[0]), float(height[1]))
+            height = height[1]
+        else:
+            self.height_range = None
+        #: This episode's height scale, m (before the first draw: a range's top).
+        self.height_m = float(height)
+        #: This episode's height map (`height_map`), None on flat ground.
+        self.heights: FloatArray | None = None
+
+    def mjcf_fields(self) -> dict[str, Any]:
+        """The `MjcfOptions` fields of the height field to compile (none on flat ground; its
+        elevation the highest the ground reaches)."""
+        return {
+            "terrain_cells": 0 if self.kind == "flat" else self.cells,
+            "terrain_size_m": self.size_m,
+            "terrain_height_m": max(peak_height(self.kind, self.height_m), 1e-4),
+        }
+
+    def redraw(self, model: mujoco.MjModel, rng: np.random.Generator) -> None:
+        """This episode's ground from ``rng`` (its height scale first, with a range), written
+        into ``model``; nothing drawn on flat ground."""
+        if self.kind == "flat":
+            return
+        if self.height_range is not None:
+            self.height_m = float(rng.uniform(self.height_range[0], self.height_range[1]))
+        self.heights = height_map(
+            self.kind, rng, self.cells, self.size_m, self.height_m, self.grade,
+            length_scale=self.length_scale,
+        )  # fmt: skip
+        write_terrain(model, self.heights)
+
+    def samples(self, paws_xy: FloatArray, trunk_xy: FloatArray, heading: float) -> FloatArray:
+        """`terrain_samples` of this episode's ground."""
+        return terrain_samples(
+            self.heights, self.size_m, paws_xy, trunk_xy, heading, self.body_length_m
+        )

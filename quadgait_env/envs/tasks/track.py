@@ -20,7 +20,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.envs.config import CommandRanges, TaskName
+from quadgait_env.envs.commands import TRACK_COMMAND_KINDS, CommandRanges
+from quadgait_env.envs.config import TaskName
 from quadgait_env.envs.rewards import RewardTerm, StepState, tracking
 from quadgait_env.envs.robot import RobotSim
 from quadgait_env.envs.tasks.base import Task, alive, fall
@@ -39,16 +40,9 @@ class Command:
     kind: str
 
 
-#: Kinds of command a tracking program draws, each once per block of seven, in random order.
-COMMAND_KINDS = (
-    ("straight", 1),
-    ("fast", 1),
-    ("sideways", 1),
-    ("arc", 1),
-    ("turn", 1),
-    ("slow", 1),
-    ("zero", 1),
-)
+#: Kinds of command a tracking program draws (those of ``command_ranges.kinds``), each once per
+#: block, in random order; (kind, weight) pairs, all weights 1.
+COMMAND_KINDS = tuple((kind, 1) for kind in TRACK_COMMAND_KINDS)
 
 
 def draw_command(
@@ -173,9 +167,10 @@ class TrackTask(Task):
         return tracking(float(s.velocity_b[2] - c[2]), self.sigma_ang)
 
     def reset(self, sim: RobotSim, rng: np.random.Generator) -> None:
-        kinds = [k for k, _ in COMMAND_KINDS]
-        program: list[Command] = []
-        t = 0.0
+        kinds = [k for k, _ in COMMAND_KINDS if k in self.ranges.kinds]
+        held = self.ranges.held_twist
+        program: list[Command] = [] if held is None else [Command(0.0, held, "held")]
+        t = 0.0 if held is None else self.horizon_s
         block: list[str] = []
         while t < self.horizon_s:
             # Every kind once per block, in random order: each episode sees them all early on.
