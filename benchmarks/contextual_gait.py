@@ -11,7 +11,7 @@ search episodes use seeds from 0), whole episodes of the id's length:
 
 - ``constant_cmaes``: the best constant parameter set, CMA-ES on the task's return
   (``train.py --method cmaes``; trials of `SEARCH_EPISODES` whole episodes) from the best
-  preset with a fixed schedule;
+  preset with a fixed schedule (``--fixed-preset``: another);
 - ``seed_schedule``: the paper's schedule, hand-designed (preset ``crawl_seed``);
 - ``hand_tuned_best``: the preset with the highest return on the training seeds 0..2;
 - ``scripted_switch``: a hand-written contextual policy, the ceiling a learner should reach
@@ -318,6 +318,12 @@ def main() -> None:
         help="rough: a flat-ground search run (track's runs/constant_cmaes) to evaluate here too, "
         "as constant_cmaes_flat",
     )
+    parser.add_argument(
+        "--fixed-preset",
+        default=None,
+        help="the preset the CMA-ES searches (constant_cmaes, the learners' origin) start from "
+        "(default: the best-ranked preset with a fixed schedule)",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: tiny budgets (tests)")
     args = parser.parse_args()
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
@@ -328,6 +334,13 @@ def main() -> None:
         args.budget, args.seeds = 400, 2
     if args.budget < 100 or args.seeds < 2:
         parser.error(f"--budget must be >= 100 and --seeds >= 2, got {args.budget}, {args.seeds}")
+    presets = load_gait_presets("ers210")
+    fixed = sorted(n for n, p in presets.items() if p.walker.schedule == "fixed")
+    if args.fixed_preset is not None and args.fixed_preset not in fixed:
+        parser.error(
+            f"--fixed-preset must be a preset with a fixed schedule, got {args.fixed_preset!r}; "
+            f"allowed: {fixed}"
+        )
     env_id = TASKS[args.task]
     out: Path = args.out or Path(f"runs/contextual/{args.task}")
     result_path = out if out.suffix == ".json" else out / "contextual_gait.json"
@@ -346,8 +359,8 @@ def main() -> None:
     policies: dict[str, Policy] = {}
     ranking, ranking_steps = rank_presets(env_id, steps)
     results["preset_ranking"] = ranking
-    presets = load_gait_presets("ers210")
-    fixed_preset = next(n for n, _ in ranking if presets[n].walker.schedule == "fixed")
+    fixed_preset = args.fixed_preset or next(n for n, _ in ranking if n in fixed)
+    results["fixed_preset"] = fixed_preset
     origin_steps = 0
     episodes = 1 if args.smoke else SEARCH_EPISODES
     if any(LEARNERS[m][1] == "contextual" for m in methods if m in LEARNERS):

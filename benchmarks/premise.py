@@ -1,8 +1,10 @@
 """The premise of contextual gait learning, measured: the best fixed gait of each context band.
 
-    python benchmarks/premise.py [--robot ers210 | go1] [--seeds 5] [--smoke] [--out FILE]
+    python benchmarks/premise.py [--robot ers210 | go1] [--seeds 5] [--seed-base 100]
+        [--tuned-trials 80] [--smoke] [--out FILE]
 
-Every hand-tuned preset walks QuadGait-Track-v0 with its gait held (no learning) in each band:
+Every hand-tuned preset, and a gait tuned for each band by CMA-ES (``cmaes_<band>``, with
+``--tuned-trials`` > 0), walks QuadGait-Track-v0 with its gait held (no learning) in each band:
 a command held for the whole episode (zero, slow, fast, turning in place, an arc), and a mid
 command on a changed robot or ground (low or high paw friction, a payload, rough ground). Per
 band and preset: the mean return per second with its 95 % interval over seeds, the tracking
@@ -11,6 +13,14 @@ with the highest return; it is *distinct* when its interval lies above the runne
 bands' best gaits form a *reversal* when each beats the other, beyond both intervals, in its own
 band (the crawl on a zero command, the trot on a fast one): then no fixed gait is best in both.
 If one gait is best in every band, a fixed gait suffices and the task is not contextual.
+
+A band's tuned gait is searched (``train.py --method cmaes``: `TUNED_FIELDS` from the band's
+best preset with a fixed schedule, `TUNED_EPISODES` episodes of the band a trial, on the
+training seeds) on the band itself: its command held (``command_ranges.held_twist``) with its
+robot or ground. Every gait is scored on the held-out seeds from ``--seed-base``, and every
+tuned gait walks every band, so ``tuned_reversals`` says whether the gaits tuned for two bands
+each beat the other in its own (the runs live beside the result file, ``<out>_runs/<band>``,
+and continue where they stopped).
 
 The bands are the ERS-210's; on another robot (``--robot``) the commands scale component-wise
 with its transition programs' twist (`EnvScales.program_twist`), the payload with its mass and
@@ -26,13 +36,16 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+import yaml
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
+from agents.runs import RunDir
+from agents.training import TrainRequest, train
 from quadgait_env.envs.config import EnvConfig
-from quadgait_env.envs.tasks.track import Command
+from quadgait_env.gait.params import TUNABLE_FIELDS
 from quadgait_env.io import write_json_atomic
-from quadgait_env.presets import preset_names
+from quadgait_env.presets import load_gait_presets, preset_names
 from quadgait_env.robots import ERS210, get_robot
 
 #: band -> (held command (vx, vy, ω), extra env keywords).
@@ -48,6 +61,12 @@ BANDS: dict[str, tuple[tuple[float, float, float], dict[str, Any]]] = {
     "payload": ((0.04, 0.0, 0.0), {"payload_kg_range": [0.3, 0.3]}),
     "rough": ((0.04, 0.0, 0.0), {"terrain": "rough", "terrain_height_m": 0.01}),
 }
+
+
+#: The gait fields a band's search tunes (an agent's default ones, as constant_cmaes's).
+TUNED_FIELDS = list(TUNABLE_FIELDS)
+#: Episodes a tuned gait's trial plays.
+TUNED_EPISODES = 2
 
 
 def scaled_band(band: str, robot: str) -> tuple[tuple[float, float, float], dict[str, Any]]:
@@ -71,18 +90,27 @@ def scaled_band(band: str, robot: str) -> tuple[tuple[float, float, float], dict
 
 
 def episode(
-    preset: str, band: str, seed: int, seconds: float, robot: str = "ers210"
+    preset: str,
+    band: str,
+    seed: int,
+    seconds: float,
+    robot: str = "ers210",
+    gait: dict[str, float] | None = None,
 ) -> dict[str, float]:
-    """One episode of ``preset`` holding the band's command."""
+    """One episode of ``preset`` (with the parameters ``gait`` over it) holding the band's
+    command."""
     twist, kwargs = scaled_band(band, robot)
     steps = round(seconds / EnvConfig(robot=robot).agent_dt_s)
     env = gym.make(
-        "QuadGait-Track-v0", robot=robot, preset=preset, max_episode_steps=steps, **kwargs
+        "QuadGait-Track-v0",
+        robot=robot,
+        preset=preset,
+        gait_overrides=gait or {},
+        command_ranges={"held_twist": list(twist)},
+        max_episode_steps=steps,
+        **kwargs,
     )
-    u: Any = env.unwrapped
     env.reset(seed=seed)
-    u.task.program = [Command(0.0, twist, band)]
-    u.task._starts = [0.0]
     action = np.zeros(env.action_space.shape, dtype=np.float32)
     total, velocities, powers, fell, done = 0.0, [], [], False, False
     while not done:
@@ -102,6 +130,30 @@ def episode(
         "power_w": float(np.mean(powers)) if powers else math.nan,
         "fell": float(fell),
     }
+
+
+def tune_band(
+    band: str, preset: str, trials: int, steps: int, run_dir: Path, robot: str
+) -> dict[str, float]:
+    """The gait CMA-ES tunes for ``band`` from ``preset`` in ``trials`` trials of
+    `TUNED_EPISODES` episodes of ``steps`` steps: its `TUNED_FIELDS`, SI units."""
+    twist, kwargs = scaled_band(band, robot)
+    entry = {
+        "n_trials": trials,
+        "episodes": TUNED_EPISODES,
+        "episode_steps": steps,
+        "preset": preset,
+        "objective": "return",
+        "sigma0": 0.3,
+        "fields": TUNED_FIELDS,
+        "env_kwargs": {**kwargs, "command_ranges": {"held_twist": list(twist)}},
+    }
+    config = run_dir.parent / f"{run_dir.name}.search.yml"
+    config.parent.mkdir(parents=True, exist_ok=True)
+    config.write_text(yaml.safe_dump({"QuadGait-Track-v0": entry}, sort_keys=False))
+    train(TrainRequest("cmaes", "QuadGait-Track-v0", run_dir, config=config, robot=robot))
+    params = RunDir(run_dir).best_params()["params"]
+    return {name: float(params[name]) for name in TUNED_FIELDS}
 
 
 def _beats(rows: dict[str, Any], a: str, b: str) -> bool:
@@ -131,12 +183,47 @@ def reversals(bands: dict[str, Any]) -> list[dict[str, Any]]:
     return out
 
 
+def tuned_reversals(bands: dict[str, Any], tuned: list[str]) -> list[dict[str, Any]]:
+    """Pairs of tuned gaits of which each beats the other, beyond both intervals, in the band
+    it was tuned for."""
+    out = []
+    for i, a in enumerate(tuned):
+        for b in tuned[i + 1 :]:
+            band_a, band_b = a.removeprefix("cmaes_"), b.removeprefix("cmaes_")
+            rows_a, rows_b = bands[band_a]["presets"], bands[band_b]["presets"]
+            if _beats(rows_a, a, b) and _beats(rows_b, b, a):
+                gain_a = rows_a[a]["return_per_s"]["mean"] - rows_a[b]["return_per_s"]["mean"]
+                gain_b = rows_b[b]["return_per_s"]["mean"] - rows_b[a]["return_per_s"]["mean"]
+                out.append({"gaits": [a, b], "gains_per_s": [gain_a, gain_b]})
+    return out
+
+
+def evaluate(
+    preset: str, gait: dict[str, float] | None, band: str, args: argparse.Namespace
+) -> dict[str, Any]:
+    """A gait's figures in ``band`` over ``args.seeds`` seeds: each one's mean and interval."""
+    runs = [
+        episode(preset, band, seed, args.seconds, args.robot, gait)
+        for seed in range(args.seed_base, args.seed_base + args.seeds)
+    ]
+    return {key: aggregate([r[key] for r in runs]) for key in runs[0]}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument(
+        "--seed-base", type=int, default=100, help="first evaluation seed (held out)"
+    )
     parser.add_argument("--seconds", type=float, default=12.0, help="episode length, s")
+    parser.add_argument(
+        "--tuned-trials",
+        type=int,
+        default=80,
+        help="CMA-ES trials of each band's tuned gait (0: the presets only)",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: 2 bands, 2 presets")
     parser.add_argument("--robot", default="ers210", help="robot name (ers210, go1)")
     parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
@@ -147,27 +234,46 @@ def main() -> None:
     bands = list(BANDS)
     if args.smoke:
         presets, bands, args.seeds, args.seconds = presets[:2], bands[:2], 2, 9.0
-    if args.seeds < 2 or args.seconds < 9.0:
-        parser.error("--seeds must be >= 2 and --seconds >= 9")
+        args.tuned_trials = min(args.tuned_trials, 2)
+    if args.seeds < 2 or args.seconds < 9.0 or args.tuned_trials < 0:
+        parser.error("--seeds must be >= 2, --seconds >= 9 and --tuned-trials >= 0")
     results: dict[str, Any] = {
         "robot": args.robot,
         "seeds": args.seeds,
+        "seed_base": args.seed_base,
         "seconds": args.seconds,
         "bands": {},
     }
+    steps = round(args.seconds / EnvConfig(robot=args.robot).agent_dt_s)
+    rows: dict[str, dict[str, Any]] = {band: {} for band in bands}
     for band in bands:
-        rows = {}
         for preset in presets:
-            runs = [
-                episode(preset, band, seed, args.seconds, args.robot) for seed in range(args.seeds)
-            ]
-            rows[preset] = {key: aggregate([r[key] for r in runs]) for key in runs[0]}
-        ranked = sorted(rows, key=lambda p: rows[p]["return_per_s"]["mean"], reverse=True)
-        best, second = rows[ranked[0]]["return_per_s"], rows[ranked[1]]["return_per_s"]
+            rows[band][preset] = evaluate(preset, None, band, args)
+    results["tuned"] = {}
+    if args.tuned_trials:
+        fixed = {
+            n for n, p in load_gait_presets(args.robot).items() if p.walker.schedule == "fixed"
+        }
+        for band in bands:
+            start = max(
+                (p for p in presets if p in fixed),
+                key=lambda p: rows[band][p]["return_per_s"]["mean"],
+            )
+            run_dir = args.out.parent / f"{args.out.stem}_runs" / band
+            gait = tune_band(band, start, args.tuned_trials, steps, run_dir, args.robot)
+            results["tuned"][f"cmaes_{band}"] = {"band": band, "preset": start, "params": gait}
+            print(f"tuned for {band} from {start}: {gait}", flush=True)
+        for name, tuned in results["tuned"].items():
+            for band in bands:
+                rows[band][name] = evaluate(tuned["preset"], tuned["params"], band, args)
+    for band in bands:
+        ranked = sorted(rows[band], key=lambda p: rows[band][p]["return_per_s"]["mean"])[::-1]
+        best, second = rows[band][ranked[0]]["return_per_s"], rows[band][ranked[1]]["return_per_s"]
         distinct = best["mean"] - best["ci95"] > second["mean"] + second["ci95"]
-        results["bands"][band] = {"presets": rows, "best": ranked[0], "distinct": distinct}
+        results["bands"][band] = {"presets": rows[band], "best": ranked[0], "distinct": distinct}
         summary = ", ".join(
-            f"{p} {rows[p]['return_per_s']['mean']:.2f}±{rows[p]['return_per_s']['ci95']:.2f}"
+            f"{p} {rows[band][p]['return_per_s']['mean']:.2f}"
+            f"±{rows[band][p]['return_per_s']['ci95']:.2f}"
             for p in ranked
         )
         print(f"{band:<14} best {ranked[0]:<11} (distinct: {distinct}): {summary}", flush=True)
@@ -175,6 +281,9 @@ def main() -> None:
     results["distinct_best_gaits"] = sorted(bests)
     print(f"distinct best gaits over the bands: {sorted(bests)}")
     results["reversals"] = reversals(results["bands"])
+    results["tuned_reversals"] = tuned_reversals(results["bands"], list(results["tuned"]))
+    for r in results["tuned_reversals"]:
+        print(f"tuned reversal: {r['gaits'][0]} and {r['gaits'][1]} each win their own band")
     for r in results["reversals"]:
         a, b = r["gaits"]
         first, second = r["first_wins_in"], r["second_wins_in"]

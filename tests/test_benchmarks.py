@@ -23,7 +23,7 @@ KEYS = {
     "motion_figures.py": {"knock_overs", "kicks", "false_falls"},
     "walk_figures.py": {"straight", "program", "turning", "spread", "tick_cost"},
     "seed_schedule.py": {"crawl", "crawl_seed"},
-    "premise.py": {"bands", "distinct_best_gaits", "reversals"},
+    "premise.py": {"bands", "distinct_best_gaits", "reversals", "tuned", "tuned_reversals"},
     "tune_program_preset.py": {"wide", "narrow", "finalists", "best"},
     "robot_costs.py": {"walker_tick", "env_overhead"},
     "contextual_gait.py": {"task", "budget", "methods", "preset_ranking", "paired"},

@@ -228,3 +228,13 @@ def test_the_paired_comparison_differences_the_same_episodes() -> None:
     # Differences 1, -1, 3: sd 2, t(2) 4.303, so 4.303 * 2 / sqrt(3).
     assert diff["difference_ci95"] == pytest.approx(4.303 * 2.0 / np.sqrt(3.0), rel=1e-3)
     assert (diff["wins"], diff["episodes"]) == (2, 3)
+
+
+def test_the_contextual_benchmark_refuses_a_fixed_preset_without_a_fixed_schedule() -> None:
+    script = str(ROOT / "benchmarks" / "contextual_gait.py")
+    done = subprocess.run(
+        [sys.executable, script, "--fixed-preset", "crawl_seed"], capture_output=True, text=True
+    )
+    assert done.returncode == 2
+    assert "--fixed-preset must be a preset with a fixed schedule, got 'crawl_seed'" in done.stderr
+    assert "'trot'" in done.stderr  # the allowed ones are listed
