@@ -32,6 +32,7 @@ KEYS = {
     "adversarial.py": {"minutes", "bang_bang_share", "walker_overrides", "presets"},
     "robustness.py": {"robot", "seeds", "friction_range", "trunk_mass_scale_range", "presets"},
     "gait_switch.py": {"seeds", "episode_steps", "programs", "contexts"},
+    "terrain_context.py": {"top_m", "seeds", "gaits", "policies"},
 }
 
 #: Benchmarks run once more on the second robot.
