@@ -13,12 +13,13 @@ drawn from its seed, from flat to ``top`` (the presets' step height), which a po
 roughest (bumps to ``top``, from crawl_fast) and ``mixed_gait`` on the task itself (from
 crawl_fast: the best fixed gait for it, the baseline). The policies, all on one env set-up (the
 crawl_fast walker, absolute gait actions and the pattern action: a gait is its six fields and
-its pattern): each gait held, and ``terrain_switch``, the flat gait until the ``terrain_heights``
-samples show a bump of `SWITCH_BUMP_M` or more, then the mixed gait for the rest of the episode
-(it reads the observation, not the drawn height: the baseline with a flat-ground specialist). Per policy: the mean return with its 95 %
-interval and falls over the held-out seeds, the same on the episodes below and above half of
-``top``, and each policy's paired difference to ``mixed_gait`` (the same episodes). The runs
-live beside the result file (``<out>_runs/<gait>``) and continue where they stopped.
+its pattern): each gait held, and ``terrain_switch``, the flat gait until the
+``terrain_heights`` samples show a bump of `SWITCH_BUMP_M` or more, then the mixed gait for the
+rest of the episode (it reads the observation, not the drawn height: the baseline with a
+flat-ground specialist). Per policy: the mean return with its 95 % interval and falls over the
+held-out seeds, the same on the episodes below and above half of ``top``, and each policy's
+paired difference to ``mixed_gait`` (the same episodes). The runs live beside the result file
+(``<out>_runs/<gait>``) and continue where they stopped.
 """
 
 from __future__ import annotations
@@ -95,15 +96,15 @@ def gait_action(params: dict[str, Any]) -> npt.NDArray[np.float32]:
 
 
 def switch_act(
-    flat: npt.NDArray[np.float32], rough: npt.NDArray[np.float32], index: list[int]
+    flat: npt.NDArray[np.float32], bumpy: npt.NDArray[np.float32], index: list[int]
 ) -> Callable[[npt.NDArray[np.float32]], npt.NDArray[np.float32]]:
-    """A fresh terrain switch (one per episode: it latches): ``flat`` until a terrain sample
-    reaches `SWITCH_BUMP_M`, ``rough`` from then on."""
+    """A fresh terrain switch (one per episode: it latches): action ``flat`` until a terrain
+    sample (observation entries ``index``) reaches `SWITCH_BUMP_M`, ``bumpy`` from then on."""
     seen = [False]
 
     def act(obs: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
         seen[0] = seen[0] or float(np.max(np.abs(obs[index]))) >= SWITCH_BUMP_M
-        return rough if seen[0] else flat
+        return bumpy if seen[0] else flat
 
     return act
 
