@@ -164,6 +164,12 @@ def test_bad_ranges_name_the_field(kwargs: dict, message: str) -> None:
         gym.make("QuadGait-Track-v0", **kwargs)
 
 
+def test_a_zero_terrain_height_is_flat_ground() -> None:
+    env = gym.make("QuadGait-Track-v0", terrain="rough", terrain_height_m=0.0)
+    env.reset(seed=0)
+    assert env.unwrapped.ground.height_m == 0.0 and np.all(_heights(env) == 0.0)
+
+
 def test_a_drawn_terrain_height_is_a_context_of_the_episode() -> None:
     env = gym.make("QuadGait-Track-v0", terrain="rough", terrain_height_range=(0.0, 0.012))
     u = env.unwrapped

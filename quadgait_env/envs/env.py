@@ -133,10 +133,12 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         check_params(self.base_params, robot)
         #: The floor: its kind, height scale (by default a third of the preset's step height)
         #: and this episode's height map.
+        height = preset.params.step_height_m / 3.0
+        if cfg.terrain_height_m is not None:
+            height = cfg.terrain_height_m
         self.ground = Ground(
-            cfg.terrain, robot, cfg.slope_grade, cfg.terrain_height_range or cfg.terrain_height_m
-            or preset.params.step_height_m / 3.0,
-        )  # fmt: skip
+            cfg.terrain, robot, cfg.slope_grade, cfg.terrain_height_range or height
+        )
         mjcf = MjcfOptions(
             timestep_s=cfg.physics_dt_s,
             ball=cfg.task is TaskName.KICK,
