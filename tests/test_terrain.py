@@ -7,7 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from quadgait_env.envs.terrain import FLAT_RADIUS_M, ground_height, height_map
+from quadgait_env.envs.terrain import FLAT_RADIUS_M, SCAN_POINTS, ground_height, height_map
 from quadgait_env.errors import ConfigError
 
 
@@ -189,7 +189,8 @@ def test_terrain_heights_read_the_ground_under_and_ahead_of_the_paws() -> None:
     flat = gym.make("QuadGait-Track-v0", terrain_obs=True)
     obs, _ = flat.reset(seed=0)
     index = flat.unwrapped.observation_structure["terrain_heights"]
-    assert len(index) == 8 and np.all(obs[index] == 0.0)
+    scan_index = flat.unwrapped.observation_structure["terrain_scan"]
+    assert len(index) == 8 and np.all(obs[index] == 0.0) and np.all(obs[scan_index] == 0.0)
     assert "terrain_heights" not in gym.make("QuadGait-Track-v0").unwrapped.observation_structure
     env = gym.make("QuadGait-Rough-v0", terrain_obs=True, terrain_height_m=0.012)
     u = env.unwrapped
@@ -206,6 +207,20 @@ def test_terrain_heights_read_the_ground_under_and_ahead_of_the_paws() -> None:
         u.ground.heights, size, trunk[None, :]
     )
     np.testing.assert_allclose(obs[index][:4], expected, atol=1e-6)  # float32
+    # The scan: half a body length around the trunk in its heading frame (forward, left).
+    scan = u.observation_structure["terrain_scan"]
+    yaw, half = sim.torso_yaw(), 0.5 * sim.robot.body_length_m
+    ahead = trunk + half * np.array([np.cos(yaw), np.sin(yaw)])
+    left = trunk + half * np.array([-np.sin(yaw), np.cos(yaw)])
+    z0 = ground_height(u.ground.heights, size, trunk[None, :])[0]
+    got = dict(zip(SCAN_POINTS, obs[scan], strict=True))
+    assert got[(0.5, 0.0)] == pytest.approx(
+        ground_height(u.ground.heights, size, ahead[None, :])[0] - z0, abs=1e-6
+    )
+    assert got[(0.0, 0.5)] == pytest.approx(
+        ground_height(u.ground.heights, size, left[None, :])[0] - z0, abs=1e-6
+    )
+    assert env.observation_space.contains(obs)
     assert np.ptp(np.array(seen)) > 0.003  # the bumps show
     # The interpolated map is the ground MuJoCo collides with: a ray dropped at random points
     # meets it within a fraction of a millimetre (MuJoCo triangulates each cell).

@@ -129,8 +129,9 @@ class EnvConfig:
         terrain_height_range: (low, high): instead of ``terrain_height_m``, the height scale
             drawn at each reset from the episode's seed (a low of 0 allows nearly flat
             episodes): the ground is then a context of the episode, read with ``terrain_obs``.
-        terrain_obs: add the observation entry ``terrain_heights``: the ground's height under
-            each paw and ahead of it (`quadgait_env.envs.terrain.terrain_samples`).
+        terrain_obs: add the observation entries ``terrain_heights``, the ground's height under
+            each paw and ahead of it (`quadgait_env.envs.terrain.terrain_samples`), and
+            ``terrain_scan``, around the trunk (`quadgait_env.envs.terrain.terrain_scan`).
         slope_grade: rise over run of the ``"slope"`` ground.
         friction_range: (low, high) paw and floor friction drawn at each reset (None: the
             model's 1.0).

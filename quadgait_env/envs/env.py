@@ -167,7 +167,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if cfg.privileged_obs:
             entries.append(("trunk_velocity", 3))
         if cfg.terrain_obs:
-            entries.append(("terrain_heights", 8))
+            entries += [("terrain_heights", 8), ("terrain_scan", 8)]
         self.layout = ObservationLayout(entries, cfg.observation_entries)
         #: ``{entry: [indices]}``: the observation's index table.
         self.observation_structure = self.layout.structure()
@@ -343,9 +343,11 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if cfg.privileged_obs:
             values["trunk_velocity"] = self._last_velocity
         if cfg.terrain_obs:
+            trunk, heading = sim.torso_position()[:2], sim.torso_yaw()
             values["terrain_heights"] = self.ground.samples(
-                sim.paw_positions()[:, :2], sim.torso_position()[:2], sim.torso_yaw()
+                sim.paw_positions()[:, :2], trunk, heading
             )
+            values["terrain_scan"] = self.ground.scan(trunk, heading)
         obs = self.layout.assemble(values)
         if cfg.obs_noise_std > 0.0:
             s = self.layout.sensor_slice

@@ -21,6 +21,7 @@ which has a free-running clock instead; task entries depend on the task):
 | ``goal_b`` | 2 | Kick: the goal direction in the heading frame (unit) |
 | ``trunk_velocity`` | 3 | with ``privileged_obs``: measured mean (vx, vy, ω) over the last step |
 | ``terrain_heights`` | 8 | with ``terrain_obs``: the ground under each paw, then ahead of each, m |
+| ``terrain_scan`` | 8 | with ``terrain_obs``: the ground in a ring around the trunk, m |
 
 All entries are finite float32 copies, clipped to the bounds of the observation space
 (`ENTRY_BOUNDS`, far outside what a walking robot produces). Sensor entries (the first four) get
@@ -59,6 +60,7 @@ ENTRY_BOUNDS: dict[str, tuple[float, float]] = {
     "goal_b": (-1.0, 1.0),
     "trunk_velocity": (-5.0, 5.0),
     "terrain_heights": (-5.0, 5.0),
+    "terrain_scan": (-5.0, 5.0),
 }
 
 

@@ -39,6 +39,7 @@ __all__ = [
     "peak_height",
     "terrain_grid",
     "terrain_samples",
+    "terrain_scan",
     "write_terrain",
 ]
 
@@ -59,6 +60,11 @@ N_STEPS: Final = 5
 TERRAIN_CELLS: Final = 240
 #: `terrain_samples` looks this many body lengths ahead of each paw.
 AHEAD_BODY_LENGTHS: Final = 0.3
+#: `terrain_scan`'s points around the trunk, in body lengths (forward, left) in its heading
+#: frame: a ring of eight at half a body length.
+SCAN_POINTS: Final = tuple(
+    (0.5 * dx, 0.5 * dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if (dx, dy) != (0, 0)
+)
 
 
 def peak_height(kind: str, height_m: float) -> float:
@@ -164,6 +170,26 @@ def terrain_samples(
     return np.asarray(z[:8] - z[8])
 
 
+def terrain_scan(
+    heights: FloatArray | None,
+    size_m: float,
+    trunk_xy: FloatArray,
+    heading: float,
+    body_length_m: float,
+) -> FloatArray:
+    """(8,) the ground's height at `SCAN_POINTS` around the trunk (in its heading frame),
+    relative to the ground under the trunk, m (the observation entry ``terrain_scan``: unlike
+    `terrain_samples` it does not follow the paws through a stride, so it changes only as the
+    trunk moves; zeros on flat ground, ``heights`` None)."""
+    if heights is None:
+        return np.zeros(len(SCAN_POINTS))
+    c, s = math.cos(heading), math.sin(heading)
+    local = body_length_m * np.array(SCAN_POINTS)
+    world = trunk_xy + local @ np.array([[c, s], [-s, c]])
+    z = ground_height(heights, size_m, np.vstack([world, trunk_xy[None, :]]))
+    return np.asarray(z[:-1] - z[-1])
+
+
 class Ground:
     """An env's floor: its kind, its height scale and this episode's height map.
 
@@ -223,3 +249,7 @@ class Ground:
         return terrain_samples(
             self.heights, self.size_m, paws_xy, trunk_xy, heading, self.body_length_m
         )
+
+    def scan(self, trunk_xy: FloatArray, heading: float) -> FloatArray:
+        """`terrain_scan` of this episode's ground."""
+        return terrain_scan(self.heights, self.size_m, trunk_xy, heading, self.body_length_m)
