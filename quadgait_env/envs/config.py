@@ -264,11 +264,10 @@ class EnvConfig:
                 check_choice("observation entry", name, ENTRY_BOUNDS)
             object.__setattr__(self, "observation_entries", tuple(names))
         check_choice("terrain", self.terrain, ("flat", "rough", "slope", "steps"))
+        highest = 0.5 * get_robot(self.robot).gait_bounds["body_height_m"][1]
         if self.terrain_height_m is not None:
-            highest = 0.5 * get_robot(self.robot).gait_bounds["body_height_m"][1]
             check_in_range("terrain_height_m", self.terrain_height_m, 0.0, highest)
         if self.terrain_height_range is not None:
-            highest = 0.5 * get_robot(self.robot).gait_bounds["body_height_m"][1]
             drawn = _check_range("terrain_height_range", self.terrain_height_range, 0.0, highest)
             object.__setattr__(self, "terrain_height_range", drawn)
             if self.terrain == "flat" or self.terrain_height_m is not None:

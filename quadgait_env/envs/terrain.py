@@ -165,9 +165,7 @@ def terrain_samples(
     if heights is None:
         return np.zeros(8)
     ahead = AHEAD_BODY_LENGTHS * body_length_m * np.array([math.cos(heading), math.sin(heading)])
-    points = np.vstack([paws_xy, paws_xy + ahead, trunk_xy[None, :]])
-    z = ground_height(heights, size_m, points)
-    return np.asarray(z[:8] - z[8])
+    return _above_trunk(heights, size_m, np.vstack([paws_xy, paws_xy + ahead]), trunk_xy)
 
 
 def terrain_scan(
@@ -185,8 +183,14 @@ def terrain_scan(
         return np.zeros(len(SCAN_POINTS))
     c, s = math.cos(heading), math.sin(heading)
     local = body_length_m * np.array(SCAN_POINTS)
-    world = trunk_xy + local @ np.array([[c, s], [-s, c]])
-    z = ground_height(heights, size_m, np.vstack([world, trunk_xy[None, :]]))
+    return _above_trunk(heights, size_m, trunk_xy + local @ np.array([[c, s], [-s, c]]), trunk_xy)
+
+
+def _above_trunk(
+    heights: FloatArray, size_m: float, points_xy: FloatArray, trunk_xy: FloatArray
+) -> FloatArray:
+    """The ground's height at ``points_xy`` less its height under ``trunk_xy``, m."""
+    z = ground_height(heights, size_m, np.vstack([points_xy, trunk_xy[None, :]]))
     return np.asarray(z[:-1] - z[-1])
 
 

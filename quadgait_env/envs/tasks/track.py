@@ -167,12 +167,12 @@ class TrackTask(Task):
         return tracking(float(s.velocity_b[2] - c[2]), self.sigma_ang)
 
     def reset(self, sim: RobotSim, rng: np.random.Generator) -> None:
-        kinds = [k for k, _ in COMMAND_KINDS if k in self.ranges.kinds]
+        kinds = list(self.ranges.kinds)  # in `COMMAND_KINDS`' order (`CommandRanges`)
         held = self.ranges.held_twist
         program: list[Command] = [] if held is None else [Command(0.0, held, "held")]
-        t = 0.0 if held is None else self.horizon_s
+        t = 0.0
         block: list[str] = []
-        while t < self.horizon_s:
+        while held is None and t < self.horizon_s:
             # Every kind once per block, in random order: each episode sees them all early on.
             if not block:
                 block = [str(k) for k in rng.permutation(kinds)]
