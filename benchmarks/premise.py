@@ -37,11 +37,11 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import yaml
+from contextual_gait import search  # the benchmark beside this one
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
 from agents.runs import RunDir
-from agents.training import TrainRequest, train
 from quadgait_env.envs.config import EnvConfig
 from quadgait_env.gait.params import TUNABLE_FIELDS
 from quadgait_env.io import write_json_atomic
@@ -136,22 +136,21 @@ def tune_band(
     band: str, preset: str, trials: int, steps: int, run_dir: Path, robot: str
 ) -> dict[str, float]:
     """The gait CMA-ES tunes for ``band`` from ``preset`` in ``trials`` trials of
-    `TUNED_EPISODES` episodes of ``steps`` steps: its `TUNED_FIELDS`, SI units."""
+    `TUNED_EPISODES` episodes of ``steps`` steps (`contextual_gait.search`): its
+    `TUNED_FIELDS`, SI units."""
     twist, kwargs = scaled_band(band, robot)
     entry = {
-        "n_trials": trials,
-        "episodes": TUNED_EPISODES,
         "episode_steps": steps,
-        "preset": preset,
         "objective": "return",
         "sigma0": 0.3,
         "fields": TUNED_FIELDS,
-        "env_kwargs": {**kwargs, "command_ranges": {"held_twist": list(twist)}},
+        "env_kwargs": {**kwargs, "robot": robot, "command_ranges": {"held_twist": list(twist)}},
     }
     config = run_dir.parent / f"{run_dir.name}.search.yml"
     config.parent.mkdir(parents=True, exist_ok=True)
     config.write_text(yaml.safe_dump({"QuadGait-Track-v0": entry}, sort_keys=False))
-    train(TrainRequest("cmaes", "QuadGait-Track-v0", run_dir, config=config, robot=robot))
+    budget = trials * TUNED_EPISODES * steps
+    search(config, "QuadGait-Track-v0", preset, budget, run_dir, TUNED_EPISODES)
     params = RunDir(run_dir).best_params()["params"]
     return {name: float(params[name]) for name in TUNED_FIELDS}
 

@@ -110,19 +110,15 @@ def switch_act(
 
 
 def episodes(
-    make: Callable[[], Policy], seeds: list[int], steps: int, top: float
+    make: Callable[[], Policy], seeds: list[int], heights: list[float], steps: int, top: float
 ) -> dict[str, Any]:
-    """A policy's figures over ``seeds`` (a fresh one per episode), and by drawn height."""
-    returns, falls, heights = [], [], []
+    """A policy's figures over ``seeds`` (a fresh one per episode, whose bumps reach
+    ``heights``), and by drawn height."""
+    returns, falls = [], []
     for seed in seeds:
-        policy = make()
-        metrics, _ = run_episode(policy, ENV_ID, seed, steps)
+        metrics, _ = run_episode(make(), ENV_ID, seed, steps)
         returns.append(metrics["episode_return"])
         falls.append(metrics["fall_rate"])
-        probe: Any = gym.make(ENV_ID, **policy.env_kwargs).unwrapped
-        probe.reset(seed=seed)
-        heights.append(probe.ground.height_m)
-        probe.close()
     r, h = np.array(returns), np.array(heights)
     low, high = r[h < top / 2.0], r[h >= top / 2.0]
     return {
@@ -159,10 +155,14 @@ def main() -> None:
         actions[name] = gait_action(found[name]["params"])
         print(f"{name}: {found[name]['score']:.1f} on its training episodes", flush=True)
     kwargs = {**ENV_KWARGS, "terrain_height_range": [0.0, args.top]}
+    seeds = list(range(args.seed_base, args.seed_base + args.seeds))
     probe: Any = gym.make(ENV_ID, **kwargs).unwrapped
     index = list(probe.observation_structure["terrain_heights"])
+    heights = []  # each episode's bump height: the env draws it at the seed's reset
+    for seed in seeds:
+        probe.reset(seed=seed)
+        heights.append(probe.ground.height_m)
     probe.close()
-    seeds = list(range(args.seed_base, args.seed_base + args.seeds))
 
     def held(action: npt.NDArray[np.float32]) -> Callable[[], Policy]:
         return lambda: Policy("held", "search", kwargs, lambda obs: action)
@@ -181,7 +181,7 @@ def main() -> None:
         "policies": {},
     }
     for name, make in makers.items():
-        entry = episodes(make, seeds, steps, args.top)
+        entry = episodes(make, seeds, heights, steps, args.top)
         results["policies"][name] = entry
         r = entry["return"]
         print(f"{name:<15} {r['mean']:8.1f} ± {r['ci95']:.1f}, falls {entry['falls']}", flush=True)
