@@ -134,6 +134,12 @@ def make_model(config: RLConfig, venv: Any, seed: int, tensorboard_log: Path | N
     # SB3 seeds the env with the model's own seed (the first episodes would be seeds 0, 1, ...:
     # the evaluation's); the first reset of training takes the training seeds again.
     venv.seed(TRAINING_SEED_BASE + seed)
+    if tensorboard_log is None:
+        # SB3's own default logger writes an empty ``SB3-<date>`` folder into the temp
+        # directory at every ``learn``; a model without a log folder logs nowhere instead.
+        from stable_baselines3.common.logger import Logger
+
+        model.set_logger(Logger(folder=None, output_formats=[]))
     return model
 
 

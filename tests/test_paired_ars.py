@@ -56,3 +56,16 @@ def test_paired_ars_refuses_several_envs() -> None:
     with pytest.raises(ConfigError, match="n_envs 1"):
         model.learn(80)
     venv.close()
+
+
+def test_a_model_without_a_log_folder_writes_nothing_to_the_temp_directory(
+    tmp_path: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import tempfile
+
+    monkeypatch.delenv("SB3_LOGDIR", raising=False)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    model = make_model(_config(), make_vec_env(_config(), 0), 0, None)
+    model.learn(80)
+    assert model.num_timesteps >= 80
+    assert list(tmp_path.iterdir()) == []
