@@ -217,6 +217,8 @@ class EpisodeLog:
     command: list[FloatArray] = field(default_factory=list)
     velocity: list[FloatArray] = field(default_factory=list)
     kind: list[str] = field(default_factory=list)
+    #: The reward of each step.
+    reward: list[float] = field(default_factory=list)
     position: list[FloatArray] = field(default_factory=list)
     planned: list[FloatArray] = field(default_factory=list)
     stitch_positions: list[FloatArray] = field(default_factory=list)
@@ -271,6 +273,7 @@ def run_episode(
         log.command.append(np.asarray(info["command"], dtype=np.float64))
         log.velocity.append(np.asarray(info["trunk_velocity"], dtype=np.float64))
         log.kind.append(str(info.get("command_kind", "normal")))
+        log.reward.append(float(reward))
         if "window_error" in info:
             log.window_error.append(np.asarray(info["window_error"], dtype=np.float64))
         log.position.append(pos)

@@ -1,7 +1,7 @@
 """Learning that pays: gait-parameter policies against the best fixed gaits, same budget and seeds.
 
     python benchmarks/contextual_gait.py --task track|rough [--budget STEPS] [--seeds N]
-        [--seed-base K] [--methods a,b,...] [--out DIR] [--smoke]
+        [--seed-base K] [--methods a,b,...] [--train-seed S] [--out DIR] [--smoke]
 
 Every method gets the same environment-step budget (and a learner at most ``--time-limit-min``
 minutes of training, the issue's 30: one stopped by it is evaluated where it stopped, its steps
@@ -32,13 +32,15 @@ With ``--flat-run`` (on rough) a flat-ground search's gait is evaluated too, as
 ``constant_cmaes_flat``: the fixed gait tuned on flat ground. It writes
 ``DIR/contextual_gait.json`` (``{"task", "budget", "methods": {name: {"return_mean",
 "return_ci95", "tracking_rmse_vx", "tracking_rmse_vy", "tracking_rmse_omega", "fall_rate",
-"cost_of_transport", "env_steps", "wall_time_s", ...}}, "best_learned", "paired"}``, the
-last the best learned method's per-episode return differences against each fixed method on the
-same seeds) and ``DIR/schedule.png``: the gait the best learned policy walks (β, cycle time,
-step height, pattern) over the commanded speed, beside the seed's schedule. Runs live in
-``DIR/runs/<method>`` and continue where they stopped (rerun the same command after an
-interruption). ``--smoke`` trains every method for a few
-hundred steps on short episodes (seconds; the test suite runs it).
+"cost_of_transport", "env_steps", "wall_time_s", "reward_per_step_by_kind", "steps_by_kind",
+...}}, "best_learned", "paired"}``: the mean reward per step under each kind of command (where a
+method makes and loses its return; the steps each kind held over all the seeds), and the best
+learned method's per-episode return differences against each fixed method on the same seeds) and
+``DIR/schedule.png``: the gait the best learned policy walks (β, cycle time, step height,
+pattern) over the commanded speed, beside the seed's schedule. Runs live in ``DIR/runs/<method>``
+and continue where they stopped (rerun the same command after an interruption); ``--train-seed``
+trains the learners again from another seed (the searches and held-out seeds stay). ``--smoke``
+trains every method for a few hundred steps on short episodes (seconds; the test suite runs it).
 """
 
 from __future__ import annotations
@@ -183,12 +185,20 @@ def learning_steps(remaining: int, every: int, episode_steps: int) -> int:
 
 def evaluate(policy: Policy, env_id: str, seeds: list[int], steps: int) -> dict[str, Any]:
     """The policy's figures over ``seeds``: each metric's mean and 95 % interval."""
-    runs = [run_episode(policy, env_id, seed, steps)[0] for seed in seeds]
+    episodes = [run_episode(policy, env_id, seed, steps) for seed in seeds]
+    runs = [metrics for metrics, _ in episodes]
     returns = aggregate([r["episode_return"] for r in runs])
+    # Where the return is made and lost: the mean reward per step under each kind of command.
+    by_kind: dict[str, list[float]] = {}
+    for _, log in episodes:
+        for kind, reward in zip(log.kind, log.reward, strict=True):
+            by_kind.setdefault(kind, []).append(reward)
     out: dict[str, Any] = {
         "return_mean": returns["mean"],
         "return_ci95": returns["ci95"],
         "returns": returns["values"],
+        "reward_per_step_by_kind": {k: float(np.mean(v)) for k, v in sorted(by_kind.items())},
+        "steps_by_kind": {k: len(v) for k, v in sorted(by_kind.items())},
     }
     for name in FIGURES:
         agg = aggregate([r[name] for r in runs])
@@ -324,6 +334,14 @@ def main() -> None:
         help="the preset the CMA-ES searches (constant_cmaes, the learners' origin) start from "
         "(default: the best-ranked preset with a fixed schedule)",
     )
+    parser.add_argument(
+        "--train-seed",
+        type=int,
+        default=0,
+        help="the learners' training seed (their networks, exploration and training episodes; "
+        "the searches and the held-out seeds stay the same): another seed measures the spread "
+        "of a learner over its training runs",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: tiny budgets (tests)")
     args = parser.parse_args()
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
@@ -352,6 +370,7 @@ def main() -> None:
         "task": args.task,
         "env_id": env_id,
         "budget": args.budget,
+        "train_seed": args.train_seed,
         "seeds": seeds,
         "episode_steps": steps,
         "methods": {},
@@ -391,7 +410,7 @@ def main() -> None:
             spent = origin_steps if variant == "contextual" else 0
             every = 200 if args.smoke else EVAL_FREQ
             request = TrainRequest(
-                algo, env_id, run_dir, config=configs[algo], variant=variant,
+                algo, env_id, run_dir, config=configs[algo], variant=variant, seed=args.train_seed,
                 total_timesteps=learning_steps(args.budget - spent, every, episodes * steps),
                 time_limit_s=60.0 * args.time_limit_min,
                 eval_freq=every, eval_episodes=episodes, eval_episode_steps=steps,

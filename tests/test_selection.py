@@ -3,6 +3,7 @@ the best one as the run's model, its steps charged, a kill at any moment survive
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -19,6 +20,7 @@ from agents.config import TRAINING_SEED_BASE
 from agents.evaluation import load_run, run_episode
 from agents.runs import RunDir
 from agents.training import TrainRequest, train
+from quadgait_env.envs.commands import TRACK_COMMAND_KINDS
 from quadgait_env.errors import ConfigError, QuadGaitError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -238,3 +240,18 @@ def test_the_contextual_benchmark_refuses_a_fixed_preset_without_a_fixed_schedul
     assert done.returncode == 2
     assert "--fixed-preset must be a preset with a fixed schedule, got 'crawl_seed'" in done.stderr
     assert "'trot'" in done.stderr  # the allowed ones are listed
+
+
+def test_the_contextual_benchmark_splits_each_return_by_command_kind(tmp_path: Path) -> None:
+    script = str(ROOT / "benchmarks" / "contextual_gait.py")
+    out = tmp_path / "result.json"
+    command = [sys.executable, script, "--smoke", "--methods", "seed_schedule,hand_tuned_best"]
+    done = subprocess.run([*command, "--out", str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
+    result = json.loads(out.read_text())
+    for entry in result["methods"].values():
+        per_step, steps = entry["reward_per_step_by_kind"], entry["steps_by_kind"]
+        assert set(per_step) == set(steps) and set(per_step) <= {*TRACK_COMMAND_KINDS}
+        assert sum(steps.values()) == len(result["seeds"]) * result["episode_steps"]
+        total = sum(per_step[k] * steps[k] for k in steps) / len(result["seeds"])
+        assert total == pytest.approx(entry["return_mean"], rel=1e-9)
