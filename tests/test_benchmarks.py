@@ -33,6 +33,7 @@ KEYS = {
     "robustness.py": {"robot", "seeds", "friction_range", "trunk_mass_scale_range", "presets"},
     "gait_switch.py": {"seeds", "episode_steps", "programs", "contexts"},
     "terrain_context.py": {"top_m", "seeds", "gaits", "policies"},
+    "trot_starts.py": {"robot", "seeds", "friction_range", "cases"},
 }
 
 #: Benchmarks run once more on the second robot.
@@ -43,6 +44,7 @@ ROBOT_RUNS = [
     "learning_efficiency.py",
     "servo_figures.py",
     "robustness.py",
+    "trot_starts.py",
 ]
 
 

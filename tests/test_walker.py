@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import math
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
+import quadgait_env  # noqa: F401  (registers the ids)
 from quadgait_env.errors import ConfigError, QuadGaitError
+from quadgait_env.gait.legs import start_phase
 from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
 from quadgait_env.gait.walker import StitchEvent, Walker, WalkerConfig
 from quadgait_env.robots import get_robot
@@ -363,6 +366,51 @@ def test_a_leg_due_in_the_air_at_a_reset_lifts_off_at_the_first_tick() -> None:
     assert _first_lift_offs(WalkerConfig(), standing, 0.5) == [math.inf] * 4
     with pytest.raises(ConfigError, match="lift_at_reset must be True or False"):
         WalkerConfig(lift_at_reset=1)  # type: ignore[arg-type]
+
+
+def test_a_slow_trot_takes_its_first_step_within_first_step_s_of_a_reset() -> None:
+    # β 0.6, 1.0 s: the pair due at the reset (LF, RH) waits for its next cycle either way; the
+    # other pair used to stand until half a cycle in (0.5 s, as the fast trot above still does:
+    # 0.2 s, first_step_s), now the clock starts 0.2 s short of its lift-off.
+    trot = GaitParams.for_pattern("trot", beta=0.6, cycle_time_s=1.0)
+    assert WalkerConfig().first_step_s == 0.2
+    lifted = _first_lift_offs(WalkerConfig(), trot, 2.0)
+    np.testing.assert_allclose(lifted, [0.7, 0.2, 0.2, 0.7], atol=DT + 1e-9)
+    before = _first_lift_offs(WalkerConfig(first_step_s=10.0), trot, 2.0)
+    np.testing.assert_allclose(before, [1.0, 0.5, 0.5, 1.0], atol=DT + 1e-9)
+    # No leg stands longer from the reset than half a cycle and first_step_s.
+    assert max(lifted) <= 0.5 * trot.cycle_time_s + 0.2 + DT
+    walker = Walker(params=trot)
+    assert walker.last.leg_phase.tolist() == pytest.approx([0.3, 0.8, 0.8, 0.3])
+    assert WalkerConfig.for_robot("go1").first_step_s == 0.25
+    # The crawl (one leg due, which lifts at once) and the fast trot start at phase 0.
+    crawl = GaitParams.for_pattern("crawl", beta=0.75, cycle_time_s=1.2)
+    assert start_phase(crawl.phase_offsets, 0.25, 1.2, 0.25) == 0.0
+    assert start_phase(trot.phase_offsets, 0.4, 0.4, 0.25) == 0.0
+    assert start_phase(trot.phase_offsets, 0.4, 1.0, 0.25) == pytest.approx(0.25)
+    for bad in (0.0, -1.0, 11.0):
+        with pytest.raises(ConfigError, match="first_step_s"):
+            WalkerConfig(first_step_s=bad)
+
+
+def test_slow_trots_start_at_full_speed_without_falling() -> None:
+    # Before first_step_s a β 0.6 trot of 1.0 s fell in every one of 20 starts at full speed
+    # (`benchmarks/trot_starts.py`): its feet dragged behind for half a cycle on all fours.
+    for seed in (0, 1):
+        env = gym.make(
+            "QuadGait-Speed-v0",
+            preset="trot",
+            gait_overrides={"beta": 0.6, "cycle_time_s": 1.0},
+            max_episode_steps=94,
+        )
+        env.reset(seed=seed)
+        done, fell = False, False
+        while not done:
+            _, _, terminated, truncated, info = env.step(np.zeros(env.action_space.shape))
+            fell |= bool(info["fell"])
+            done = terminated or truncated
+        env.close()
+        assert not fell
 
 
 def test_a_fast_start_keeps_the_stance_feet_nearer_their_usual_reach() -> None:

@@ -140,19 +140,30 @@ class GaitClock:
         cycle_time_s: cycle duration.
         phase_offsets: lift-off phase of each leg (LF, RF, LH, RH), cycles.
         t: start time, s.
+        phase: the cycle phase at ``t``, cycles.
     """
 
     def __init__(
-        self, beta: float, cycle_time_s: float, phase_offsets: Sequence[float], t: float = 0.0
+        self,
+        beta: float,
+        cycle_time_s: float,
+        phase_offsets: Sequence[float],
+        t: float = 0.0,
+        phase: float = 0.0,
     ) -> None:
-        self.reset(beta, cycle_time_s, phase_offsets, t)
+        self.reset(beta, cycle_time_s, phase_offsets, t, phase)
 
     def reset(
-        self, beta: float, cycle_time_s: float, phase_offsets: Sequence[float], t: float = 0.0
+        self,
+        beta: float,
+        cycle_time_s: float,
+        phase_offsets: Sequence[float],
+        t: float = 0.0,
+        phase: float = 0.0,
     ) -> None:
-        """Phase 0 at time ``t`` with the given timing, no ramps."""
+        """Phase ``phase`` at time ``t`` with the given timing, no ramps."""
         self.t = float(t)
-        self.phase = 0.0
+        self.phase = float(phase)
         self.beta = Ramp(beta, t)
         self.cycle_time = Ramp(cycle_time_s, t)
         self.offsets = [Ramp(o, t) for o in phase_offsets]

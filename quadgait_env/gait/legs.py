@@ -22,7 +22,7 @@ import numpy.typing as npt
 from quadgait_env.constants import N_LEGS
 from quadgait_env.gait.air_path import AirPath
 
-__all__ = ["LegState", "Legs", "LegsSnapshot", "PlanSwing", "start_cycles"]
+__all__ = ["LegState", "Legs", "LegsSnapshot", "PlanSwing", "start_cycles", "start_phase"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -43,6 +43,27 @@ def start_cycles(psi: Sequence[float], air_fraction: float) -> list[int]:
     if len(due) == 1:
         cycles[due[0]] -= 1
     return cycles
+
+
+def start_phase(
+    offsets: Sequence[float], air_fraction: float, cycle_time_s: float, first_step_s: float
+) -> float:
+    """The clock's phase for a start with every foot down (`start_cycles`) at which the first
+    lift-off comes at most ``first_step_s`` after the start: 0 unless the legs due in the air
+    (phase in the first half of their air window, ``air_fraction`` = 1 − β) are more than one
+    and so wait for their next cycle (a trot's diagonal pair); then the other legs' first
+    lift-off, ``1 − ψ`` cycles away, is brought forward to ``first_step_s`` by starting the
+    clock that much later in its cycle. A trot of cycle time T otherwise stands on all four
+    feet for T/2 and its waiting pair for a whole T while the trunk speeds up: half a second
+    and more for a slow trot, its feet dragged behind past their reach (a β 0.57 trot of
+    1.27 s on a 0.08 m/s request fell in 2 of 8 starts so)."""
+    psi = [-o for o in offsets]
+    fracs = [v - math.floor(v) for v in psi]
+    due = [i for i, f in enumerate(fracs) if f < 0.5 * air_fraction]
+    if len(due) < 2:
+        return 0.0
+    first = min((1.0 - f for i, f in enumerate(fracs) if i not in due), default=1.0)
+    return max(0.0, first - first_step_s / cycle_time_s)
 
 
 class LegState(IntEnum):

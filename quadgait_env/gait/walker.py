@@ -28,7 +28,7 @@ from quadgait_env.gait.air_path import AirPath
 from quadgait_env.gait.body_path import BodyPath, StitchReport
 from quadgait_env.gait.clock import GaitClock, SmoothRamp
 from quadgait_env.gait.kinematics import LegKinematics
-from quadgait_env.gait.legs import Legs, LegsSnapshot, start_cycles
+from quadgait_env.gait.legs import Legs, LegsSnapshot, start_cycles, start_phase
 from quadgait_env.gait.params import GaitParams, check_params
 from quadgait_env.gait.schedule import gait_in_force
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
@@ -96,7 +96,11 @@ class Walker:
         self.params = p = gait_in_force(np.zeros(3), self._base, self._speed_limit, self.config)
         self._path.reset(t, pose)
         self._t = float(t)
-        self._clock = GaitClock(p.beta, p.cycle_time_s, p.phase_offsets, t)
+        cfg = self.config
+        lifting = cfg.lift_at_reset and 1.0 - p.beta >= cfg.min_swing_fraction
+        air = 1.0 - p.beta if lifting else 0.0
+        phase = start_phase(p.phase_offsets, air, p.cycle_time_s, cfg.first_step_s)
+        self._clock = GaitClock(p.beta, p.cycle_time_s, p.phase_offsets, t, phase)
         self._height = SmoothRamp(p.body_height_m, t)
         self._pitch = SmoothRamp(p.body_pitch_rad, t)
         self._sway = Sway(p, t)
@@ -109,9 +113,8 @@ class Walker:
         for i, (nx, ny) in enumerate(p.neutral_rows()):
             dx, dy = to_world_xy(nx, ny, c, s)
             feet_w[i, :2] = x + dx, y + dy
-        psi, cfg = self._clock.leg_phases(), self.config
-        lifting = cfg.lift_at_reset and 1.0 - p.beta >= cfg.min_swing_fraction
-        self._legs.reset(feet_w, start_cycles(psi, 1.0 - p.beta if lifting else 0.0))
+        psi = self._clock.leg_phases()
+        self._legs.reset(feet_w, start_cycles(psi, air))
         self._stitches = self._clamped_requests = self._clamped_ik = self._rate_limited = 0
         self._swings.clamped_placements = self._swings.replanned = 0
         self._q = np.zeros(12)

@@ -110,6 +110,16 @@ class WalkerConfig:
             leg stands through its missed swing and a whole stance, twice its usual reach
             behind neutral at a fast start (`crawl_fast` at full speed fell in 3 of 200 starts
             so, in none of 400 with it).
+        first_step_s: at a reset whose legs due in the air wait for their next cycle (a
+            trot's diagonal pair), the clock starts late enough in its cycle that the other
+            legs lift off at most this long after the start (`legs.start_phase`; >= 0.01 s).
+            Before it a trot stood on all four feet for half its cycle while the trunk sped
+            up, and every ERS-210 trot of β 0.5-0.6 and a cycle of 0.8-1.3 s fell in 20 of 20
+            starts at full speed; stepping within 0.2 s, none of 20 but those of 1.3 s at β
+            up to 0.55 (`benchmarks/trot_starts.py`; 0.15 s also walks the β 0.55 one, 0.25 s
+            fells the β 0.5 ones). The ERS-210's 0.2 s is half the cycle of its `trot` and
+            `trot_fast` presets, which start as before (`record_trot` 24 ms sooner); the
+            Go1's 0.25 s (`RobotDescription.walker_defaults`) keeps its trots' starts.
     """
 
     path: BodyPathLimits = field(default_factory=BodyPathLimits)
@@ -127,6 +137,7 @@ class WalkerConfig:
     retarget_until: float = 1.0
     speed_up_after_change: bool = False
     lift_at_reset: bool = True
+    first_step_s: float = 0.2
 
     def __post_init__(self) -> None:
         check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
@@ -140,6 +151,7 @@ class WalkerConfig:
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"{name} must be True or False, got {getattr(self, name)!r}")
         check_in_range("retarget_until", self.retarget_until, 0.0, 1.0)
+        check_in_range("first_step_s", self.first_step_s, 0.01, 10.0)
         if not isinstance(self.speed_up_after_change, bool):
             raise ConfigError(
                 f"speed_up_after_change must be True or False, got {self.speed_up_after_change!r}"

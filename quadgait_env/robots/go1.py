@@ -133,5 +133,10 @@ GO1 = RobotDescription(
         # The 2.3 cm ball paws roll with the calf: without this the crawl over-turns an arc by
         # 15 % (WalkerConfig.ball_foot_rolling).
         "ball_foot_rolling": True,
+        # The Go1's trots keep their start (half a cycle, 0.23-0.25 s, before the first step):
+        # stepping at 0.15 s felled a β 0.55 trot of its preset's cycle in 6 of 20 full-speed
+        # starts against 1, and its slower trots fall at full speed however they start
+        # (`benchmarks/trot_starts.py --robot go1`).
+        "first_step_s": 0.25,
     },
 )
