@@ -96,9 +96,8 @@ class Walker:
         self.params = p = gait_in_force(np.zeros(3), self._base, self._speed_limit, self.config)
         self._path.reset(t, pose)
         self._t = float(t)
-        cfg = self.config
-        lifting = cfg.lift_at_reset and 1.0 - p.beta >= cfg.min_swing_fraction
-        air = 1.0 - p.beta if lifting else 0.0
+        cfg, air = self.config, 1.0 - p.beta  # a leg due in the air lifts at once (lift_at_reset)
+        air = air if cfg.lift_at_reset and air >= cfg.min_swing_fraction else 0.0
         phase = start_phase(p.phase_offsets, air, p.cycle_time_s, cfg.first_step_s)
         self._clock = GaitClock(p.beta, p.cycle_time_s, p.phase_offsets, t, phase)
         self._height = SmoothRamp(p.body_height_m, t)
