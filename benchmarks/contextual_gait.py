@@ -26,7 +26,9 @@ search episodes use seeds from 0), whole episodes of the id's length:
   `EVAL_FREQ` steps (charged to it too), and the best of those policies is the one evaluated
   here;
 - ``ppo_joints``: PPO on raw joint targets (``--variant joints``), the end-to-end baseline
-  (selected the same way).
+  (selected the same way);
+- ``learner_origin`` (whenever a contextual learner runs): that origin gait as the learners
+  start in it (their env, a residual of 0), what learning adds to.
 
 With ``--flat-run`` (on rough) a flat-ground search's gait is evaluated too, as
 ``constant_cmaes_flat``: the fixed gait tuned on flat ground. It writes
@@ -153,6 +155,18 @@ def start_learners_from(paths: dict[str, Path], env_id: str, preset: str, best: 
             "gait_overrides": overrides,
         }
         paths[algo].write_text(yaml.safe_dump(data, sort_keys=False))
+
+
+def origin_policy(paths: dict[str, Path], env_id: str, steps: int) -> Policy:
+    """The learners' residual origin as they start in it: their env (`start_learners_from`)
+    with a residual of 0 held, the policy a fresh learner starts as (``start_at_origin``)."""
+    algo = next(a for a, variant in LEARNERS.values() if variant == "contextual")
+    entry = yaml.safe_load(paths[algo].read_text())[f"{env_id}-contextual"]
+    kwargs = dict(entry["env_kwargs"])
+    probe = gym.make(env_id, **kwargs)
+    zero = np.zeros(probe.action_space.shape, dtype=np.float32)
+    probe.close()
+    return Policy("learner_origin", "search", kwargs, lambda obs: zero, steps)
 
 
 def search(
@@ -392,6 +406,12 @@ def main() -> None:
             "env_steps": origin_steps,
             "params": json.loads((origin / "best_params.json").read_text())["params"],
         }
+        # What learning adds to it: the origin as the learners start in it, on the same seeds.
+        start = origin_policy(configs, env_id, origin_steps)
+        entry = evaluate(start, env_id, seeds, steps)
+        entry.update(env_steps=origin_steps, wall_time_s=0.0, policy=start.name)
+        results["methods"]["learner_origin"] = entry
+        policies["learner_origin"] = start
     for method in methods:
         started = time.perf_counter()
         run_dir = out / "runs" / method

@@ -255,3 +255,21 @@ def test_the_contextual_benchmark_splits_each_return_by_command_kind(tmp_path: P
         assert sum(steps.values()) == len(result["seeds"]) * result["episode_steps"]
         total = sum(per_step[k] * steps[k] for k in steps) / len(result["seeds"])
         assert total == pytest.approx(entry["return_mean"], rel=1e-9)
+
+
+def test_the_contextual_benchmark_scores_the_learners_origin_as_they_start_in_it(
+    tmp_path: Path,
+) -> None:
+    script = str(ROOT / "benchmarks" / "contextual_gait.py")
+    out = tmp_path / "result.json"
+    command = [sys.executable, script, "--smoke", "--methods", "ppo_gait", "--out", str(out)]
+    done = subprocess.run(command, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
+    result = json.loads(out.read_text())
+    origin = result["methods"]["learner_origin"]
+    assert origin["env_steps"] == result["learner_origin"]["env_steps"] > 0
+    # The learner is charged the search that found its origin, and compared with it.
+    assert result["methods"]["ppo_gait"]["env_steps"] > origin["env_steps"]
+    diff = result["paired"]["learner_origin"]
+    learned = np.array(result["methods"]["ppo_gait"]["returns"]) - np.array(origin["returns"])
+    assert diff["difference_mean"] == pytest.approx(float(learned.mean()))
