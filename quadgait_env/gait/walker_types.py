@@ -110,9 +110,10 @@ class WalkerConfig:
             leg stands through its missed swing and a whole stance, twice its usual reach
             behind neutral at a fast start (`crawl_fast` at full speed fell in 3 of 200 starts
             so, in none of 400 with it).
-        first_step_s: at a reset whose legs due in the air wait for their next cycle (a
-            trot's diagonal pair), the clock starts late enough in its cycle that the other
-            legs lift off at most this long after the start (`legs.start_phase`; >= 0.01 s).
+        first_step_s: with ``lift_at_reset``, at a reset whose legs due in the air wait for
+            their next cycle (a trot's diagonal pair), the clock starts late enough in its
+            cycle that the other legs lift off at most this long after the start
+            (`legs.start_phase`; >= 0.01 s).
             Before it a trot stood on all four feet for half its cycle while the trunk sped
             up, and every ERS-210 trot of β 0.5-0.6 and a cycle of 0.8-1.3 s fell in 20 of 20
             starts at full speed; stepping within 0.2 s, none of 20 but those of 1.3 s at β
