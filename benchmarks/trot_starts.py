@@ -15,7 +15,9 @@ mass scale from 0.9–1.1, once per walker
 0.25 s for the Go1): 10 s is the walker before the setting (a trot's diagonal pair due in the
 air at the start waits for its next cycle and the other pair lifts off half a cycle in,
 whatever the cycle). Per case: the falls, the time of the first
-lift-off and the forward speed. Writes ``FILE`` (default ``runs/benchmarks/trot_starts.json``).
+lift-off (the latest over the starts, at the agent step's resolution) and the forward speed
+(a fallen start's distance over its time). Writes ``FILE`` (default
+``runs/benchmarks/trot_starts.json``).
 """
 
 from __future__ import annotations
@@ -128,7 +130,7 @@ def main() -> None:
                     "speed_cm_per_min_ci95": speed["ci95"],
                 }
                 results["cases"].append(case)
-                lift = "-" if case["first_lift_off_s"] is None else f"{lifts[0]:.2f} s"
+                lift = "-" if not lifts else f"{max(lifts):.2f} s"
                 print(
                     f"β {beta:.2f} cycle {cycle:.2f} s first_step_s {first:5.2f}: falls "
                     f"{case['falls']:2d}/{len(runs)}, first lift-off {lift}, "
