@@ -262,10 +262,12 @@ def test_the_contextual_benchmark_scores_the_learners_origin_as_they_start_in_it
 ) -> None:
     script = str(ROOT / "benchmarks" / "contextual_gait.py")
     out = tmp_path / "result.json"
-    command = [sys.executable, script, "--smoke", "--methods", "ppo_gait", "--out", str(out)]
-    done = subprocess.run(command, capture_output=True, text=True)
+    command = [sys.executable, script, "--smoke", "--methods", "ppo_gait", "--train-seed", "3"]
+    done = subprocess.run([*command, "--out", str(out)], capture_output=True, text=True)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
     result = json.loads(out.read_text())
+    assert result["train_seed"] == 3 == RunDir(tmp_path / "runs" / "ppo_gait").config()["seed"]
+    assert RunDir(tmp_path / "runs" / "origin_cmaes").config()["seed"] == 0  # the search's own
     origin = result["methods"]["learner_origin"]
     assert origin["env_steps"] == result["learner_origin"]["env_steps"] > 0
     # The learner is charged the search that found its origin, and compared with it.
