@@ -55,8 +55,8 @@ def start_phase(
     lift-off, ``1 − ψ`` cycles away, is brought forward to ``first_step_s`` by starting the
     clock that much later in its cycle. A trot of cycle time T otherwise stands on all four
     feet for T/2 and its waiting pair for a whole T while the trunk speeds up: half a second
-    and more for a slow trot, its feet dragged behind past their reach (a β 0.57 trot of
-    1.27 s on a 0.08 m/s request fell in 2 of 8 starts so)."""
+    and more for a slow trot, its feet dragged behind past their reach (ERS-210 trots of
+    0.6-1.3 s fell in 220 of 240 full-speed starts so, `benchmarks/trot_starts.py`)."""
     psi = [-o for o in offsets]
     fracs = [v - math.floor(v) for v in psi]
     due = [i for i, f in enumerate(fracs) if f < 0.5 * air_fraction]
