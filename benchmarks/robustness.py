@@ -34,7 +34,8 @@ from quadgait_env.presets import load_gait_presets
 def episode(
     preset: str, robot: str, seed: int, steps: int, env_kwargs: dict[str, Any]
 ) -> dict[str, Any]:
-    """One episode of ``preset`` held at full speed: speed, fall and the episode's draws."""
+    """One episode of ``preset`` held at full speed: speed, fall, the time of the walker's
+    first lift-off (None: no foot lifted) and the episode's draws."""
     env = gym.make(
         "QuadGait-Speed-v0", robot=robot, preset=preset, max_episode_steps=steps, **env_kwargs
     )
@@ -42,7 +43,7 @@ def episode(
     env.reset(seed=seed)
     start = u.sim.torso_position().copy()
     action = np.zeros(env.action_space.shape, dtype=np.float32)  # the preset's own gait
-    fell, t, done = False, 0.0, False
+    fell, t, done, first_lift = False, 0.0, False, None
     ticks = [0, 0]  # physics steps, those with two or more paws in the air
 
     def count(sim: Any) -> None:
@@ -54,6 +55,8 @@ def episode(
         _, _, terminated, truncated, info = env.step(action)
         fell = fell or bool(info["fell"])
         t = float(info["t"])
+        if first_lift is None and u.walker.counters.lift_offs > 0:
+            first_lift = t
         done = terminated or truncated
     moved = u.sim.torso_position() - start
     draw = u.randomization
@@ -62,6 +65,7 @@ def episode(
         "seed": seed,
         "fell": fell,
         "seconds": t,
+        "first_lift_off_s": first_lift,
         "speed_cm_per_min": 6000.0 * float(moved[0]) / max(t, 1e-9),
         "two_in_air": ticks[1] / max(ticks[0], 1),
         "friction": draw.friction,

@@ -26,8 +26,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
-import numpy as np
+from robustness import episode  # the benchmark beside this one
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
@@ -48,36 +47,15 @@ def start(
     steps: int,
     friction: list[float],
 ) -> dict[str, Any]:
-    """One start: whether it fell, when the first foot lifted off and the forward speed."""
-    env = gym.make(
-        "QuadGait-Speed-v0",
-        robot=robot,
-        preset="trot",
-        gait_overrides={"beta": beta, "cycle_time_s": cycle_s},
-        walker_overrides={"first_step_s": first_step_s},
-        max_episode_steps=steps,
-        friction_range=friction,
-        trunk_mass_scale_range=MASS_SCALE,
-    )
-    u: Any = env.unwrapped
-    env.reset(seed=seed)
-    origin = u.sim.torso_position().copy()
-    action = np.zeros(env.action_space.shape, dtype=np.float32)  # the trot as set
-    fell, done, t, first_lift = False, False, 0.0, None
-    while not done:
-        _, _, terminated, truncated, info = env.step(action)
-        fell |= bool(info["fell"])
-        t = float(info["t"])
-        if first_lift is None and u.walker.counters.lift_offs > 0:
-            first_lift = t
-        done = terminated or truncated
-    moved = u.sim.torso_position() - origin
-    env.close()
-    return {
-        "fell": fell,
-        "first_lift_off_s": first_lift,
-        "speed_cm_per_min": 6000.0 * float(moved[0]) / max(t, 1e-9),
+    """One start (`robustness.episode`): whether it fell, when the first foot lifted off and
+    the forward speed."""
+    kwargs = {
+        "gait_overrides": {"beta": beta, "cycle_time_s": cycle_s},
+        "walker_overrides": {"first_step_s": first_step_s},
+        "friction_range": friction,
+        "trunk_mass_scale_range": MASS_SCALE,
     }
+    return episode("trot", robot, seed, steps, kwargs)
 
 
 def main() -> None:

@@ -39,10 +39,15 @@ def start_cycles(psi: Sequence[float], air_fraction: float) -> list[int]:
     diagonal pair) wait for their next cycle: lifting two at once from a standing start while
     the trunk speeds up tipped the Go1's trots (6 falls in 30 starts against none)."""
     cycles = [math.floor(v) for v in psi]
-    due = [i for i, v in enumerate(psi) if v - cycles[i] < 0.5 * air_fraction]
+    due = _due_in_the_air(psi, air_fraction)
     if len(due) == 1:
         cycles[due[0]] -= 1
     return cycles
+
+
+def _due_in_the_air(psi: Sequence[float], air_fraction: float) -> list[int]:
+    """The legs whose phase ``psi`` lies in the first half of their air window at a start."""
+    return [i for i, v in enumerate(psi) if v - math.floor(v) < 0.5 * air_fraction]
 
 
 def start_phase(
@@ -57,12 +62,11 @@ def start_phase(
     feet for T/2 and its waiting pair for a whole T while the trunk speeds up: half a second
     and more for a slow trot, its feet dragged behind past their reach (ERS-210 trots of
     0.6-1.3 s fell in 220 of 240 full-speed starts so, `benchmarks/trot_starts.py`)."""
-    psi = [-o for o in offsets]
-    fracs = [v - math.floor(v) for v in psi]
-    due = [i for i, f in enumerate(fracs) if f < 0.5 * air_fraction]
+    psi = [-o for o in offsets]  # the leg phases at phase 0
+    due = _due_in_the_air(psi, air_fraction)
     if len(due) < 2:
         return 0.0
-    first = min((1.0 - f for i, f in enumerate(fracs) if i not in due), default=1.0)
+    first = min((1.0 - (v - math.floor(v)) for i, v in enumerate(psi) if i not in due), default=1.0)
     return max(0.0, first - first_step_s / cycle_time_s)
 
 
