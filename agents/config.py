@@ -247,7 +247,9 @@ class SearchConfig:
         population: the CMA-ES population size (None: CMA-ES's own, 4 + 3 ln n); with many
             workers on one study, at least the number of workers, so that a generation keeps
             them all busy.
-        preset: the hand-tuned set-up the search starts from.
+        preset: the hand-tuned set-up the search starts from, under ``env_kwargs``'
+            ``gait_overrides`` (`agents.search_space.start_params`: the gait its env starts in;
+            an earlier search's best gait given so goes on from there).
         objective: what a trial maximises: ``return`` (the task's mean episode return, what the
             RL agents maximise) or ``speed`` (the mean forward speed in cm/min, an episode that
             falls counting 0: the Speed task's headline figure, the objective of the seed's

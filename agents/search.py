@@ -33,6 +33,7 @@ from agents.runs import RunDir
 from agents.search_space import (
     config_bounds,
     robot_of,
+    start_params,
     start_point,
     suggest_walker,
     walker_env_kwargs,
@@ -252,7 +253,7 @@ def run_search(
         raise ConfigError(
             f"no preset {config.preset!r} for robot {robot!r}; allowed: {sorted(presets)}"
         )
-    base = presets[config.preset].params
+    base = start_params(config)
     bounds, walker_bounds = config_bounds(config)
     store = _storage(url)
     done_before = len(prepare_study(config, store).trials)

@@ -18,7 +18,7 @@ import numpy as np
 import optuna
 
 from quadgait_env.errors import ConfigError, check_choice, check_finite
-from quadgait_env.gait.params import param_bounds, to_normalized
+from quadgait_env.gait.params import PARAM_BOUNDS, GaitParams, param_bounds, to_normalized
 from quadgait_env.gait.walker_types import (
     WALKER_SEARCH_BOUNDS,
     WALKER_SEARCH_CHOICES,
@@ -34,6 +34,7 @@ __all__ = [
     "config_bounds",
     "robot_of",
     "search_bounds",
+    "start_params",
     "start_point",
     "suggest_walker",
     "walker_env_kwargs",
@@ -173,13 +174,25 @@ def config_bounds(
     return search_bounds(config.bounds, config.fields, config.walker_fields, robot_of(config))
 
 
+def start_params(config: Searched) -> GaitParams:
+    """The gait a search starts from and its trials' unsearched fields: the preset's under the
+    config's ``env_kwargs["gait_overrides"]`` (the gait its env starts in), so that a search can
+    go on from an earlier search's best gait (its fields as overrides) on that gait's preset."""
+    preset = load_gait_presets(robot_of(config))[config.preset]
+    overrides = dict(config.env_kwargs.get("gait_overrides") or {})
+    for name, value in overrides.items():  # as the env checks them, before any trial runs
+        check_choice("gait_overrides field", name, PARAM_BOUNDS)
+        check_finite(f"gait_overrides[{name!r}]", value)
+    return preset.params.replace(**overrides)
+
+
 def start_point(config: Searched, choices: bool = False) -> dict[str, Any]:
-    """The preset's point: its gait fields and walker settings (under the config's
-    ``walker_overrides``) as trial parameters, clipped to [-1, 1]; the walker's choices only
-    with ``choices`` (CMA-ES's start has numbers only)."""
+    """The start's point (`start_params`): its gait fields and the preset's walker settings
+    (under the config's ``walker_overrides``) as trial parameters, clipped to [-1, 1]; the
+    walker's choices only with ``choices`` (CMA-ES's start has numbers only)."""
     preset = load_gait_presets(robot_of(config))[config.preset]
     gait_bounds, walker_bounds = config_bounds(config)
-    x0 = np.clip(to_normalized(preset.params, config.fields, gait_bounds), -1.0, 1.0)
+    x0 = np.clip(to_normalized(start_params(config), config.fields, gait_bounds), -1.0, 1.0)
     walker = preset.walker.updated(config.env_kwargs.get("walker_overrides") or {})
     start = walker_x0(walker, config.walker_fields, walker_bounds)
     if not choices:

@@ -17,7 +17,7 @@ from agents.config import TRAINING_SEED_BASE, RLConfig, SearchConfig, load_metho
 from agents.evaluation import METRICS
 from agents.search import evaluate_params
 from quadgait_env.errors import ConfigError
-from quadgait_env.gait.params import TUNABLE_FIELDS
+from quadgait_env.gait.params import TUNABLE_FIELDS, GaitParams
 from quadgait_env.presets import load_gait_presets
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -175,6 +175,38 @@ def test_a_search_config_narrows_the_bounds_it_searches(tmp_path: Path) -> None:
     for name, (value, message) in bad.items():
         with pytest.raises(ConfigError, match=f"bounds of '{name}'.*{message}"):
             dataclasses.replace(config, bounds={name: value})
+
+
+def test_a_search_goes_on_from_the_gait_its_env_starts_in(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``env_kwargs``' ``gait_overrides`` make an earlier search's best gait the start: CMA-ES's
+    first point, and every trial's unsearched fields (the record's last search goes on so)."""
+    from agents import search
+
+    seen: list[GaitParams] = []
+    real = search.evaluate_params
+
+    def spy(params, env_id, fields, seeds, steps, preset, env_kwargs):  # type: ignore[no-untyped-def]
+        seen.append(params)
+        return real(params, env_id, fields, seeds, steps, preset, env_kwargs)
+
+    monkeypatch.setattr(search, "evaluate_params", spy)
+    overrides = {"beta": 0.55, "cycle_time_s": 0.5, "step_height_m": 0.004}
+    config = SearchConfig(
+        "cmaes", "QuadGait-Speed-v0", n_trials=3, episodes=1, episode_steps=5, preset="trot",
+        fields=("beta", "cycle_time_s"), env_kwargs={"gait_overrides": overrides},
+    )  # fmt: skip
+    search.run_search(config, tmp_path)
+    assert seen[0].beta == pytest.approx(0.55) and seen[0].cycle_time_s == pytest.approx(0.5)
+    trot = load_gait_presets()["trot"].params
+    for params in seen:
+        assert params.step_height_m == 0.004  # unsearched: the override, not the trot's
+        assert params.body_height_m == trot.body_height_m
+    assert len({p.beta for p in seen}) == 3
+    with pytest.raises(ConfigError, match="gait_overrides field 'bogus'"):
+        bad = dataclasses.replace(config, env_kwargs={"gait_overrides": {"bogus": 1.0}})
+        search.run_search(bad, tmp_path / "bad")
 
 
 def test_rerun_continues_the_study_without_repeating_trials(tmp_path: Path) -> None:

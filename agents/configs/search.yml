@@ -14,7 +14,8 @@ QuadGait-Speed-v0:
   sigma0: 0.1
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
 
-# The walker's speed record (train.py --method cmaes --variant record): from the hand-tuned trot
+# The first speed record (train.py --method cmaes --variant record; the presets'
+# record_trot_first): from the hand-tuned trot
 # with the held air path (its foot speed held through the apex, a lower peak for the same
 # stride), the wide search space: the air path's shape (its ramp), the neutral stance (front and
 # hind x and y), the lift and touchdown speeds, the neutral phase and the walker's swing margin
@@ -29,6 +30,54 @@ QuadGait-Speed-v0-record:
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
   walker_fields: [swing_speed_margin]
   env_kwargs: {walker_overrides: {air_path: held}}
+
+# The record's second search (--variant record_more): the first record (record_trot_first,
+# found by the entry above) searched on in the same space at σ 0.05, on the model's friction.
+# Its best (trial 277) is where record_robust starts.
+QuadGait-Speed-v0-record_more:
+  n_trials: 300
+  episodes: 3
+  episode_steps: 625
+  preset: record_trot_first
+  objective: speed
+  sigma0: 0.05
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  env_kwargs: {walker_overrides: {air_path: held, retarget_swing: true}}
+
+# The speed record (--variant record_robust; the presets' record_trot): record_more's best gait
+# (trial 277, its fields rounded to 4 decimals as gait_overrides, its swing margin 1.369) searched
+# on with each episode's paw and floor friction drawn from 0.6-1.2 and its trunk mass from
+# +-10 % (benchmarks/robustness.py's draws, on the search's own seeds): record_more's best walks
+# 1969 cm/min on 5 held-out seeds but falls in 19 of robustness.py's 30 draws.
+QuadGait-Speed-v0-record_robust:
+  n_trials: 300
+  episodes: 3
+  episode_steps: 625
+  preset: record_trot_first
+  objective: speed
+  sigma0: 0.05
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  env_kwargs:
+    walker_overrides: {air_path: held, retarget_swing: true, swing_speed_margin: 1.369}
+    gait_overrides: {beta: 0.5259, cycle_time_s: 0.3187, step_height_m: 0.0016, spread_m: -0.0025, body_height_m: 0.1365, body_pitch_rad: 0.0105, air_ramp: 0.1437, neutral_front_x_m: 0.0468, neutral_hind_x_m: -0.0663, neutral_front_y_m: 0.0517, neutral_hind_y_m: 0.0954, lift_velocity_mps: 0.2958, touchdown_velocity_mps: 0.3013, neutral_phase: 0.3923}
+    friction_range: [0.6, 1.2]
+    trunk_mass_scale_range: [0.9, 1.1]
+
+# One search with the draws from the hand-tuned trot (--variant record_drawn, σ 0.1): 1256 cm/min,
+# against record_robust's 2127 at the end of the chain above (a negative result, kept so that the
+# README's figure has its command).
+QuadGait-Speed-v0-record_drawn:
+  n_trials: 300
+  episodes: 3
+  episode_steps: 625
+  preset: trot
+  objective: speed
+  sigma0: 0.1
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  env_kwargs: {walker_overrides: {air_path: held, retarget_swing: true}, friction_range: [0.6, 1.2], trunk_mass_scale_range: [0.9, 1.1]}
 
 # The crawl's record (--variant record_crawl): the same space from the fastest hand-tuned crawl
 # (the seed's air path: the held one falls from crawl_fast), β kept at 0.75 or more so that the

@@ -38,7 +38,18 @@ crawl_seed:
 
 record_trot:
   description: >-
-    The walker's speed record: `train.py --method cmaes --variant record` (300 trials of three
+    The walker's speed record: `train.py --method cmaes --variant record_robust` (300 trials of
+    three 20 s episodes, paw and floor friction drawn from 0.6-1.2 and trunk mass from ±10 %,
+    σ 0.05, best at trial 293), after `--variant record_more` (300 trials from
+    `record_trot_first` on the model's friction) in the same space. A quick trot (β 0.50,
+    cycle 0.32 s) that barely lifts its feet (step 3.3 mm) on a tall trunk, its swings
+    re-planned at every request.
+  params: {pattern: trot, sway_m: 0.0, beta: 0.5041, cycle_time_s: 0.3221, step_height_m: 0.0033, spread_m: -0.0022, body_height_m: 0.1307, body_pitch_rad: -0.0213, air_ramp: 0.0573, neutral_front_x_m: 0.0523, neutral_hind_x_m: -0.0639, neutral_front_y_m: 0.0519, neutral_hind_y_m: 0.0882, lift_velocity_mps: 0.2198, touchdown_velocity_mps: 0.3665, neutral_phase: 0.3904}
+  walker: {air_path: held, swing_speed_margin: 1.233, retarget_swing: true}
+
+record_trot_first:
+  description: >-
+    The first speed record: `train.py --method cmaes --variant record` (300 trials of three
     20 s episodes from `trot` with the held air path, searching the air path's ramp, the
     neutral stance, the lift and touchdown speeds, the neutral phase and the swing margin;
     best at trial 264). A low, quick trot (step 5.5 mm, cycle 0.45 s) on a tall trunk. Its
