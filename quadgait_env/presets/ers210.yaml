@@ -43,7 +43,7 @@ record_trot:
     σ 0.05, best at trial 293), after `--variant record_more` (300 trials from
     `record_trot_first` on the model's friction) in the same space. A quick trot (β 0.50,
     cycle 0.32 s) that barely lifts its feet (step 3.3 mm) on a tall trunk, its swings
-    re-planned at every request.
+    re-planned at every request; it plans the body path's own limit (0.35 m/s).
   params: {pattern: trot, sway_m: 0.0, beta: 0.5041, cycle_time_s: 0.3221, step_height_m: 0.0033, spread_m: -0.0022, body_height_m: 0.1307, body_pitch_rad: -0.0213, air_ramp: 0.0573, neutral_front_x_m: 0.0523, neutral_hind_x_m: -0.0639, neutral_front_y_m: 0.0519, neutral_hind_y_m: 0.0882, lift_velocity_mps: 0.2198, touchdown_velocity_mps: 0.3665, neutral_phase: 0.3904}
   walker: {air_path: held, swing_speed_margin: 1.233, retarget_swing: true}
 
