@@ -82,6 +82,29 @@ def test_the_trot_walks_about_one_metre_per_second() -> None:
     assert (ws.sim.torso_position() - start)[0] / 3.0 > 0.9
 
 
+@pytest.mark.parametrize(("preset", "falls"), [("trot_robust", False), ("trot_tuned", True)])
+def test_the_robust_trot_walks_a_grippy_floor_with_a_heavier_trunk(
+    preset: str, falls: bool
+) -> None:
+    """Full speed ahead for 20 s on friction 1.2 with the trunk 10 % heavier: the trot searched
+    with friction and mass drawn walks it; the trot tuned on the model's friction falls (it fell
+    in 29 of benchmarks/robustness.py's 30 draws of 0.6-1.2)."""
+    env = gym.make(
+        "QuadGait-Speed-v0", robot="go1", preset=preset, action_mode="gait",
+        friction_range=(1.2, 1.2), trunk_mass_scale_range=(1.1, 1.1),
+    )  # fmt: skip
+    env.reset(seed=0)
+    zero = np.zeros(env.action_space.shape, dtype=np.float32)
+    fell = False
+    for _ in range(625):
+        _, _, terminated, truncated, info = env.step(zero)
+        fell = fell or bool(info["fell"])
+        if terminated or truncated:
+            break
+    env.close()
+    assert fell is falls
+
+
 def test_transition_program_without_a_fall_with_c1_stitches_and_no_slip() -> None:
     """The seed-style stress test on the Go1: a request at every tick for a second, β and
     cycle-time changes, crawl -> trot -> crawl (one seed here; five in the benchmark)."""

@@ -138,6 +138,22 @@ QuadGait-Speed-v0-go1:
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad]
   env_kwargs: {robot: go1}
 
+# The Go1's robust trot (--variant go1_robust; presets/go1.yaml's trot_robust): from the trot
+# (body path capped at 1.2 m/s) over the record's wider space, each episode drawing its paw and
+# floor friction from 0.5-1.2 (around the Go1's 0.6 and up to the ERS-210's range) and its
+# trunk mass from +-10 %: the Go1's trots tuned on its model's friction fell in 9-29 of
+# benchmarks/robustness.py's 30 draws.
+QuadGait-Speed-v0-go1_robust:
+  n_trials: 300
+  episodes: 5
+  episode_steps: 625
+  preset: trot
+  objective: speed
+  sigma0: 0.1
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  env_kwargs: {robot: go1, friction_range: [0.5, 1.2], trunk_mass_scale_range: [0.9, 1.1]}
+
 QuadGait-Track-v0:
   n_trials: 30
   # Whole 30 s programs: a gait that drifts into a fall late is caught; 4 of them, since with 2

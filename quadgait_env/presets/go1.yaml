@@ -95,3 +95,31 @@ trot_tuned:
   walker:
     swing_speed_margin: 0.8
     path: {max_velocity: [2.2, 0.6, 2.0]}
+
+trot_robust:
+  description: >-
+    CMA-ES from trot (its body path capped at 1.2 m/s) over the wider space (the neutral
+    stance, the lift and touchdown speeds, the neutral phase and the swing margin), each
+    training episode drawing its paw and floor friction from 0.5-1.2 and its trunk mass from
+    ±10 % (python scripts/train.py --method cmaes --variant go1_robust: 300 trials of five
+    20 s episodes; best at trial 211): a quick trot (cycle 0.27 s) on a pitched trunk that walks
+    the draws that fell the other trots.
+  params:
+    pattern: trot
+    sway_m: 0.0
+    beta: 0.5894
+    cycle_time_s: 0.2717
+    step_height_m: 0.0567
+    spread_m: 0.0041
+    body_height_m: 0.2851
+    body_pitch_rad: 0.1716
+    neutral_front_x_m: 0.1801
+    neutral_hind_x_m: -0.1718
+    neutral_front_y_m: 0.1188
+    neutral_hind_y_m: 0.1251
+    lift_velocity_mps: 0.4345
+    touchdown_velocity_mps: 0.839
+    neutral_phase: 0.4046
+  walker:
+    swing_speed_margin: 1.073
+    path: {max_velocity: [1.2, 0.6, 2.0]}
