@@ -110,5 +110,5 @@ def test_record_presets_walk_20_s_at_full_speed_without_falling_along_their_plan
     assert upright > 0.5
     # Measured 2117 / 729 cm/min against 2100 / 756 planned: the walker's gait, not a hop or a
     # slide past its plan (the trot plans the body path's limit, 0.35 m/s, and walks 0.8 %
-    # beyond it: 0.45 mm a stance, its measured slip; the crawl that hopped walked 3.4 times).
+    # beyond it: about 0.5 mm a stance, its measured slip; the crawl that hopped walked 3.4 times).
     assert floor_cm_per_min < speed <= 1.02 * planned
