@@ -248,8 +248,8 @@ class SearchConfig:
             workers on one study, at least the number of workers, so that a generation keeps
             them all busy.
         preset: the hand-tuned set-up the search starts from, under ``env_kwargs``'
-            ``gait_overrides`` (`agents.search_space.start_params`: the gait its env starts in;
-            an earlier search's best gait given so goes on from there).
+            ``gait_overrides`` (`agents.search_space.with_gait_overrides`: the gait its env
+            starts in; an earlier search's best gait given so goes on from there).
         objective: what a trial maximises: ``return`` (the task's mean episode return, what the
             RL agents maximise) or ``speed`` (the mean forward speed in cm/min, an episode that
             falls counting 0: the Speed task's headline figure, the objective of the seed's

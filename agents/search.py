@@ -33,11 +33,11 @@ from agents.runs import RunDir
 from agents.search_space import (
     config_bounds,
     robot_of,
-    start_params,
     start_point,
     suggest_walker,
     walker_env_kwargs,
     walker_values,
+    with_gait_overrides,
 )
 from agents.trials import TrialResult, evaluate_params
 from quadgait_env.errors import ConfigError
@@ -253,7 +253,7 @@ def run_search(
         raise ConfigError(
             f"no preset {config.preset!r} for robot {robot!r}; allowed: {sorted(presets)}"
         )
-    base = start_params(config)
+    base = with_gait_overrides(presets[config.preset].params, config)
     bounds, walker_bounds = config_bounds(config)
     store = _storage(url)
     done_before = len(prepare_study(config, store).trials)

@@ -34,12 +34,12 @@ __all__ = [
     "config_bounds",
     "robot_of",
     "search_bounds",
-    "start_params",
     "start_point",
     "suggest_walker",
     "walker_env_kwargs",
     "walker_values",
     "walker_x0",
+    "with_gait_overrides",
 ]
 
 
@@ -174,25 +174,28 @@ def config_bounds(
     return search_bounds(config.bounds, config.fields, config.walker_fields, robot_of(config))
 
 
-def start_params(config: Searched) -> GaitParams:
-    """The gait a search starts from and its trials' unsearched fields: the preset's under the
-    config's ``env_kwargs["gait_overrides"]`` (the gait its env starts in), so that a search can
-    go on from an earlier search's best gait (its fields as overrides) on that gait's preset."""
-    preset = load_gait_presets(robot_of(config))[config.preset]
+def with_gait_overrides(params: GaitParams, config: Searched) -> GaitParams:
+    """``params`` under the config's ``env_kwargs["gait_overrides"]``, checked as the env checks
+    them: the gait a search's env starts in, CMA-ES's first point and every trial's unsearched
+    fields, so that a search can go on from an earlier search's best gait given so."""
     overrides = dict(config.env_kwargs.get("gait_overrides") or {})
-    for name, value in overrides.items():  # as the env checks them, before any trial runs
+    for name, value in overrides.items():
         check_choice("gait_overrides field", name, PARAM_BOUNDS)
         check_finite(f"gait_overrides[{name!r}]", value)
-    return preset.params.replace(**overrides)
+    return params.replace(**overrides)
 
 
 def start_point(config: Searched, choices: bool = False) -> dict[str, Any]:
-    """The start's point (`start_params`): its gait fields and the preset's walker settings
+    """The start's point (`with_gait_overrides`): its gait fields and the preset's walker settings
     (under the config's ``walker_overrides``) as trial parameters, clipped to [-1, 1]; the
     walker's choices only with ``choices`` (CMA-ES's start has numbers only)."""
     preset = load_gait_presets(robot_of(config))[config.preset]
     gait_bounds, walker_bounds = config_bounds(config)
-    x0 = np.clip(to_normalized(start_params(config), config.fields, gait_bounds), -1.0, 1.0)
+    x0 = np.clip(
+        to_normalized(with_gait_overrides(preset.params, config), config.fields, gait_bounds),
+        -1.0,
+        1.0,
+    )
     walker = preset.walker.updated(config.env_kwargs.get("walker_overrides") or {})
     start = walker_x0(walker, config.walker_fields, walker_bounds)
     if not choices:

@@ -119,7 +119,7 @@ class WalkerConfig:
             starts at full speed; stepping within 0.2 s, none of 20 but those of 1.3 s at β
             up to 0.55 (`benchmarks/trot_starts.py`; 0.15 s also walks the β 0.55 one, 0.25 s
             fells the β 0.5 ones). The ERS-210's 0.2 s is half the cycle of its `trot` and
-            `trot_fast` presets, which start as before (`record_trot` 24 ms sooner); the
+            `trot_fast` presets, which start as before (`record_trot_first` 24 ms sooner); the
             Go1's 0.25 s (`RobotDescription.walker_defaults`) keeps its trots' starts.
     """
 
