@@ -17,7 +17,7 @@ from quadgait_env.envs.actions import blend_pattern, pattern_position
 from quadgait_env.envs.config import TRACK_COMMAND_KINDS
 from quadgait_env.envs.tasks.track import Command
 from quadgait_env.errors import ConfigError, QuadGaitError
-from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams
+from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams, param_bounds, to_normalized
 from quadgait_env.presets import load_gait_presets
 
 
@@ -179,6 +179,59 @@ def test_a_preset_off_the_crawl_trot_line_is_refused_for_the_pattern_action() ->
     config = EnvConfig(task="track", pattern_action=True)
     with pytest.raises(ConfigError, match="blends the crawl and the trot"):
         ActionLayout(config, GaitParams.for_pattern("pace"), np.ones(3))
+
+
+def test_a_gait_library_action_chooses_whole_gaits_by_bin() -> None:
+    slow = {"pattern": "crawl", "beta": 0.8, "cycle_time_s": 1.4}
+    env = gym.make("QuadGait-Track-v0", preset="crawl", gait_library=[slow, "trot", "crawl_fast"])
+    assert env.action_space.shape == (1,)
+    env.reset(seed=0)
+    u = env.unwrapped
+    presets = load_gait_presets("ers210")
+    # The middle bin holds 0: a fresh policy acting 0 walks the library's middle gait.
+    for action, gait in (
+        (-0.9, u.base_params.replace(beta=0.8, cycle_time_s=1.4)),
+        (0.0, presets["trot"].params),
+        (0.34, presets["crawl_fast"].params),
+    ):
+        _, _, terminated, _, info = env.step(np.array([action]))
+        assert not terminated and u.walker.params == gait
+        np.testing.assert_allclose(
+            info["gait_params"],
+            to_normalized(gait, u.config.gait_fields, param_bounds("ers210")),
+        )
+    # Within a bin the walker keeps its gait: no change is re-requested.
+    changes: list[GaitParams] = []
+    set_params = u.walker.set_params
+    u.walker.set_params = lambda params, **kw: (changes.append(params), set_params(params, **kw))
+    for action in (0.9, 0.5, 1.0, -0.2):
+        env.step(np.array([action]))
+    assert changes == [presets["trot"].params]
+    check_env(
+        gym.make("QuadGait-Rough-v0", gait_library=["crawl", "trot"]).unwrapped,
+        skip_render_check=True,
+    )
+    # The spec round-trips through JSON with its library.
+    again = gym.make(EnvSpec.from_json(env.spec.to_json()))
+    assert again.unwrapped.actions.library == u.actions.library
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"gait_library": "trot"}, "gait_library must be a list of gaits"),
+        ({"gait_library": ["trot"]}, "at least two gaits"),
+        ({"gait_library": ["trot", "gallop"]}, "gait_library\\[1\\]: no preset 'gallop'"),
+        ({"gait_library": ["trot", {"beta": 0.2}]}, "gait_library\\[1\\]: beta must be in"),
+        ({"gait_library": ["trot", {"stride": 1}]}, "gait_library\\[1\\]: unknown gait"),
+        ({"gait_library": ["trot", 3]}, "gait_library\\[1\\] must be a preset name"),
+        ({"gait_library": ["trot", "crawl"], "pattern_action": True}, "exclude each other"),
+        ({"gait_library": ["trot", "crawl"], "action_mode": "command"}, "needs a gait action"),
+    ],
+)
+def test_bad_gait_libraries_name_what_is_wrong(kwargs: dict, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        gym.make("QuadGait-Track-v0", **kwargs)
 
 
 def test_gait_overrides_set_the_origin_of_residual_gait_actions() -> None:

@@ -14,12 +14,16 @@ trot (`PATTERN_ENDS`), each leg's lift-off phase moving linearly between them th
 round the cycle (`blend_pattern`; the walker moves its phase offsets there over a cycle); as a
 residual (``gait_action="residual"``) ±1 spans the whole line, from the preset's pattern. With
 ``motion_requests`` one more entry comes last: the motion state, binned into `MOTION_REQUESTS`.
+With a ``gait_library`` the gait entry is one number instead, binned like the motion requests
+into one bin per library gait (`choice_bin`): the agent chooses whole gaits, and the walker
+changes gait only when the chosen bin changes.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -44,7 +48,9 @@ __all__ = [
     "ActionLayout",
     "DecodedAction",
     "blend_pattern",
+    "choice_bin",
     "pattern_position",
+    "resolve_gait_library",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -91,6 +97,37 @@ def pattern_position(offsets: Sequence[float]) -> float | None:
     return y
 
 
+def choice_bin(value: float, n: int) -> int:
+    """The bin of ``value`` in [-1, 1] cut into ``n`` equal bins, 0 the lowest (the motion
+    requests' and the gait library's entries)."""
+    return min(int((value + 1.0) * 0.5 * n), n - 1)
+
+
+def resolve_gait_library(
+    config: EnvConfig, base_params: GaitParams, presets: Mapping[str, Any]
+) -> tuple[GaitParams, ...]:
+    """The gaits of ``config.gait_library``: a preset's parameters by name (``presets``: the
+    robot's), a mapping over ``base_params`` (the env's gait)."""
+    out = []
+    for k, entry in enumerate(config.gait_library):
+        if isinstance(entry, str):
+            if entry not in presets:
+                raise ConfigError(
+                    f"gait_library[{k}]: no preset {entry!r} for robot {config.robot!r}; "
+                    f"allowed: {sorted(presets)}"
+                )
+            out.append(presets[entry].params)
+            continue
+        base = base_params.to_dict()
+        if "pattern" in entry:
+            del base["phase_offsets"]
+        try:
+            out.append(GaitParams.from_dict({**base, **entry}))
+        except ConfigError as exc:
+            raise ConfigError(f"gait_library[{k}]: {exc}") from None
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class DecodedAction:
     """One action in the controllers' terms (each part None where the action has none).
@@ -122,11 +159,21 @@ class ActionLayout:
             joint offset, motion requests; the robot, whose parameter bounds ±1 spans).
         base_params: the preset's gait parameters (the origin of residual gait actions).
         max_velocity: (3,) the twist a command residual of ±1 adds, m/s and rad/s.
+        library: the gaits of ``config.gait_library`` (`resolve_gait_library`), in order.
     """
 
     def __init__(
-        self, config: EnvConfig, base_params: GaitParams, max_velocity: FloatArray
+        self,
+        config: EnvConfig,
+        base_params: GaitParams,
+        max_velocity: FloatArray,
+        library: Sequence[GaitParams] = (),
     ) -> None:
+        if len(library) != len(config.gait_library):
+            raise ConfigError(
+                f"the layout needs the {len(config.gait_library)} gaits of gait_library "
+                f"resolved (resolve_gait_library), got {len(library)}"
+            )
         self.config = config
         self.base_params = base_params
         #: The robot's gait-parameter bounds (`param_bounds`): what ±1 of a gait entry spans.
@@ -136,7 +183,7 @@ class ActionLayout:
         mode, k = config.action_mode, len(config.gait_fields)
         entries: list[tuple[str, int]] = []
         if mode in (ActionMode.GAIT, ActionMode.FULL):
-            entries.append(("gait", k + int(config.pattern_action)))
+            entries.append(("gait", 1 if library else k + int(config.pattern_action)))
         if mode in (ActionMode.COMMAND, ActionMode.FULL):
             entries.append(("command", 3))
         if mode is ActionMode.JOINTS:
@@ -165,12 +212,16 @@ class ActionLayout:
             # The pattern's residual spans the whole line: ±1 goes from end to end.
             self._residual_scale = np.append(self._residual_scale, 2.0)
         self._origin: list[float] = self.gait_origin.tolist()
+        #: The library's gaits, and each one normalised like the ``gait_params`` observation.
+        self.library = tuple(library)
+        self._library_norm = [to_normalized(g, config.gait_fields, self.bounds) for g in library]
         self.reset()
 
     def reset(self) -> None:
         """A new episode: no previous action."""
         self._last: FloatArray | None = None
         self._last_gait: list[float] | None = None
+        self._last_choice: int | None = None
 
     def check(self, action: npt.ArrayLike) -> FloatArray:
         """The action as float64, clipped to [-1, 1]; a wrong shape or NaN / inf raises."""
@@ -195,7 +246,12 @@ class ActionLayout:
         rate = 0.0 if self._last is None else float(np.sum((a - self._last) ** 2))
         self._last = a.copy()
         gait = gait_norm = residual = offsets = motion = None
-        if "gait" in self.slices:
+        if "gait" in self.slices and self.library:
+            choice = choice_bin(float(a[self.slices["gait"]][0]), len(self.library))
+            if choice != self._last_choice:
+                self._last_choice = choice
+                gait, gait_norm = self.library[choice], self._library_norm[choice].copy()
+        elif "gait" in self.slices:
             x = a[self.slices["gait"]]
             entries = x.tolist()
             if self._last_gait is None or entries != self._last_gait:
@@ -225,6 +281,5 @@ class ActionLayout:
             offsets = a[self.slices["joints"]] * cfg.joint_offset_rad
         if "motion" in self.slices:
             bins = len(MOTION_REQUESTS)
-            value = float(a[self.slices["motion"]][0])
-            motion = MOTION_REQUESTS[min(int((value + 1.0) * 0.5 * bins), bins - 1)]
+            motion = MOTION_REQUESTS[choice_bin(float(a[self.slices["motion"]][0]), bins)]
         return DecodedAction(gait, gait_norm, residual, offsets, motion, rate)

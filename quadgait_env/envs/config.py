@@ -17,7 +17,7 @@ from quadgait_env.envs.commands import TRACK_COMMAND_KINDS, CommandRanges
 from quadgait_env.envs.observations import ENTRY_BOUNDS
 from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
 from quadgait_env.gait.motion import ROBOTS_WITH_MOTIONS
-from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
+from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS, GaitParams
 from quadgait_env.gait.walker_types import WalkerConfig
 from quadgait_env.robots import ROBOTS, get_robot
 from quadgait_env.schema import check_keys
@@ -101,6 +101,16 @@ class EnvConfig:
             entry after the gait fields, -1 the crawl and +1 the trot, the lift-off phases
             blended between (`quadgait_env.envs.actions.blend_pattern`); the preset must walk
             one of those patterns or a blend.
+        gait_library: instead of the gait fields, a ``gait`` / ``full`` action chooses one of
+            these whole gaits: its gait entry is one number, binned over [-1, 1] into one bin
+            per gait in order (like ``motion_requests``), and the walker changes to the chosen
+            gait when the bin changes (smoothly, its pattern over a cycle). Each gait is a
+            preset's name (its gait parameters; the walker settings stay the env preset's) or
+            a mapping of gait parameters over the env's gait (``gait_overrides`` on the preset;
+            ``pattern`` may name the phase offsets), e.g. a search's best ``params``. At least
+            two; not with ``pattern_action`` (each gait has its pattern). The ``gait_params``
+            observation is then the chosen gait's ``gait_fields``, normalised. Empty (default):
+            the gait fields are the action.
         joint_offset_rad: a ``joints`` action of ±1 moves a joint this far from neutral.
         reward_weights: overrides of the task's reward weights, by term name.
         command_ranges: overrides of the task's command ranges (over the robot's; `CommandRanges`'
@@ -163,6 +173,7 @@ class EnvConfig:
     gait_fields: tuple[str, ...] = TUNABLE_FIELDS
     gait_action: str = "residual"
     pattern_action: bool = False
+    gait_library: tuple[str | Mapping[str, Any], ...] = ()
     joint_offset_rad: float = 0.6
     reward_weights: Mapping[str, float] = field(default_factory=dict)
     command_ranges: CommandRanges | Mapping[str, Any] | None = None
@@ -225,6 +236,7 @@ class EnvConfig:
                 "pattern_action needs a gait action (action_mode 'gait' or 'full'), got "
                 f"action_mode {self.action_mode.value!r}"
             )
+        self._check_gait_library()
         check_in_range("joint_offset_rad", self.joint_offset_rad, 0.0, 3.0)
         check_in_range("servo_speed_scale", self.servo_speed_scale, 1e-3, 10.0)
         check_in_range("obs_noise_std", self.obs_noise_std, 0.0, 10.0)
@@ -316,6 +328,43 @@ class EnvConfig:
                 "motion_requests and recover need the walker's motion state machine; the "
                 "'joints' action mode has none"
             )
+
+    def _check_gait_library(self) -> None:
+        library: Any = self.gait_library
+        if isinstance(library, (str, Mapping)) or not isinstance(library, (list, tuple)):
+            raise ConfigError(
+                "gait_library must be a list of gaits (preset names or gait-parameter "
+                f"mappings), got {library!r}"
+            )
+        if not library:
+            return
+        if len(library) < 2:
+            raise ConfigError(
+                f"gait_library needs at least two gaits to choose from, got {library!r}"
+            )
+        if self.action_mode not in (ActionMode.GAIT, ActionMode.FULL):
+            raise ConfigError(
+                "gait_library needs a gait action (action_mode 'gait' or 'full'), got "
+                f"action_mode {self.action_mode.value!r}"
+            )
+        if self.pattern_action:
+            raise ConfigError(
+                "gait_library and pattern_action exclude each other: each library gait has its "
+                "own pattern"
+            )
+        for k, gait in enumerate(library):
+            if isinstance(gait, str):
+                continue
+            if not isinstance(gait, Mapping):
+                raise ConfigError(
+                    f"gait_library[{k}] must be a preset name or a mapping of gait parameters, "
+                    f"got {gait!r}"
+                )
+            try:
+                GaitParams.from_dict(gait)
+            except ConfigError as exc:
+                raise ConfigError(f"gait_library[{k}]: {exc}") from None
+        object.__setattr__(self, "gait_library", tuple(library))
 
     @property
     def agent_dt_s(self) -> float:

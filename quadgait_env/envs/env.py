@@ -19,7 +19,7 @@ import numpy.typing as npt
 from gymnasium import spaces
 
 from quadgait_env.constants import GRAVITY
-from quadgait_env.envs.actions import MOTION_REQUESTS, ActionLayout
+from quadgait_env.envs.actions import MOTION_REQUESTS, ActionLayout, resolve_gait_library
 from quadgait_env.envs.config import ActionMode, CommandRanges, EnvConfig, TaskName
 from quadgait_env.envs.controllers import (
     Controller,
@@ -151,7 +151,13 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self.model, self.data = self.sim.model, self.sim.data
         walker_config = preset.walker.updated(cfg.walker_overrides)
         max_velocity = np.array(walker_config.path.max_velocity)
-        self.actions = ActionLayout(cfg, self.base_params, max_velocity)
+        library = resolve_gait_library(cfg, self.base_params, presets)
+        for k, gait in enumerate(library):
+            try:
+                check_params(gait, robot)
+            except ConfigError as exc:
+                raise ConfigError(f"gait_library[{k}]: {exc}") from None
+        self.actions = ActionLayout(cfg, self.base_params, max_velocity, library)
         walker = Walker(robot, self.base_params, walker_config)
         self.walker: Walker | None = walker if cfg.uses_walker else None
         self.motion: MotionEngine | None = MotionEngine(walker) if cfg.uses_motions else None
