@@ -16,9 +16,17 @@ crawl_fast walker, absolute gait actions and the pattern action: a gait is its s
 its pattern): each gait held, and ``terrain_switch``, the flat gait until the
 ``terrain_heights`` samples show a bump of `SWITCH_BUMP_M` or more, then the mixed gait for the
 rest of the episode (it reads the observation, not the drawn height: the baseline with a
-flat-ground specialist). Per policy: the mean return with its 95 % interval and falls over the
-held-out seeds, the same on the episodes below and above half of ``top``, and each policy's
-paired difference to ``mixed_gait`` (the same episodes). The runs live beside the result file
+flat-ground specialist). Learned on top of the gaits: ``learned_switch``, that switch with its
+threshold learned from experience (`learn_threshold`: the flat and the mixed gait held on
+`SELECT_EPISODES` training episodes each, every threshold of `SELECT_THRESHOLDS_M` scored on
+their logs); ``ppo_library``, PPO choosing among the three gaits at every step (the env's
+``gait_library`` action, `PPO_CONFIG`) on the command and the ground, with the same training
+budget; and the fixed gait to beat, ``mixed_gait_full``: the mixed ground's search given what the
+learned switch had (the flat gait's search's trials and the switch's episodes on top). Per
+policy: the mean return with its 95 % interval and falls over the held-out seeds, the same on
+the episodes below and above half of ``top``, its cost in env steps (the searches of the gaits
+it walks and its own training), and each policy's paired difference to ``mixed_gait`` (the same
+episodes). The runs live beside the result file
 (``<out>_runs/<gait>``) and continue where they stopped.
 """
 
@@ -26,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -34,11 +43,16 @@ import gymnasium as gym
 import numpy as np
 import numpy.typing as npt
 import yaml
-from contextual_gait import SEARCH_EPISODES, search  # the benchmarks beside this one
+from contextual_gait import (  # the benchmarks beside this one
+    SEARCH_EPISODES,
+    learning_steps,
+    search,
+)
 from premise import TUNED_FIELDS
 
 from agents.config import CONFIG_DIR
-from agents.evaluation import Policy, aggregate, run_episode
+from agents.evaluation import Policy, aggregate, load_run, run_episode
+from agents.training import TrainRequest, train
 from quadgait_env.envs.actions import pattern_position
 from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
 from quadgait_env.io import write_json_atomic
@@ -52,6 +66,38 @@ GAITS = {
 }
 #: The switch takes the rough gait once a terrain sample is this high or low, m.
 SWITCH_BUMP_M = 0.003
+#: The learned switch: the terrain switch with its bump threshold learned from experience, from
+#: `SELECT_EPISODES` training episodes of the flat and the mixed gait each (seeds from
+#: `SELECT_SEED_BASE`, apart from the held-out ones and from the searches').
+SELECT_EPISODES = 40
+SELECT_SEED_BASE = 500_000
+#: The thresholds it chooses from, m (the last: never switch).
+SELECT_THRESHOLDS_M = (*np.round(np.arange(0.0005, 0.0201, 0.0005), 4).tolist(), math.inf)
+#: The mixed ground's search given the selector's whole budget: the best fixed gait to beat.
+FULL_RUN = "mixed_gait_full"
+#: PPO choosing the library gait at every step (``gait_library``: flat, mixed, rough; a fresh
+#: policy acts 0, the mixed gait), on the command and the ground, with the learned switch's
+#: budget on top of the three searches;
+#: the best of its evaluations on the searches' training episodes (every `PPO_EVAL_FREQ` steps).
+PPO_CONFIG: dict[str, Any] = {
+    "policy": "MlpPolicy",
+    "n_envs": 2,
+    "normalize": True,
+    "n_steps": 1024,
+    "batch_size": 256,
+    "n_epochs": 10,
+    "learning_rate": 3.0e-4,
+    "gamma": 0.98,
+    "gae_lambda": 0.95,
+    # gSDE: the exploration noise held for 32 steps (1 s), so that it tries a gait for a while
+    # instead of changing gait every step; its σ reaches the neighbouring gaits' bins.
+    "use_sde": True,
+    "sde_sample_freq": 32,
+    "policy_kwargs": "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)",
+}
+PPO_EVAL_FREQ = 25_000
+#: PPO's library, in bin order: the mixed gait in the middle, where a fresh policy acts.
+PPO_LIBRARY = ("flat_gait", "mixed_gait", "rough_gait")
 #: The env set-up every policy acts in.
 ENV_KWARGS: dict[str, Any] = {
     "action_mode": "gait",
@@ -72,15 +118,25 @@ def ground_kwargs(ground: str, top: float) -> dict[str, Any]:
     return {"terrain_height_range": [0.0, top]}
 
 
-def tune(name: str, trials: int, steps: int, episodes: int, top: float, folder: Path) -> Path:
-    """Runs (or continues) the search of gait ``name``; its best parameters' file."""
+def tune(
+    name: str,
+    trials: int,
+    steps: int,
+    episodes: int,
+    top: float,
+    folder: Path,
+    run_name: str | None = None,
+) -> Path:
+    """Runs (or continues) the search of gait ``name`` (in ``folder/run_name``, default its
+    name); its best parameters' file."""
     env_id, preset, ground = GAITS[name]
     entry = dict(yaml.safe_load((CONFIG_DIR / "search.yml").read_text())["QuadGait-Track-v0"])
     entry.update(fields=TUNED_FIELDS, episode_steps=steps, env_kwargs=ground_kwargs(ground, top))
-    config = folder / f"{name}.config.yml"
+    run_name = run_name or name
+    config = folder / f"{run_name}.config.yml"
     config.parent.mkdir(parents=True, exist_ok=True)
     config.write_text(yaml.safe_dump({env_id: entry}, sort_keys=False))
-    run = folder / name
+    run = folder / run_name
     search(config, env_id, preset, trials * episodes * steps, run, episodes)
     return run / "best_params.json"
 
@@ -96,17 +152,123 @@ def gait_action(params: dict[str, Any]) -> npt.NDArray[np.float32]:
 
 
 def switch_act(
-    flat: npt.NDArray[np.float32], bumpy: npt.NDArray[np.float32], index: list[int]
+    flat: npt.NDArray[np.float32],
+    bumpy: npt.NDArray[np.float32],
+    index: list[int],
+    threshold_m: float = SWITCH_BUMP_M,
 ) -> Callable[[npt.NDArray[np.float32]], npt.NDArray[np.float32]]:
     """A fresh terrain switch (one per episode: it latches): action ``flat`` until a terrain
-    sample (observation entries ``index``) reaches `SWITCH_BUMP_M`, ``bumpy`` from then on."""
+    sample (observation entries ``index``) reaches ``threshold_m``, ``bumpy`` from then on."""
     seen = [False]
 
     def act(obs: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
-        seen[0] = seen[0] or float(np.max(np.abs(obs[index]))) >= SWITCH_BUMP_M
+        seen[0] = seen[0] or float(np.max(np.abs(obs[index]))) >= threshold_m
         return bumpy if seen[0] else flat
 
     return act
+
+
+def logged_episode(
+    action: npt.NDArray[np.float32], index: list[int], kwargs: dict[str, Any], seed: int, steps: int
+) -> tuple[list[float], list[float]]:
+    """One episode of a held gait: each step's reward and the highest terrain sample seen by
+    then (observation entries ``index``, the observation the step acted on)."""
+    env = gym.make(ENV_ID, max_episode_steps=steps, **kwargs)
+    obs, _ = env.reset(seed=seed)
+    rewards, highest, top = [], [], 0.0
+    done = False
+    while not done:
+        top = max(top, float(np.max(np.abs(obs[index]))))
+        highest.append(top)
+        obs, reward, terminated, truncated, _ = env.step(action)
+        rewards.append(float(reward))
+        done = terminated or truncated
+    env.close()
+    return rewards, highest
+
+
+def switched_return(
+    flat: tuple[list[float], list[float]], bumpy: list[float], threshold_m: float
+) -> float:
+    """The return of the switch at ``threshold_m`` on one episode, estimated from the two held
+    gaits' logs of it (the same seed: the same ground and commands): the flat gait's rewards
+    until its highest sample reaches the threshold, the bumpy gait's from that step on (a flat
+    episode that ended before, by a fall, counts as it ended)."""
+    rewards, highest = flat
+    at = next((t for t, h in enumerate(highest) if h >= threshold_m), None)
+    if at is None:
+        return sum(rewards)
+    return sum(rewards[:at]) + sum(bumpy[at:])
+
+
+def learn_threshold(
+    flat: npt.NDArray[np.float32],
+    bumpy: npt.NDArray[np.float32],
+    index: list[int],
+    kwargs: dict[str, Any],
+    seeds: list[int],
+    steps: int,
+) -> dict[str, Any]:
+    """The switch's threshold from experience: both gaits held on each training episode, every
+    threshold of `SELECT_THRESHOLDS_M` scored on their logs (`switched_return`), the best
+    mean return's taken. Returns it, each threshold's estimate and the env steps played."""
+    logs = [
+        (
+            logged_episode(flat, index, kwargs, seed, steps),
+            logged_episode(bumpy, index, kwargs, seed, steps)[0],
+        )
+        for seed in seeds
+    ]
+    estimates = {
+        threshold: float(np.mean([switched_return(f, b, threshold) for f, b in logs]))
+        for threshold in SELECT_THRESHOLDS_M
+    }
+    best = max(estimates, key=lambda threshold: estimates[threshold])
+    played = sum(len(f[0]) + len(b) for f, b in logs)
+    return {
+        "threshold_m": best,
+        "estimated_return": estimates[best],
+        "estimates": [[t, e] for t, e in estimates.items()],
+        "env_steps": played,
+    }
+
+
+def train_ppo_library(
+    gaits: list[dict[str, Any]],
+    kwargs: dict[str, Any],
+    budget: int,
+    steps: int,
+    eval_episodes: int,
+    run_dir: Path,
+    smoke: bool,
+) -> Policy:
+    """PPO over the library action (`PPO_CONFIG`) within ``budget`` env steps, its evaluations
+    included (or continued where it stopped); the best evaluated policy."""
+    env_kwargs = {
+        key: value
+        for key, value in kwargs.items()
+        if key not in ("gait_action", "pattern_action", "gait_fields")
+    }
+    env_kwargs.update(
+        gait_library=gaits, observation_entries=["command", "terrain_heights", "terrain_scan"]
+    )
+    learn = learning_steps(budget, PPO_EVAL_FREQ, eval_episodes * steps)
+    entry = {**PPO_CONFIG, "n_timesteps": learn, "env_kwargs": env_kwargs}
+    every = PPO_EVAL_FREQ
+    if smoke:
+        every = 200
+        learn = learning_steps(budget, every, eval_episodes * steps)
+        entry.update(n_steps=64, batch_size=64, n_timesteps=learn)
+    config = run_dir.parent / f"{run_dir.name}.ppo.yml"
+    config.parent.mkdir(parents=True, exist_ok=True)
+    config.write_text(yaml.safe_dump({f"{ENV_ID}-library": entry}, sort_keys=False))
+    request = TrainRequest(
+        "ppo", ENV_ID, run_dir, config=config, variant="library",
+        total_timesteps=learn, eval_freq=every, eval_episodes=eval_episodes,
+        eval_episode_steps=steps, start_at_origin=True,
+    )  # fmt: skip
+    train(request)  # continues a run that stopped; a finished one stays as it is
+    return load_run(run_dir)
 
 
 def episodes(
@@ -142,9 +304,9 @@ def main() -> None:
     parser.add_argument("--smoke", action="store_true", help="seconds: 2 trials, 2 seeds")
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/terrain_context.json"))
     args = parser.parse_args()
-    steps, trial_episodes = 938, SEARCH_EPISODES
+    steps, trial_episodes, select_episodes = 938, SEARCH_EPISODES, SELECT_EPISODES
     if args.smoke:
-        args.trials, args.seeds, steps, trial_episodes = 2, 2, 60, 1
+        args.trials, args.seeds, steps, trial_episodes, select_episodes = 2, 2, 60, 1, 3
     if args.trials < 2 or args.seeds < 2 or not 0.0 < args.top <= 0.05:
         parser.error("--trials and --seeds must be >= 2 and --top in (0, 0.05] m")
     folder = args.out.parent / f"{args.out.stem}_runs"
@@ -172,16 +334,58 @@ def main() -> None:
         "terrain switch", "scripted", kwargs,
         switch_act(actions["flat_gait"], actions["mixed_gait"], index),
     )  # fmt: skip
+    train_seeds = list(range(SELECT_SEED_BASE, SELECT_SEED_BASE + select_episodes))
+    learned = learn_threshold(
+        actions["flat_gait"], actions["mixed_gait"], index, kwargs, train_seeds, steps
+    )
+    threshold = learned["threshold_m"]
+    print(
+        f"learned_switch: threshold {threshold * 1000:.1f} mm from {learned['env_steps']} env "
+        f"steps (estimated return {learned['estimated_return']:.1f})",
+        flush=True,
+    )
+    makers["learned_switch"] = lambda: Policy(
+        "learned switch", "learned", kwargs,
+        switch_act(actions["flat_gait"], actions["mixed_gait"], index, threshold),
+    )  # fmt: skip
+    # The best fixed gait given what the learned switch had: the mixed ground's search with
+    # the flat gait's search's trials and the switch's training episodes on top (the same first
+    # trials, from the same seed; its own run, named by its trials).
+    full_trials = 2 * args.trials + math.ceil(learned["env_steps"] / (trial_episodes * steps))
+    run_name = f"{FULL_RUN}_{full_trials}"
+    path = tune("mixed_gait", full_trials, steps, trial_episodes, args.top, folder, run_name)
+    found[FULL_RUN] = json.loads(path.read_text())
+    makers[FULL_RUN] = held(gait_action(found[FULL_RUN]["params"]))
+    print(f"{FULL_RUN}: {found[FULL_RUN]['score']:.1f} after {full_trials} trials", flush=True)
+    learner = train_ppo_library(
+        [found[name]["params"] for name in PPO_LIBRARY], kwargs, learned["env_steps"], steps,
+        trial_episodes, folder / "ppo_library", args.smoke,
+    )  # fmt: skip
+    makers["ppo_library"] = lambda: learner
     results: dict[str, Any] = {
         "env_id": ENV_ID,
         "top_m": args.top,
         "seeds": seeds,
         "switch_bump_m": SWITCH_BUMP_M,
         "gaits": {n: {"params": f["params"], "score": f["score"]} for n, f in found.items()},
+        "full_budget_trials": full_trials,
+        "learned_switch": {"training_seeds": train_seeds, **learned},
+        "ppo_library": {"library": list(PPO_LIBRARY), "env_steps": learner.env_steps},
         "policies": {},
     }
+    # What each policy's making cost, in env steps: the searches of the gaits it walks, and
+    # the learned ones' own episodes (PPO's evaluations included).
+    search_steps = args.trials * trial_episodes * steps
+    costs = {name: search_steps for name in GAITS}
+    costs.update(
+        terrain_switch=2 * search_steps,
+        learned_switch=2 * search_steps + learned["env_steps"],
+        ppo_library=len(PPO_LIBRARY) * search_steps + learner.env_steps,
+    )
+    costs[FULL_RUN] = full_trials * trial_episodes * steps
     for name, make in makers.items():
         entry = episodes(make, seeds, heights, steps, args.top)
+        entry["env_steps"] = costs[name]
         results["policies"][name] = entry
         r = entry["return"]
         print(f"{name:<15} {r['mean']:8.1f} ± {r['ci95']:.1f}, falls {entry['falls']}", flush=True)

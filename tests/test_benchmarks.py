@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib
 import json
+import math
 import os
 import subprocess
 import sys
@@ -32,7 +33,15 @@ KEYS = {
     "adversarial.py": {"minutes", "bang_bang_share", "walker_overrides", "presets"},
     "robustness.py": {"robot", "seeds", "friction_range", "trunk_mass_scale_range", "presets"},
     "gait_switch.py": {"seeds", "episode_steps", "programs", "contexts"},
-    "terrain_context.py": {"top_m", "seeds", "gaits", "policies"},
+    "terrain_context.py": {
+        "top_m",
+        "seeds",
+        "gaits",
+        "policies",
+        "learned_switch",
+        "ppo_library",
+        "full_budget_trials",
+    },
     "trot_starts.py": {"robot", "seeds", "friction_range", "cases"},
 }
 
@@ -116,6 +125,27 @@ def test_the_step_profile_times_the_walker_s_parts_inside_env_steps() -> None:
     assert not {"set_params", "request", "tick"} & set(vars(walker))
     assert "step" not in vars(env.unwrapped.sim) and "reset" not in vars(env)  # type: ignore[attr-defined]
     env.close()
+
+
+def test_the_learned_switch_scores_each_threshold_on_the_logged_episodes() -> None:
+    """`terrain_context.switched_return`: the flat gait's rewards until its highest terrain
+    sample reaches the threshold, the bumpy gait's from that step; never reached, the flat
+    episode as it went (a fall included)."""
+    terrain_context = _benchmark("terrain_context")
+    flat = ([1.0, 1.0, 1.0, 1.0, 1.0], [0.0, 0.002, 0.002, 0.006, 0.006])
+    bumpy = [0.5, 0.5, 0.5, 0.5, 0.5]
+    assert terrain_context.switched_return(flat, bumpy, 0.001) == pytest.approx(1.0 + 4 * 0.5)
+    assert terrain_context.switched_return(flat, bumpy, 0.005) == pytest.approx(3.0 + 2 * 0.5)
+    assert terrain_context.switched_return(flat, bumpy, 0.0) == pytest.approx(2.5)
+    assert terrain_context.switched_return(flat, bumpy, math.inf) == pytest.approx(5.0)
+    fell = ([1.0, 1.0], [0.0, 0.0])  # the flat gait fell after two steps on flat ground
+    assert terrain_context.switched_return(fell, bumpy, 0.004) == pytest.approx(2.0)
+    # The switch it deploys latches on the first sample at the threshold.
+    flat_a, bumpy_a = np.ones(2, np.float32), -np.ones(2, np.float32)
+    act = terrain_context.switch_act(flat_a, bumpy_a, [0, 1], 0.004)
+    assert np.array_equal(act(np.array([0.003, -0.001], np.float32)), flat_a)
+    assert np.array_equal(act(np.array([0.0, -0.004], np.float32)), bumpy_a)
+    assert np.array_equal(act(np.zeros(2, np.float32)), bumpy_a)
 
 
 def test_the_adversary_can_change_or_hold_the_gait(monkeypatch: pytest.MonkeyPatch) -> None:
