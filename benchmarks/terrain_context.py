@@ -73,7 +73,7 @@ SELECT_EPISODES = 40
 SELECT_SEED_BASE = 500_000
 #: The thresholds it chooses from, m (the last: never switch).
 SELECT_THRESHOLDS_M = (*np.round(np.arange(0.0005, 0.0201, 0.0005), 4).tolist(), math.inf)
-#: The mixed ground's search given the selector's whole budget: the best fixed gait to beat.
+#: The mixed ground's search given the learned switch's whole budget: the fixed gait to beat.
 FULL_RUN = "mixed_gait_full"
 #: PPO choosing the library gait at every step (``gait_library``: flat, mixed, rough; a fresh
 #: policy acts 0, the mixed gait), on the command and the ground, with the learned switch's
@@ -228,7 +228,8 @@ def learn_threshold(
     return {
         "threshold_m": best,
         "estimated_return": estimates[best],
-        "estimates": [[t, e] for t, e in estimates.items()],
+        # (threshold, estimated return); a threshold of null: never switch.
+        "estimates": [[t if math.isfinite(t) else None, e] for t, e in estimates.items()],
         "env_steps": played,
     }
 
@@ -369,7 +370,11 @@ def main() -> None:
         "switch_bump_m": SWITCH_BUMP_M,
         "gaits": {n: {"params": f["params"], "score": f["score"]} for n, f in found.items()},
         "full_budget_trials": full_trials,
-        "learned_switch": {"training_seeds": train_seeds, **learned},
+        "learned_switch": {
+            "training_seeds": train_seeds,
+            **learned,
+            "threshold_m": threshold if math.isfinite(threshold) else None,  # null: never
+        },
         "ppo_library": {"library": list(PPO_LIBRARY), "env_steps": learner.env_steps},
         "policies": {},
     }
