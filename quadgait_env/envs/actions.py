@@ -21,9 +21,8 @@ changes gait only when the chosen bin changes.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -50,7 +49,6 @@ __all__ = [
     "blend_pattern",
     "choice_bin",
     "pattern_position",
-    "resolve_gait_library",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -103,31 +101,6 @@ def choice_bin(value: float, n: int) -> int:
     return min(int((value + 1.0) * 0.5 * n), n - 1)
 
 
-def resolve_gait_library(
-    config: EnvConfig, base_params: GaitParams, presets: Mapping[str, Any]
-) -> tuple[GaitParams, ...]:
-    """The gaits of ``config.gait_library``: a preset's parameters by name (``presets``: the
-    robot's), a mapping over ``base_params`` (the env's gait)."""
-    out = []
-    for k, entry in enumerate(config.gait_library):
-        if isinstance(entry, str):
-            if entry not in presets:
-                raise ConfigError(
-                    f"gait_library[{k}]: no preset {entry!r} for robot {config.robot!r}; "
-                    f"allowed: {sorted(presets)}"
-                )
-            out.append(presets[entry].params)
-            continue
-        base = base_params.to_dict()
-        if "pattern" in entry:
-            del base["phase_offsets"]
-        try:
-            out.append(GaitParams.from_dict({**base, **entry}))
-        except ConfigError as exc:
-            raise ConfigError(f"gait_library[{k}]: {exc}") from None
-    return tuple(out)
-
-
 @dataclass(frozen=True)
 class DecodedAction:
     """One action in the controllers' terms (each part None where the action has none).
@@ -159,7 +132,8 @@ class ActionLayout:
             joint offset, motion requests; the robot, whose parameter bounds ±1 spans).
         base_params: the preset's gait parameters (the origin of residual gait actions).
         max_velocity: (3,) the twist a command residual of ±1 adds, m/s and rad/s.
-        library: the gaits of ``config.gait_library`` (`resolve_gait_library`), in order.
+        library: the gaits of ``config.gait_library``
+            (`quadgait_env.envs.library.resolve_gait_library`), in order.
     """
 
     def __init__(
@@ -172,7 +146,7 @@ class ActionLayout:
         if len(library) != len(config.gait_library):
             raise ConfigError(
                 f"the layout needs the {len(config.gait_library)} gaits of gait_library "
-                f"resolved (resolve_gait_library), got {len(library)}"
+                f"resolved (envs.library.resolve_gait_library), got {len(library)}"
             )
         self.config = config
         self.base_params = base_params

@@ -14,10 +14,11 @@ from typing import Any
 
 from quadgait_env.constants import GRAVITY
 from quadgait_env.envs.commands import TRACK_COMMAND_KINDS, CommandRanges
+from quadgait_env.envs.library import check_gait_library
 from quadgait_env.envs.observations import ENTRY_BOUNDS
 from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
 from quadgait_env.gait.motion import ROBOTS_WITH_MOTIONS
-from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS, GaitParams
+from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
 from quadgait_env.gait.walker_types import WalkerConfig
 from quadgait_env.robots import ROBOTS, get_robot
 from quadgait_env.schema import check_keys
@@ -236,7 +237,8 @@ class EnvConfig:
                 "pattern_action needs a gait action (action_mode 'gait' or 'full'), got "
                 f"action_mode {self.action_mode.value!r}"
             )
-        self._check_gait_library()
+        library = check_gait_library(self.gait_library, self.action_mode.value, self.pattern_action)
+        object.__setattr__(self, "gait_library", library)
         check_in_range("joint_offset_rad", self.joint_offset_rad, 0.0, 3.0)
         check_in_range("servo_speed_scale", self.servo_speed_scale, 1e-3, 10.0)
         check_in_range("obs_noise_std", self.obs_noise_std, 0.0, 10.0)
@@ -328,43 +330,6 @@ class EnvConfig:
                 "motion_requests and recover need the walker's motion state machine; the "
                 "'joints' action mode has none"
             )
-
-    def _check_gait_library(self) -> None:
-        library: Any = self.gait_library
-        if isinstance(library, (str, Mapping)) or not isinstance(library, (list, tuple)):
-            raise ConfigError(
-                "gait_library must be a list of gaits (preset names or gait-parameter "
-                f"mappings), got {library!r}"
-            )
-        if not library:
-            return
-        if len(library) < 2:
-            raise ConfigError(
-                f"gait_library needs at least two gaits to choose from, got {library!r}"
-            )
-        if self.action_mode not in (ActionMode.GAIT, ActionMode.FULL):
-            raise ConfigError(
-                "gait_library needs a gait action (action_mode 'gait' or 'full'), got "
-                f"action_mode {self.action_mode.value!r}"
-            )
-        if self.pattern_action:
-            raise ConfigError(
-                "gait_library and pattern_action exclude each other: each library gait has its "
-                "own pattern"
-            )
-        for k, gait in enumerate(library):
-            if isinstance(gait, str):
-                continue
-            if not isinstance(gait, Mapping):
-                raise ConfigError(
-                    f"gait_library[{k}] must be a preset name or a mapping of gait parameters, "
-                    f"got {gait!r}"
-                )
-            try:
-                GaitParams.from_dict(gait)
-            except ConfigError as exc:
-                raise ConfigError(f"gait_library[{k}]: {exc}") from None
-        object.__setattr__(self, "gait_library", tuple(library))
 
     @property
     def agent_dt_s(self) -> float:

@@ -19,7 +19,7 @@ import numpy.typing as npt
 from gymnasium import spaces
 
 from quadgait_env.constants import GRAVITY
-from quadgait_env.envs.actions import MOTION_REQUESTS, ActionLayout, resolve_gait_library
+from quadgait_env.envs.actions import MOTION_REQUESTS, ActionLayout
 from quadgait_env.envs.config import ActionMode, CommandRanges, EnvConfig, TaskName
 from quadgait_env.envs.controllers import (
     Controller,
@@ -27,6 +27,7 @@ from quadgait_env.envs.controllers import (
     MotionController,
     WalkerController,
 )
+from quadgait_env.envs.library import resolve_gait_library
 from quadgait_env.envs.observations import ObservationLayout
 from quadgait_env.envs.randomization import (
     Nominal,
@@ -151,7 +152,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self.model, self.data = self.sim.model, self.sim.data
         walker_config = preset.walker.updated(cfg.walker_overrides)
         max_velocity = np.array(walker_config.path.max_velocity)
-        library = resolve_gait_library(cfg, self.base_params, presets)
+        library = resolve_gait_library(cfg.gait_library, self.base_params, presets, cfg.robot)
         for k, gait in enumerate(library):
             try:
                 check_params(gait, robot)
