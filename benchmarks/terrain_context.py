@@ -2,7 +2,7 @@
 reads the ground, on Rough with the bumps' height drawn per episode.
 
     python benchmarks/terrain_context.py [--trials 80] [--seeds 30] [--seed-base 100]
-        [--top 0.012] [--smoke] [--out FILE]
+        [--top 0.012] [--select-seed-base 500000] [--smoke] [--out FILE]
 
 The task: ``QuadGait-Rough-v0`` (Track's program, friction, payload, servo speed and pushes
 drawn per episode) with ``terrain_height_range=(0, top)``: each episode's bumps reach a height
@@ -303,6 +303,12 @@ def main() -> None:
     parser.add_argument("--seed-base", type=int, default=100, help="first held-out seed")
     parser.add_argument("--top", type=float, default=0.012, help="the highest bumps, m")
     parser.add_argument("--smoke", action="store_true", help="seconds: 2 trials, 2 seeds")
+    parser.add_argument(
+        "--select-seed-base",
+        type=int,
+        default=SELECT_SEED_BASE,
+        help="first training seed of the learned switch (another draw of its episodes)",
+    )
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/terrain_context.json"))
     args = parser.parse_args()
     steps, trial_episodes, select_episodes = 938, SEARCH_EPISODES, SELECT_EPISODES
@@ -310,6 +316,13 @@ def main() -> None:
         args.trials, args.seeds, steps, trial_episodes, select_episodes = 2, 2, 60, 1, 3
     if args.trials < 2 or args.seeds < 2 or not 0.0 < args.top <= 0.05:
         parser.error("--trials and --seeds must be >= 2 and --top in (0, 0.05] m")
+    held_out = range(args.seed_base, args.seed_base + args.seeds)
+    training = range(args.select_seed_base, args.select_seed_base + select_episodes)
+    if args.select_seed_base < 0 or set(held_out) & set(training):
+        parser.error(
+            "--select-seed-base: the learned switch's training seeds must be >= 0 and apart "
+            "from the held-out ones"
+        )
     folder = args.out.parent / f"{args.out.stem}_runs"
     actions, found = {}, {}
     for name in GAITS:
@@ -335,7 +348,8 @@ def main() -> None:
         "terrain switch", "scripted", kwargs,
         switch_act(actions["flat_gait"], actions["mixed_gait"], index),
     )  # fmt: skip
-    train_seeds = list(range(SELECT_SEED_BASE, SELECT_SEED_BASE + select_episodes))
+    first = args.select_seed_base
+    train_seeds = list(range(first, first + select_episodes))
     learned = learn_threshold(
         actions["flat_gait"], actions["mixed_gait"], index, kwargs, train_seeds, steps
     )

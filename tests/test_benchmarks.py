@@ -148,6 +148,14 @@ def test_the_learned_switch_scores_each_threshold_on_the_logged_episodes() -> No
     assert np.array_equal(act(np.zeros(2, np.float32)), bumpy_a)
 
 
+def test_the_learned_switch_refuses_training_seeds_among_the_held_out_ones(tmp_path: Path) -> None:
+    script = str(ROOT / "benchmarks" / "terrain_context.py")
+    command = [sys.executable, script, "--smoke", "--select-seed-base", "101", "--out", "x.json"]
+    done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 2 and "apart from the held-out ones" in done.stderr
+    assert not (tmp_path / "x.json").exists()
+
+
 def test_the_adversary_can_change_or_hold_the_gait(monkeypatch: pytest.MonkeyPatch) -> None:
     """`adversarial.py --gait-scale`: the gait part of each action is drawn within ± the scale,
     at every step, or once per episode with ``hold_gait``; ``--gait`` holds a given one and
