@@ -171,20 +171,18 @@ def switch_act(
 def logged_episode(
     action: npt.NDArray[np.float32], index: list[int], kwargs: dict[str, Any], seed: int, steps: int
 ) -> tuple[list[float], list[float]]:
-    """One episode of a held gait: each step's reward and the highest terrain sample seen by
-    then (observation entries ``index``, the observation the step acted on)."""
-    env = gym.make(ENV_ID, max_episode_steps=steps, **kwargs)
-    obs, _ = env.reset(seed=seed)
-    rewards, highest, top = [], [], 0.0
-    done = False
-    while not done:
-        top = max(top, float(np.max(np.abs(obs[index]))))
-        highest.append(top)
-        obs, reward, terminated, truncated, _ = env.step(action)
-        rewards.append(float(reward))
-        done = terminated or truncated
-    env.close()
-    return rewards, highest
+    """One episode of a held gait, played as the evaluation plays them (`run_episode`): each
+    step's reward and the highest terrain sample seen by then (observation entries ``index``,
+    the observation the step acted on)."""
+    highest: list[float] = []
+
+    def act(obs: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
+        seen = float(np.max(np.abs(obs[index])))
+        highest.append(max(highest[-1], seen) if highest else seen)
+        return action
+
+    _, log = run_episode(Policy("logged", "search", kwargs, act), ENV_ID, seed, steps)
+    return log.reward, highest
 
 
 def switched_return(
@@ -253,13 +251,11 @@ def train_ppo_library(
     env_kwargs.update(
         gait_library=gaits, observation_entries=["command", "terrain_heights", "terrain_scan"]
     )
-    learn = learning_steps(budget, PPO_EVAL_FREQ, eval_episodes * steps)
+    every = 200 if smoke else PPO_EVAL_FREQ
+    learn = learning_steps(budget, every, eval_episodes * steps)
     entry = {**PPO_CONFIG, "n_timesteps": learn, "env_kwargs": env_kwargs}
-    every = PPO_EVAL_FREQ
     if smoke:
-        every = 200
-        learn = learning_steps(budget, every, eval_episodes * steps)
-        entry.update(n_steps=64, batch_size=64, n_timesteps=learn)
+        entry.update(n_steps=64, batch_size=64)
     config = run_dir.parent / f"{run_dir.name}.ppo.yml"
     config.parent.mkdir(parents=True, exist_ok=True)
     config.write_text(yaml.safe_dump({f"{ENV_ID}-library": entry}, sort_keys=False))

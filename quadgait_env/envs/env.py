@@ -152,12 +152,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self.model, self.data = self.sim.model, self.sim.data
         walker_config = preset.walker.updated(cfg.walker_overrides)
         max_velocity = np.array(walker_config.path.max_velocity)
-        library = resolve_gait_library(cfg.gait_library, self.base_params, presets, cfg.robot)
-        for k, gait in enumerate(library):
-            try:
-                check_params(gait, robot)
-            except ConfigError as exc:
-                raise ConfigError(f"gait_library[{k}]: {exc}") from None
+        library = resolve_gait_library(cfg.gait_library, self.base_params, presets, robot)
         self.actions = ActionLayout(cfg, self.base_params, max_velocity, library)
         walker = Walker(robot, self.base_params, walker_config)
         self.walker: Walker | None = walker if cfg.uses_walker else None

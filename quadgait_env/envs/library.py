@@ -7,7 +7,8 @@ from collections.abc import Mapping
 from typing import Any
 
 from quadgait_env.errors import ConfigError
-from quadgait_env.gait.params import GaitParams
+from quadgait_env.gait.params import GaitParams, check_params
+from quadgait_env.robots import RobotDescription
 
 __all__ = ["check_gait_library", "resolve_gait_library"]
 
@@ -56,25 +57,27 @@ def resolve_gait_library(
     library: tuple[str | Mapping[str, Any], ...],
     base_params: GaitParams,
     presets: Mapping[str, Any],
-    robot: str,
+    robot: RobotDescription,
 ) -> tuple[GaitParams, ...]:
-    """The gaits of a checked ``library``: a preset's parameters by name (``presets``: those of
-    ``robot``), a mapping over ``base_params`` (the env's gait)."""
+    """The gaits of a checked ``library``, each within ``robot``'s bounds (`check_params`): a
+    preset's parameters by name (``presets``: the robot's), a mapping over ``base_params`` (the
+    env's gait)."""
     out = []
     for k, entry in enumerate(library):
-        if isinstance(entry, str):
-            if entry not in presets:
-                raise ConfigError(
-                    f"gait_library[{k}]: no preset {entry!r} for robot {robot!r}; "
-                    f"allowed: {sorted(presets)}"
-                )
-            out.append(presets[entry].params)
-            continue
-        base = base_params.to_dict()
-        if "pattern" in entry:
-            del base["phase_offsets"]
         try:
-            out.append(GaitParams.from_dict({**base, **entry}))
+            if isinstance(entry, str):
+                if entry not in presets:
+                    raise ConfigError(
+                        f"no preset {entry!r} for robot {robot.name!r}; allowed: {sorted(presets)}"
+                    )
+                gait = presets[entry].params
+            else:
+                base = base_params.to_dict()
+                if "pattern" in entry:
+                    del base["phase_offsets"]
+                gait = GaitParams.from_dict({**base, **entry})
+            check_params(gait, robot)
         except ConfigError as exc:
             raise ConfigError(f"gait_library[{k}]: {exc}") from None
+        out.append(gait)
     return tuple(out)
