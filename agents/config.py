@@ -176,13 +176,20 @@ def _zoo_value(node: ast.expr, text: str) -> Any:
     )
 
 
-def _policy_kwargs(values: Mapping[str, Any] | str) -> dict[str, Any]:
+#: The ``policy_kwargs`` keys a config may set (``with_bias``: ARS's linear policy's bias).
+POLICY_KWARGS: Final = ("net_arch", "activation_fn", "log_std_init", "ortho_init", "with_bias")
+
+
+def _policy_kwargs(algo: str, values: Mapping[str, Any] | str) -> dict[str, Any]:
     if isinstance(values, str):
         values = parse_policy_kwargs(values)
-    check_keys(
-        "policy_kwargs key", values, ("net_arch", "activation_fn", "log_std_init", "ortho_init")
-    )
+    check_keys("policy_kwargs key", values, POLICY_KWARGS)
     out = dict(values)
+    if "with_bias" in out and algo != "ars":
+        raise ConfigError(f"policy_kwargs with_bias is ARS's (its linear policy), not {algo}'s")
+    for key in ("ortho_init", "with_bias"):
+        if key in out and not isinstance(out[key], bool):
+            raise ConfigError(f"policy_kwargs {key} must be true or false, got {out[key]!r}")
     if "activation_fn" in out:
         check_choice("activation_fn", out["activation_fn"], ACTIVATIONS)
     if "net_arch" in out:
@@ -335,7 +342,7 @@ def load_method_config(
                 policy=str(base.get("policy", "MlpPolicy")),
                 normalize=bool(base.get("normalize", True)),
                 env_kwargs=dict(base.get("env_kwargs") or {}),
-                policy_kwargs=_policy_kwargs(base.get("policy_kwargs") or {}),
+                policy_kwargs=_policy_kwargs(method, base.get("policy_kwargs") or {}),
                 checkpoint_freq=to_number(
                     "checkpoint_freq", base.get("checkpoint_freq", 10_000), int
                 ),

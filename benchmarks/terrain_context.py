@@ -2,7 +2,7 @@
 reads the ground, on Rough with the bumps' height drawn per episode.
 
     python benchmarks/terrain_context.py [--trials 80] [--seeds 30] [--seed-base 100]
-        [--top 0.012] [--select-seed-base 500000] [--smoke] [--out FILE]
+        [--top 0.012] [--select-seed-base 500000] [--train-seed 0] [--smoke] [--out FILE]
 
 The task: ``QuadGait-Rough-v0`` (Track's program, friction, payload, servo speed and pushes
 drawn per episode) with ``terrain_height_range=(0, top)``: each episode's bumps reach a height
@@ -21,7 +21,9 @@ threshold learned from experience (`learn_threshold`: the flat and the mixed gai
 `SELECT_EPISODES` training episodes each, every threshold of `SELECT_THRESHOLDS_M` scored on
 their logs); ``ppo_library``, PPO choosing among the three gaits at every step (the env's
 ``gait_library`` action, `PPO_CONFIG`) on the command and the ground, with the same training
-budget; and the fixed gait to beat, ``mixed_gait_full``: the mixed ground's search given what the
+budget; ``ars_library``, sb3-contrib's ARS choosing between the flat and the mixed gait with a
+linear policy of the ground's memory (``terrain_seen``, `ARS_CONFIG`), the same budget; and the
+fixed gait to beat, ``mixed_gait_full``: the mixed ground's search given what the
 learned switch had (the flat gait's search's trials and the switch's episodes on top). Per
 policy: the mean return with its 95 % interval and falls over the held-out seeds, the same on
 the episodes below and above half of ``top``, its cost in env steps (the searches of the gaits
@@ -53,7 +55,7 @@ from premise import TUNED_FIELDS
 from agents.config import CONFIG_DIR
 from agents.evaluation import Policy, aggregate, load_run, run_episode
 from agents.training import TrainRequest, train
-from quadgait_env.envs.actions import pattern_position
+from quadgait_env.envs.actions import choice_bin, pattern_position
 from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
 from quadgait_env.io import write_json_atomic
 
@@ -96,6 +98,29 @@ PPO_CONFIG: dict[str, Any] = {
     "policy_kwargs": "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)",
 }
 PPO_EVAL_FREQ = 25_000
+PPO_OBSERVES = ("command", "terrain_heights", "terrain_scan")
+#: ARS (sb3-contrib's, each direction's two candidates on one episode: `PairedARS`) choosing
+#: the library gait with a linear policy of the ground's memory, ``terrain_seen`` (the
+#: highest bump seen so far; standardised, as ARS V2 does): bias and weight, the same budget.
+#: Its fresh policy acts 0, on the border of the two bins (0 is the mixed gait's): a
+#: direction's two candidates are mirror images, one walking the flat gait until a bump height
+#: that the perturbation sets and the mixed gait from there, the other the reverse, on one
+#: episode; each update plays four episodes (16 in the budget). With a step of 0.1 instead of
+#: 0.3 it learned a switch from one training seed of two (the other stayed at its start).
+ARS_CONFIG: dict[str, Any] = {
+    "policy": "LinearPolicy",
+    "n_envs": 1,
+    "normalize": True,
+    "n_delta": 2,
+    "n_top": 2,
+    "delta_std": 0.3,
+    "learning_rate": 0.3,
+    "policy_kwargs": "dict(with_bias=True)",
+}
+ARS_OBSERVES = ("terrain_seen",)
+#: ARS's library: the learned switch's two gaits (0, where a fresh policy acts, is the mixed
+#: gait's bin), so that the two learners differ in how they learn, not in what they choose.
+ARS_LIBRARY = ("flat_gait", "mixed_gait")
 #: PPO's library, in bin order: the mixed gait in the middle, where a fresh policy acts.
 PPO_LIBRARY = ("flat_gait", "mixed_gait", "rough_gait")
 #: The env set-up every policy acts in.
@@ -232,7 +257,8 @@ def learn_threshold(
     }
 
 
-def train_ppo_library(
+def train_library(
+    algo: str,
     gaits: list[dict[str, Any]],
     kwargs: dict[str, Any],
     budget: int,
@@ -240,32 +266,47 @@ def train_ppo_library(
     eval_episodes: int,
     run_dir: Path,
     smoke: bool,
+    seed: int = 0,
 ) -> Policy:
-    """PPO over the library action (`PPO_CONFIG`) within ``budget`` env steps, its evaluations
-    included (or continued where it stopped); the best evaluated policy."""
+    """``algo`` (``ppo``: `PPO_CONFIG`, ``ars``: `ARS_CONFIG`) over the library action within
+    ``budget`` env steps, its evaluations included (or continued where it stopped); the best
+    evaluated policy (training seed ``seed``)."""
     env_kwargs = {
         key: value
         for key, value in kwargs.items()
         if key not in ("gait_action", "pattern_action", "gait_fields")
     }
-    env_kwargs.update(
-        gait_library=gaits, observation_entries=["command", "terrain_heights", "terrain_scan"]
-    )
+    config, observed = {"ppo": (PPO_CONFIG, PPO_OBSERVES), "ars": (ARS_CONFIG, ARS_OBSERVES)}[algo]
+    env_kwargs.update(gait_library=gaits, observation_entries=list(observed))
     every = 200 if smoke else PPO_EVAL_FREQ
     learn = learning_steps(budget, every, eval_episodes * steps)
-    entry = {**PPO_CONFIG, "n_timesteps": learn, "env_kwargs": env_kwargs}
-    if smoke:
+    entry = {**config, "n_timesteps": learn, "env_kwargs": env_kwargs}
+    if smoke and algo == "ppo":
         entry.update(n_steps=64, batch_size=64)
-    config = run_dir.parent / f"{run_dir.name}.ppo.yml"
-    config.parent.mkdir(parents=True, exist_ok=True)
-    config.write_text(yaml.safe_dump({f"{ENV_ID}-library": entry}, sort_keys=False))
+    path = run_dir.parent / f"{run_dir.name}.{algo}.yml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump({f"{ENV_ID}-library": entry}, sort_keys=False))
     request = TrainRequest(
-        "ppo", ENV_ID, run_dir, config=config, variant="library",
+        algo, ENV_ID, run_dir, config=path, variant="library",
         total_timesteps=learn, eval_freq=every, eval_episodes=eval_episodes,
-        eval_episode_steps=steps, start_at_origin=True,
+        eval_episode_steps=steps, start_at_origin=True, seed=seed,
     )  # fmt: skip
     train(request)  # continues a run that stopped; a finished one stays as it is
     return load_run(run_dir)
+
+
+def switch_points(policy: Policy, library: tuple[str, ...]) -> list[dict[str, Any]]:
+    """Where a policy of ``terrain_seen`` alone changes gait: its action probed over
+    `SELECT_THRESHOLDS_M`'s range (0 to 20 mm, 0.05 mm apart), each change of bin as the
+    ``terrain_seen`` at which it happens and the gait it goes to (the first entry: the gait
+    at 0)."""
+    points: list[dict[str, Any]] = []
+    for seen in np.round(np.arange(0.0, 0.02001, 0.00005), 5).tolist():
+        action = policy.act(np.array([seen], dtype=np.float32))
+        gait = library[choice_bin(float(action[0]), len(library))]
+        if not points or points[-1]["gait"] != gait:
+            points.append({"terrain_seen_m": seen, "gait": gait})
+    return points
 
 
 def episodes(
@@ -305,13 +346,18 @@ def main() -> None:
         default=SELECT_SEED_BASE,
         help="first training seed of the learned switch (another draw of its episodes)",
     )
+    parser.add_argument(
+        "--train-seed", type=int, default=0, help="the SB3 learners' seed (another training run)"
+    )
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/terrain_context.json"))
     args = parser.parse_args()
     steps, trial_episodes, select_episodes = 938, SEARCH_EPISODES, SELECT_EPISODES
     if args.smoke:
         args.trials, args.seeds, steps, trial_episodes, select_episodes = 2, 2, 60, 1, 3
-    if args.trials < 2 or args.seeds < 2 or not 0.0 < args.top <= 0.05:
-        parser.error("--trials and --seeds must be >= 2 and --top in (0, 0.05] m")
+    if args.trials < 2 or args.seeds < 2 or not 0.0 < args.top <= 0.05 or args.train_seed < 0:
+        parser.error(
+            "--trials and --seeds must be >= 2, --top in (0, 0.05] m and --train-seed >= 0"
+        )
     held_out = range(args.seed_base, args.seed_base + args.seeds)
     training = range(args.select_seed_base, args.select_seed_base + select_episodes)
     if args.select_seed_base < 0 or set(held_out) & set(training):
@@ -368,16 +414,29 @@ def main() -> None:
     found[FULL_RUN] = json.loads(path.read_text())
     makers[FULL_RUN] = held(gait_action(found[FULL_RUN]["params"]))
     print(f"{FULL_RUN}: {found[FULL_RUN]['score']:.1f} after {full_trials} trials", flush=True)
-    learner = train_ppo_library(
-        [found[name]["params"] for name in PPO_LIBRARY], kwargs, learned["env_steps"], steps,
-        trial_episodes, folder / "ppo_library", args.smoke,
-    )  # fmt: skip
-    makers["ppo_library"] = lambda: learner
+    libraries = {"ppo": PPO_LIBRARY, "ars": ARS_LIBRARY}
+    learners = {
+        f"{algo}_library": train_library(
+            algo,
+            [found[name]["params"] for name in library],
+            kwargs,
+            learned["env_steps"],
+            steps,
+            trial_episodes,
+            folder / f"{algo}_library{f'_seed{args.train_seed}' if args.train_seed else ''}",
+            args.smoke,
+            args.train_seed,
+        )
+        for algo, library in libraries.items()
+    }
+    for name, learner in learners.items():
+        makers[name] = lambda learner=learner: learner
     results: dict[str, Any] = {
         "env_id": ENV_ID,
         "top_m": args.top,
         "seeds": seeds,
         "switch_bump_m": SWITCH_BUMP_M,
+        "train_seed": args.train_seed,
         "gaits": {n: {"params": f["params"], "score": f["score"]} for n, f in found.items()},
         "full_budget_trials": full_trials,
         "learned_switch": {
@@ -385,7 +444,15 @@ def main() -> None:
             **learned,
             "threshold_m": threshold if math.isfinite(threshold) else None,  # null: never
         },
-        "ppo_library": {"library": list(PPO_LIBRARY), "env_steps": learner.env_steps},
+        **{
+            f"{algo}_library": {
+                "library": list(library),
+                "env_steps": learners[f"{algo}_library"].env_steps,
+            }
+            for algo, library in libraries.items()
+        },
+        # Where the learned ARS policy changes gait: the threshold it learned.
+        "ars_switch_points": switch_points(learners["ars_library"], ARS_LIBRARY),
         "policies": {},
     }
     # What each policy's making cost, in env steps: the searches of the gaits it walks, and
@@ -395,7 +462,10 @@ def main() -> None:
     costs.update(
         terrain_switch=2 * search_steps,
         learned_switch=2 * search_steps + learned["env_steps"],
-        ppo_library=len(PPO_LIBRARY) * search_steps + learner.env_steps,
+        **{
+            f"{algo}_library": len(library) * search_steps + learners[f"{algo}_library"].env_steps
+            for algo, library in libraries.items()
+        },
     )
     costs[FULL_RUN] = full_trials * trial_episodes * steps
     for name, make in makers.items():

@@ -343,6 +343,15 @@ def test_config_loader_is_strict_and_coerces_numbers(tmp_path: Path) -> None:
     path.write_text("E: {n_timesteps: 100, policy_kwargs: {activation_fn: 'os.system'}}\n")
     with pytest.raises(ConfigError, match=r"unknown activation_fn 'os\.system'"):
         load_method_config("ppo", "E", path)
+    # ARS's linear policy may have a bias (a bool), which no other algorithm's policy takes.
+    path.write_text("E: {n_timesteps: 100, policy_kwargs: 'dict(with_bias=True)'}\n")
+    assert load_method_config("ars", "E", path).policy_kwargs == {"with_bias": True}  # type: ignore[union-attr]
+    path.write_text("E: {n_timesteps: 100, policy_kwargs: {with_bias: 1}}\n")
+    with pytest.raises(ConfigError, match="with_bias must be true or false, got 1"):
+        load_method_config("ars", "E", path)
+    path.write_text("E: {n_timesteps: 100, policy_kwargs: {with_bias: true}}\n")
+    with pytest.raises(ConfigError, match=r"with_bias is ARS's .*, not ppo's"):
+        load_method_config("ppo", "E", path)
     path.write_text("E: {n_trials: 5, foo: 1}\n")
     with pytest.raises(ConfigError, match=r"unknown key\(s\) \['foo'\]"):
         load_method_config("cmaes", "E", path)

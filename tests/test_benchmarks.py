@@ -40,6 +40,7 @@ KEYS = {
         "policies",
         "learned_switch",
         "ppo_library",
+        "ars_library",
         "full_budget_trials",
     },
     "trot_starts.py": {"robot", "seeds", "friction_range", "cases"},
@@ -146,6 +147,23 @@ def test_the_learned_switch_scores_each_threshold_on_the_logged_episodes() -> No
     assert np.array_equal(act(np.array([0.003, -0.001], np.float32)), flat_a)
     assert np.array_equal(act(np.array([0.0, -0.004], np.float32)), bumpy_a)
     assert np.array_equal(act(np.zeros(2, np.float32)), bumpy_a)
+
+
+def test_switch_points_read_where_a_policy_of_the_ground_memory_changes_gait() -> None:
+    """`terrain_context.switch_points`: the gait at no bump seen, then each change of bin as
+    ``terrain_seen`` grows (what ARS's linear policy learned, as thresholds in metres)."""
+    from agents.evaluation import Policy
+
+    terrain_context = _benchmark("terrain_context")
+
+    def linear(obs: np.ndarray) -> np.ndarray:  # bins of 3: -1/3 at 2 mm, +1/3 at 8 mm
+        return np.array([-1.0 / 3.0 + (obs[0] - 0.002) / 0.009], dtype=np.float32)
+
+    points = terrain_context.switch_points(Policy("linear", "ars", {}, linear), ("a", "b", "c"))
+    assert [p["gait"] for p in points] == ["a", "b", "c"]
+    assert [p["terrain_seen_m"] for p in points] == pytest.approx([0.0, 0.002, 0.008], abs=6e-5)
+    held = Policy("held", "ars", {}, lambda obs: np.zeros(1, np.float32))
+    assert terrain_context.switch_points(held, ("a", "b")) == [{"terrain_seen_m": 0.0, "gait": "b"}]
 
 
 def test_the_learned_switch_refuses_training_seeds_among_the_held_out_ones(tmp_path: Path) -> None:

@@ -196,10 +196,16 @@ def test_terrain_heights_read_the_ground_under_and_ahead_of_the_paws() -> None:
     u = env.unwrapped
     obs, _ = env.reset(seed=4)
     rng = np.random.default_rng(0)
-    seen = []
+    seen, memory = [], []
+    memory_index = u.observation_structure["terrain_seen"]
+    assert obs[memory_index] == pytest.approx(np.max(np.abs(obs[index])), abs=1e-7)
     for _ in range(300):  # off the flat start, onto the bumps
         obs, *_ = env.step(rng.uniform(-0.1, 0.1, env.action_space.shape).astype(np.float32))
         seen.append(obs[index])
+        memory.append(obs[memory_index][0])
+    # terrain_seen: the largest |sample| so far, so it never falls and ends at the largest one.
+    assert np.all(np.diff(memory) >= 0.0) and memory[-1] > 0.003
+    assert memory[-1] == pytest.approx(np.max(np.abs(seen)), abs=1e-7)
     sim = u.sim
     paws, trunk = sim.paw_positions()[:, :2], sim.torso_position()[:2]
     size = u.ground.size_m
@@ -234,3 +240,6 @@ def test_terrain_heights_read_the_ground_under_and_ahead_of_the_paws() -> None:
         )
         if geomid[0] == floor:
             assert 1.0 - hit == pytest.approx(want, abs=5e-4)
+    first, _ = env.reset(seed=4)  # a reset forgets the ground of the episode before
+    assert first[memory_index][0] == pytest.approx(np.max(np.abs(first[index])), abs=1e-7)
+    assert first[memory_index][0] < memory[-1]

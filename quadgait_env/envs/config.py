@@ -142,7 +142,9 @@ class EnvConfig:
             episodes): the ground is then a context of the episode, read with ``terrain_obs``.
         terrain_obs: add the observation entries ``terrain_heights``, the ground's height under
             each paw and ahead of it (`quadgait_env.envs.terrain.terrain_samples`), and
-            ``terrain_scan``, around the trunk (`quadgait_env.envs.terrain.terrain_scan`).
+            ``terrain_scan``, around the trunk (`quadgait_env.envs.terrain.terrain_scan`), and
+            ``terrain_seen``, the largest absolute ``terrain_heights`` sample so far in the
+            episode (the ground's memory: how rough it has been, for a memoryless policy).
         slope_grade: rise over run of the ``"slope"`` ground.
         friction_range: (low, high) paw and floor friction drawn at each reset (None: the
             model's 1.0).

@@ -169,7 +169,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if cfg.privileged_obs:
             entries.append(("trunk_velocity", 3))
         if cfg.terrain_obs:
-            entries += [("terrain_heights", 8), ("terrain_scan", 8)]
+            entries += [("terrain_heights", 8), ("terrain_scan", 8), ("terrain_seen", 1)]
         self.layout = ObservationLayout(entries, cfg.observation_entries)
         #: ``{entry: [indices]}``: the observation's index table.
         self.observation_structure = self.layout.structure()
@@ -188,6 +188,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._last_power = 0.0
         self._was_fallen = False
         self._next_push_t = math.inf
+        self._terrain_seen = 0.0  # the largest |terrain sample| of the episode so far, m
 
     def _controller(self, walker: Walker) -> Controller:
         cfg = self.config
@@ -220,7 +221,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._t0 = self.sim.time
         self._last_velocity = np.zeros(3)
         self._last_power = 0.0
-        self._was_fallen = False
+        self._was_fallen, self._terrain_seen = False, 0.0
         self.task.reset(self.sim, self.np_random)
         command = self.task.command(self.sim, 0.0)
         if self.config.action_mode is ActionMode.GAIT:
@@ -346,10 +347,13 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             values["trunk_velocity"] = self._last_velocity
         if cfg.terrain_obs:
             trunk, heading = sim.torso_position()[:2], sim.torso_yaw()
-            values["terrain_heights"] = self.ground.samples(
-                sim.paw_positions()[:, :2], trunk, heading
+            heights = self.ground.samples(sim.paw_positions()[:, :2], trunk, heading)
+            self._terrain_seen = max(self._terrain_seen, float(np.max(np.abs(heights))))
+            values["terrain_heights"], values["terrain_scan"] = (
+                heights,
+                self.ground.scan(trunk, heading),
             )
-            values["terrain_scan"] = self.ground.scan(trunk, heading)
+            values["terrain_seen"] = np.array([self._terrain_seen])
         obs = self.layout.assemble(values)
         if cfg.obs_noise_std > 0.0:
             s = self.layout.sensor_slice

@@ -22,6 +22,7 @@ which has a free-running clock instead; task entries depend on the task):
 | ``trunk_velocity`` | 3 | with ``privileged_obs``: measured mean (vx, vy, ω) over the last step |
 | ``terrain_heights`` | 8 | with ``terrain_obs``: the ground under each paw, then ahead of each, m |
 | ``terrain_scan`` | 8 | with ``terrain_obs``: the ground in a ring around the trunk, m |
+| ``terrain_seen`` | 1 | with ``terrain_obs``: largest abs. ``terrain_heights`` since reset, m |
 
 All entries are finite float32 copies, clipped to the bounds of the observation space
 (`ENTRY_BOUNDS`, far outside what a walking robot produces). Sensor entries (the first four) get
@@ -61,6 +62,7 @@ ENTRY_BOUNDS: dict[str, tuple[float, float]] = {
     "trunk_velocity": (-5.0, 5.0),
     "terrain_heights": (-5.0, 5.0),
     "terrain_scan": (-5.0, 5.0),
+    "terrain_seen": (0.0, 5.0),
 }
 
 
