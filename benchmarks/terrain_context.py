@@ -296,8 +296,8 @@ def train_library(
 
 
 def switch_points(policy: Policy, library: tuple[str, ...]) -> list[dict[str, Any]]:
-    """Where a policy of ``terrain_seen`` alone changes gait: its action probed over
-    `SELECT_THRESHOLDS_M`'s range (0 to 20 mm, 0.05 mm apart), each change of bin as the
+    """Where a policy of ``terrain_seen`` alone changes gait: its action probed from 0 to 20 mm
+    (the learned switch's thresholds' range) 0.05 mm apart, each change of bin as the
     ``terrain_seen`` at which it happens and the gait it goes to (the first entry: the gait
     at 0)."""
     points: list[dict[str, Any]] = []
