@@ -80,7 +80,7 @@ FULL_RUN = "mixed_gait_full"
 #: PPO choosing the library gait at every step (``gait_library``: flat, mixed, rough; a fresh
 #: policy acts 0, the mixed gait), on the command and the ground, with the learned switch's
 #: budget on top of the three searches;
-#: the best of its evaluations on the searches' training episodes (every `PPO_EVAL_FREQ` steps).
+#: the best of its evaluations on the searches' training episodes (every `EVAL_FREQ` steps).
 PPO_CONFIG: dict[str, Any] = {
     "policy": "MlpPolicy",
     "n_envs": 2,
@@ -97,8 +97,8 @@ PPO_CONFIG: dict[str, Any] = {
     "sde_sample_freq": 32,
     "policy_kwargs": "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)",
 }
-PPO_EVAL_FREQ = 25_000
-PPO_OBSERVES = ("command", "terrain_heights", "terrain_scan")
+#: Env steps between the SB3 learners' evaluations (PPO's and ARS's).
+EVAL_FREQ = 25_000
 #: ARS (sb3-contrib's, each direction's two candidates on one episode: `PairedARS`) choosing
 #: the library gait with a linear policy of the ground's memory, ``terrain_seen`` (the
 #: highest bump seen so far; standardised, as ARS V2 does): bias and weight, the same budget.
@@ -117,12 +117,18 @@ ARS_CONFIG: dict[str, Any] = {
     "learning_rate": 0.3,
     "policy_kwargs": "dict(with_bias=True)",
 }
-ARS_OBSERVES = ("terrain_seen",)
-#: ARS's library: the learned switch's two gaits (0, where a fresh policy acts, is the mixed
-#: gait's bin), so that the two learners differ in how they learn, not in what they choose.
-ARS_LIBRARY = ("flat_gait", "mixed_gait")
-#: PPO's library, in bin order: the mixed gait in the middle, where a fresh policy acts.
-PPO_LIBRARY = ("flat_gait", "mixed_gait", "rough_gait")
+#: The SB3 learners over the library action: algorithm -> (config, the observation entries it
+#: sees, its library in bin order). PPO's library has the mixed gait in the middle, where a
+#: fresh policy acts; ARS's is the learned switch's two gaits (0 is the mixed gait's bin), so
+#: that it and the learned switch differ in how they learn, not in what they choose.
+LEARNERS: dict[str, tuple[dict[str, Any], tuple[str, ...], tuple[str, ...]]] = {
+    "ppo": (
+        PPO_CONFIG,
+        ("command", "terrain_heights", "terrain_scan"),
+        ("flat_gait", "mixed_gait", "rough_gait"),
+    ),
+    "ars": (ARS_CONFIG, ("terrain_seen",), ("flat_gait", "mixed_gait")),
+}
 #: The env set-up every policy acts in.
 ENV_KWARGS: dict[str, Any] = {
     "action_mode": "gait",
@@ -259,7 +265,7 @@ def learn_threshold(
 
 def train_library(
     algo: str,
-    gaits: list[dict[str, Any]],
+    found: dict[str, dict[str, Any]],
     kwargs: dict[str, Any],
     budget: int,
     steps: int,
@@ -268,17 +274,18 @@ def train_library(
     smoke: bool,
     seed: int = 0,
 ) -> Policy:
-    """``algo`` (``ppo``: `PPO_CONFIG`, ``ars``: `ARS_CONFIG`) over the library action within
-    ``budget`` env steps, its evaluations included (or continued where it stopped); the best
-    evaluated policy (training seed ``seed``)."""
+    """``algo`` (a `LEARNERS` entry) over the library action of its gaits (their searches'
+    results in ``found``) within ``budget`` env steps, its evaluations included (or continued
+    where it stopped); the best evaluated policy (training seed ``seed``)."""
     env_kwargs = {
         key: value
         for key, value in kwargs.items()
         if key not in ("gait_action", "pattern_action", "gait_fields")
     }
-    config, observed = {"ppo": (PPO_CONFIG, PPO_OBSERVES), "ars": (ARS_CONFIG, ARS_OBSERVES)}[algo]
+    config, observed, library = LEARNERS[algo]
+    gaits = [found[name]["params"] for name in library]
     env_kwargs.update(gait_library=gaits, observation_entries=list(observed))
-    every = 200 if smoke else PPO_EVAL_FREQ
+    every = 200 if smoke else EVAL_FREQ
     learn = learning_steps(budget, every, eval_episodes * steps)
     entry = {**config, "n_timesteps": learn, "env_kwargs": env_kwargs}
     if smoke and algo == "ppo":
@@ -414,11 +421,10 @@ def main() -> None:
     found[FULL_RUN] = json.loads(path.read_text())
     makers[FULL_RUN] = held(gait_action(found[FULL_RUN]["params"]))
     print(f"{FULL_RUN}: {found[FULL_RUN]['score']:.1f} after {full_trials} trials", flush=True)
-    libraries = {"ppo": PPO_LIBRARY, "ars": ARS_LIBRARY}
     learners = {
-        f"{algo}_library": train_library(
+        algo: train_library(
             algo,
-            [found[name]["params"] for name in library],
+            found,
             kwargs,
             learned["env_steps"],
             steps,
@@ -427,10 +433,10 @@ def main() -> None:
             args.smoke,
             args.train_seed,
         )
-        for algo, library in libraries.items()
+        for algo in LEARNERS
     }
-    for name, learner in learners.items():
-        makers[name] = lambda learner=learner: learner
+    for algo, learner in learners.items():
+        makers[f"{algo}_library"] = lambda learner=learner: learner
     results: dict[str, Any] = {
         "env_id": ENV_ID,
         "top_m": args.top,
@@ -445,14 +451,11 @@ def main() -> None:
             "threshold_m": threshold if math.isfinite(threshold) else None,  # null: never
         },
         **{
-            f"{algo}_library": {
-                "library": list(library),
-                "env_steps": learners[f"{algo}_library"].env_steps,
-            }
-            for algo, library in libraries.items()
+            f"{algo}_library": {"library": list(LEARNERS[algo][2]), "env_steps": learner.env_steps}
+            for algo, learner in learners.items()
         },
         # Where the learned ARS policy changes gait: the threshold it learned.
-        "ars_switch_points": switch_points(learners["ars_library"], ARS_LIBRARY),
+        "ars_switch_points": switch_points(learners["ars"], LEARNERS["ars"][2]),
         "policies": {},
     }
     # What each policy's making cost, in env steps: the searches of the gaits it walks, and
@@ -463,8 +466,8 @@ def main() -> None:
         terrain_switch=2 * search_steps,
         learned_switch=2 * search_steps + learned["env_steps"],
         **{
-            f"{algo}_library": len(library) * search_steps + learners[f"{algo}_library"].env_steps
-            for algo, library in libraries.items()
+            f"{algo}_library": len(LEARNERS[algo][2]) * search_steps + learner.env_steps
+            for algo, learner in learners.items()
         },
     )
     costs[FULL_RUN] = full_trials * trial_episodes * steps
