@@ -289,6 +289,11 @@ class SearchConfig:
 
     def __post_init__(self) -> None:
         check_choice("search objective", self.objective, SEARCH_OBJECTIVES)
+        if not isinstance(self.env_kwargs, Mapping):
+            raise ConfigError(f"env_kwargs must map keywords to values, got {self.env_kwargs!r}")
+        searched: Any = self.fields
+        if isinstance(searched, str) or not isinstance(searched, tuple | list):
+            raise ConfigError(f"fields must be a list of gait parameter names, got {searched!r}")
         object.__setattr__(self, "walker_fields", check_walker_fields(self.walker_fields))
         if not isinstance(self.bounds, Mapping):
             raise ConfigError(f"bounds must map fields to [low, high], got {self.bounds!r}")

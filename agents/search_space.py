@@ -67,7 +67,7 @@ Bounds = Mapping[str, tuple[float, float]]
 
 def check_walker_fields(names: Sequence[str]) -> tuple[str, ...]:
     """``names`` as a tuple, each a searchable walker setting (else `ConfigError`)."""
-    if isinstance(names, str):
+    if isinstance(names, str) or not isinstance(names, tuple | list):
         raise ConfigError(f"walker_fields must be a list of setting names, got {names!r}")
     for name in names:
         check_choice("search walker field", name, SEARCHABLE)

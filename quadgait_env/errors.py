@@ -16,6 +16,7 @@ import numpy.typing as npt
 __all__ = [
     "ConfigError",
     "QuadGaitError",
+    "as_pair",
     "as_vector",
     "check_choice",
     "check_finite",
@@ -49,10 +50,29 @@ def check_finite(name: str, value: Any) -> None:
 
 
 def check_in_range(name: str, value: float, low: float, high: float) -> None:
-    """Raises `ConfigError` unless ``low <= value <= high`` (and finite)."""
+    """Raises `ConfigError` unless ``value`` is one number with ``low <= value <= high`` (and
+    finite): a list, a string or a bool is not one."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ConfigError(f"{name} must be a number in [{low}, {high}], got {value!r}")
     check_finite(name, value)
     if not low <= value <= high:
         raise ConfigError(f"{name} must be in [{low}, {high}], got {value!r}")
+
+
+def as_pair(name: str, value: Any) -> tuple[float, float]:
+    """``value`` as two finite floats ``(first, second)``, or a `ConfigError` naming ``name``
+    (a range's bounds are checked against each other by the caller)."""
+    if (
+        isinstance(value, str)
+        or not isinstance(value, tuple | list | np.ndarray)
+        or len(value) != 2
+        or any(isinstance(v, bool) or not isinstance(v, int | float | np.number) for v in value)
+    ):
+        raise ConfigError(f"{name} must be two numbers (low, high), got {value!r}")
+    low, high = float(value[0]), float(value[1])
+    if not (math.isfinite(low) and math.isfinite(high)):
+        raise ConfigError(f"{name} must be finite, got {value!r}")
+    return low, high
 
 
 def check_choice(name: str, value: object, choices: Iterable[object]) -> None:

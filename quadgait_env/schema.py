@@ -10,6 +10,7 @@ is a tuple; a nested mapping fills a nested dataclass field. Nothing is ever eva
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
@@ -66,7 +67,7 @@ def to_number(name: str, value: Any, kind: type = float) -> Any:
     except (TypeError, ValueError):
         raise ConfigError(f"{name} must be a number, got {value!r}") from None
     if kind is int:
-        if number != int(number):
+        if not math.isfinite(number) or number != int(number):
             raise ConfigError(f"{name} must be a whole number, got {value!r}")
         return int(number)
     return number

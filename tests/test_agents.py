@@ -446,3 +446,43 @@ def test_a_search_goes_on_when_another_worker_finished_its_trial(
     assert len(complete) == 3 and complete[0].value == 1e6
     assert calls[0] == 3  # the raced trial was not scored again
     assert json.loads((tmp_path / "run" / "best_params.json").read_text())["trial"] == 0
+
+
+#: Values of the wrong kind or out of every range, for any setting of a config file.
+_WRONG = ("x", float("nan"), -1.5, 1e9, [], [1, 2], {"a": 1}, None, True)
+
+
+def test_any_wrong_config_entry_is_a_config_error_or_accepted_never_a_crash(
+    tmp_path: Path,
+) -> None:
+    """Each `SearchConfig` field and each key of an RL or search config file, given each of
+    `_WRONG`: the config loads or a `QuadGaitError` names what was wrong."""
+    import yaml
+
+    from quadgait_env.errors import QuadGaitError
+
+    keys = {
+        "ppo": ["n_timesteps", "n_envs", "normalize", "env_kwargs", "policy_kwargs", "gamma"],
+        "cmaes": [f.name for f in dataclasses.fields(SearchConfig) if f.name != "method"],
+    }
+    crashed = []
+    path = tmp_path / "config.yml"
+    for method, names in keys.items():
+        for name in names:
+            for value in _WRONG:
+                path.write_text(yaml.safe_dump({"QuadGait-Speed-v0": {name: value}}))
+                try:
+                    load_method_config(method, "QuadGait-Speed-v0", path)
+                except QuadGaitError:
+                    pass
+                except Exception as exc:
+                    crashed.append(f"{method} {name}={value!r}: {type(exc).__name__}: {exc}")
+    for f in dataclasses.fields(SearchConfig):
+        for value in _WRONG:
+            try:
+                SearchConfig(**{"method": "cmaes", "env_id": "QuadGait-Speed-v0", f.name: value})
+            except QuadGaitError:
+                pass
+            except Exception as exc:
+                crashed.append(f"SearchConfig.{f.name}={value!r}: {type(exc).__name__}: {exc}")
+    assert not crashed, "\n".join(crashed)

@@ -156,6 +156,7 @@ def test_observation_entries_keep_those_entries_of_the_full_observation() -> Non
         ([], "must be distinct entry names"),
         (["gyro", "gyro"], "must be distinct entry names"),
         ("gyro", "must be distinct entry names"),
+        (3, "must be distinct entry names"),
     ],
 )
 def test_bad_observation_entries_name_what_is_allowed(entries: object, message: str) -> None:
@@ -203,6 +204,14 @@ def test_out_of_range_actions_are_clipped() -> None:
         ({"preset": "gallop"}, "unknown preset 'gallop'"),
         ({"robot": "ers7"}, "unknown robot 'ers7'"),
         ({"render_mode": "ascii"}, "unknown render_mode 'ascii'"),
+        # The wrong kind of value names the field too (it used to fail inside a comparison).
+        ({"settle_s": [0.1, 0.2]}, r"settle_s must be a number in \[0.0, 10.0\], got \[0.1"),
+        ({"servo_speed_scale": True}, "servo_speed_scale must be a number"),
+        ({"gait_fields": 3}, "gait_fields must be a non-empty list of gait parameter names"),
+        ({"reward_weights": {"energy": [1.0]}}, r"reward_weights\['energy'\] must be a number"),
+        ({"command_ranges": {"hold_s": 2.0}}, r"command_ranges.hold_s must be two numbers"),
+        ({"walker_overrides": {"schedule_cycle_time_s": 1.3}}, "must be two numbers"),
+        ({"walker_overrides": {"path": "fast"}}, "path must be a mapping of body path limits"),
     ],
 )
 def test_bad_keyword_arguments_raise_naming_them(kwargs: dict, message: str) -> None:
@@ -470,3 +479,42 @@ def test_check_env_passes_for_cycle_decisions() -> None:
     sb3_check(gym.make("QuadGait-Track-v0", decision="cycle", max_episode_steps=5))
     with pytest.raises(ConfigError, match="decision"):
         gym.make("QuadGait-Speed-v0", decision="sometimes")
+
+
+#: Values of the wrong kind or out of every range, for any setting.
+_WRONG = ("x", float("nan"), -1.5, 1e9, [], [1, 2, 3, 4, 5], {"a": 1}, None, True, (0.5, 0.1))
+
+
+def test_any_wrong_setting_is_a_config_error_or_accepted_never_a_crash() -> None:
+    """Every `EnvConfig` field, walker setting and command range given each of `_WRONG`: the
+    config is built or a `QuadGaitError` names what was wrong; nothing fails deeper inside."""
+    import dataclasses
+
+    from quadgait_env.envs.commands import CommandRanges
+    from quadgait_env.envs.config import EnvConfig
+    from quadgait_env.gait.walker_types import WalkerConfig
+
+    makers = [
+        *(
+            (f"EnvConfig.{f.name}", lambda v, n=f.name: EnvConfig(**{n: v}))
+            for f in dataclasses.fields(EnvConfig)
+        ),
+        *(
+            (f"walker {f.name}", lambda v, n=f.name: WalkerConfig().updated({n: v}))
+            for f in dataclasses.fields(WalkerConfig)
+        ),
+        *(
+            (f"command_ranges.{f.name}", lambda v, n=f.name: CommandRanges.from_value({n: v}))
+            for f in dataclasses.fields(CommandRanges)
+        ),
+    ]
+    crashed = []
+    for name, make in makers:
+        for value in _WRONG:
+            try:
+                make(value)
+            except QuadGaitError:
+                pass
+            except Exception as exc:
+                crashed.append(f"{name}={value!r}: {type(exc).__name__}: {exc}")
+    assert not crashed, "\n".join(crashed)

@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
+from quadgait_env.errors import ConfigError, as_pair, check_choice, check_in_range
 from quadgait_env.robots import get_robot
 from quadgait_env.schema import from_mapping
 
@@ -54,15 +54,12 @@ class CommandRanges:
         for name in names:
             check_in_range(f"command_ranges.{name}", getattr(self, name), 0.0, 10.0)
         for name in ("hold_s", "waypoint_distance_m"):
-            lo_hi = tuple(getattr(self, name))
-            if len(lo_hi) != 2:
-                raise ConfigError(f"command_ranges.{name} must be (low, high), got {lo_hi!r}")
-            check_finite(f"command_ranges.{name}", lo_hi)
+            lo_hi = as_pair(f"command_ranges.{name}", getattr(self, name))
             if not 0.0 < lo_hi[0] <= lo_hi[1]:
                 raise ConfigError(
                     f"command_ranges.{name} must satisfy 0 < low <= high, got {lo_hi!r}"
                 )
-            object.__setattr__(self, name, (float(lo_hi[0]), float(lo_hi[1])))
+            object.__setattr__(self, name, lo_hi)
         kinds: Any = self.kinds
         if isinstance(kinds, str) or not isinstance(kinds, tuple | list) or not kinds:
             raise ConfigError(

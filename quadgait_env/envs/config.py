@@ -10,6 +10,7 @@ import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
+from numbers import Real
 from typing import Any
 
 from quadgait_env.constants import GRAVITY
@@ -223,9 +224,13 @@ class EnvConfig:
                 f"control_dt_s ({self.control_dt_s}) must be a whole multiple of "
                 f"physics_dt_s ({self.physics_dt_s})"
             )
-        fields = tuple(self.gait_fields)
-        if not fields:
-            raise ConfigError("gait_fields must name at least one gait parameter")
+        given: Any = self.gait_fields
+        if isinstance(given, str) or not isinstance(given, tuple | list) or not given:
+            raise ConfigError(
+                f"gait_fields must be a non-empty list of gait parameter names, got {given!r}; "
+                f"allowed names: {', '.join(PARAM_BOUNDS)}"
+            )
+        fields = tuple(given)
         for name in fields:
             check_choice("gait field", name, PARAM_BOUNDS)
         if len(set(fields)) != len(fields):
@@ -256,7 +261,10 @@ class EnvConfig:
             raise ConfigError(
                 f"reward_weights must map term names to weights, got {self.reward_weights!r}"
             )
-        for name, weight in self.reward_weights.items():
+        weights: Mapping[str, Any] = self.reward_weights
+        for name, weight in weights.items():
+            if isinstance(weight, bool) or not isinstance(weight, Real):
+                raise ConfigError(f"reward_weights[{name!r}] must be a number, got {weight!r}")
             check_finite(f"reward_weights[{name!r}]", weight)
         if not isinstance(self.gait_overrides, Mapping):
             raise ConfigError(
@@ -272,7 +280,12 @@ class EnvConfig:
             raise ConfigError(f"privileged_obs must be True or False, got {self.privileged_obs!r}")
         if self.observation_entries is not None:
             names: Any = self.observation_entries
-            if isinstance(names, str) or not names or len(set(names)) != len(names):
+            if (
+                isinstance(names, str)
+                or not isinstance(names, tuple | list)
+                or not names
+                or len(set(names)) != len(names)
+            ):
                 raise ConfigError(
                     f"observation_entries must be distinct entry names or None, got {names!r}"
                 )

@@ -9,7 +9,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.errors import ConfigError, check_choice, check_in_range
+from quadgait_env.errors import ConfigError, as_pair, check_choice, check_in_range
 from quadgait_env.gait.body_path import BodyPathLimits
 from quadgait_env.robots import RobotDescription, get_robot
 from quadgait_env.schema import check_keys, from_mapping
@@ -141,6 +141,11 @@ class WalkerConfig:
     first_step_s: float = 0.2
 
     def __post_init__(self) -> None:
+        if not isinstance(self.path, BodyPathLimits):
+            raise ConfigError(
+                "path must be a mapping of body path limits (max_velocity, max_acceleration, "
+                f"min_duration_s, order), got {self.path!r}"
+            )
         check_in_range("param_transition_s", self.param_transition_s, 0.0, 10.0)
         check_in_range("pattern_transition_cycles", self.pattern_transition_cycles, 0.0, 10.0)
         check_in_range("max_reach_m", self.max_reach_m, 1e-3, 1.0)
@@ -163,7 +168,7 @@ class WalkerConfig:
             raise ConfigError(
                 f"ball_foot_rolling must be True or False, got {self.ball_foot_rolling!r}"
             )
-        fastest, slowest = (float(v) for v in self.schedule_cycle_time_s)
+        fastest, slowest = as_pair("schedule_cycle_time_s", self.schedule_cycle_time_s)
         check_in_range("schedule_cycle_time_s (fastest)", fastest, 0.3, 2.5)
         check_in_range("schedule_cycle_time_s (slowest)", slowest, fastest, 2.5)
         object.__setattr__(self, "schedule_cycle_time_s", (fastest, slowest))
