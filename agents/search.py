@@ -74,7 +74,7 @@ MAX_TOLD_ELSEWHERE = 10
 def _storage(url: str, attempts: int = 8) -> optuna.storages.RDBStorage:
     """The RDB storage at ``url``, with heartbeats. Workers started together may race to create a
     new database's schema; the loser sees an integrity or locking error and connects again."""
-    from sqlalchemy.exc import IntegrityError, OperationalError
+    from sqlalchemy.exc import ArgumentError, IntegrityError, OperationalError
 
     engine: dict[str, Any] = {}
     if url.startswith("sqlite"):
@@ -92,9 +92,18 @@ def _storage(url: str, attempts: int = 8) -> optuna.storages.RDBStorage:
                         max_retry=3
                     ),
                 )
-        except (IntegrityError, OperationalError):
+        except ArgumentError:
+            raise ConfigError(
+                f"storage {url!r} is not a database URL; e.g. sqlite:///study.db or "
+                "postgresql+psycopg://user:password@host:5432/database"
+            ) from None
+        except (IntegrityError, OperationalError) as exc:
             if attempt == attempts - 1:
-                raise
+                # (The URL as given, which may hold a password, stays with the user's shell.)
+                reason = str(getattr(exc, "orig", exc)).strip().splitlines()[0]
+                raise ConnectionError(
+                    f"cannot open the study storage after {attempts} attempts: {reason}"
+                ) from None
             time.sleep(0.2 * (attempt + 1))
     raise AssertionError("unreachable")
 

@@ -486,3 +486,13 @@ def test_any_wrong_config_entry_is_a_config_error_or_accepted_never_a_crash(
             except Exception as exc:
                 crashed.append(f"SearchConfig.{f.name}={value!r}: {type(exc).__name__}: {exc}")
     assert not crashed, "\n".join(crashed)
+
+
+def test_a_bad_or_unreachable_storage_says_so() -> None:
+    from agents.search import _storage
+
+    with pytest.raises(ConfigError, match="'notaurl' is not a database URL"):
+        _storage("notaurl")
+    # Nothing listens on port 1 of the loopback: refused at once.
+    with pytest.raises(ConnectionError, match="cannot open the study storage after 2 attempts"):
+        _storage("postgresql+psycopg://nobody@127.0.0.1:1/nothing", attempts=2)
