@@ -1,8 +1,8 @@
 """Robust, not lucky: every preset at full speed on many seeds, with friction and mass drawn.
 
-    python benchmarks/robustness.py [--robot ers210 | go1] [--presets a,b] [--seeds 30]
-        [--seed-base 200] [--seconds 20] [--friction 0.6 1.2] [--mass-scale 0.9 1.1]
-        [--smoke] [--out FILE]
+    python benchmarks/robustness.py [--robot ers210 | go1] [--presets a,b] [--runs DIR ...]
+        [--seeds 30] [--seed-base 200] [--seconds 20] [--friction 0.6 1.2]
+        [--mass-scale 0.9 1.1] [--smoke] [--out FILE]
 
 Each preset of the robot's presets file walks ``QuadGait-Speed-v0`` (the request full speed
 ahead, which the walker clamps to the gait's ``max_velocity()``) with its gait held, for
@@ -12,7 +12,10 @@ trunk mass (and inertia) scale from ``--mass-scale`` (`EnvConfig.friction_range`
 ``trunk_mass_scale_range``). Per preset: the falls, the forward speed (mean, 95 % interval,
 slowest episode; a fallen episode's distance over its time), the share of physics steps with
 two or more paws off the ground (MuJoCo's contacts: a crawl plans one foot in the air at a time)
-and the draws of the fallen episodes. Writes ``FILE`` (default ``runs/benchmarks/robustness.json``).
+and the draws of the fallen episodes. ``--runs``: the best gaits of these search runs
+(``scripts/train.py --method cmaes|tpe|random`` directories) walk beside the presets, on their
+run's preset and walker (the searched walker settings included), labelled by directory name.
+Writes ``FILE`` (default ``runs/benchmarks/robustness.json``).
 """
 
 from __future__ import annotations
@@ -26,7 +29,10 @@ import numpy as np
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
+from agents.runs import RunDir
+from agents.search_space import walker_env_kwargs
 from quadgait_env.envs.config import EnvConfig
+from quadgait_env.errors import QuadGaitError
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import load_gait_presets
 
@@ -73,12 +79,34 @@ def episode(
     }
 
 
+def run_gait(run_dir: Path) -> tuple[str, dict[str, Any]]:
+    """A search run's best gait as ``(preset, env keywords)`` that walk it held: its searched
+    fields as ``gait_overrides`` of its preset, its searched walker settings over its walker
+    overrides (the run's own draws, if any, give way to this benchmark's)."""
+    run = RunDir(run_dir)
+    config = run.config()
+    if "fields" not in config or "preset" not in config:
+        raise QuadGaitError(f"{run_dir} is not a search run (its config.json has no fields)")
+    best = run.best_params()
+    kwargs = walker_env_kwargs(config.get("env_kwargs") or {}, best.get("walker") or {})
+    benchmark_set = ("friction_range", "trunk_mass_scale_range", "max_episode_steps", "robot")
+    kwargs = {k: v for k, v in kwargs.items() if k not in benchmark_set}
+    kwargs["gait_overrides"] = {
+        **(kwargs.get("gait_overrides") or {}),
+        **{name: float(best["params"][name]) for name in config["fields"]},
+    }
+    return str(config["preset"]), kwargs
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--robot", default="ers210")
     parser.add_argument("--presets", default=None, help="comma-separated (default: all)")
+    parser.add_argument(
+        "--runs", type=Path, nargs="*", default=[], help="search run directories (best gaits)"
+    )
     parser.add_argument("--seeds", type=int, default=30)
     parser.add_argument("--seed-base", type=int, default=200)
     parser.add_argument("--seconds", type=float, default=20.0)
@@ -94,6 +122,8 @@ def main() -> None:
         if unknown:
             parser.error(f"unknown preset(s) {unknown} for {args.robot}; allowed: {presets}")
         presets = wanted
+    if args.runs and not args.presets:
+        presets = []  # the runs alone, unless presets are named too
     if args.smoke:
         presets, args.seeds, args.seconds = presets[:2], 2, 1.0
     if args.seeds < 2 or args.seconds <= 0.0:
@@ -111,8 +141,18 @@ def main() -> None:
         **env_kwargs,
         "presets": {},
     }
-    for name in presets:
-        runs = [episode(name, args.robot, s, steps, env_kwargs) for s in seeds]
+    walked = [(name, name, {}) for name in presets]
+    for run_dir in args.runs:
+        try:
+            robot = (RunDir(run_dir).config().get("env_kwargs") or {}).get("robot", "ers210")
+            preset, kwargs = run_gait(run_dir)
+        except QuadGaitError as exc:
+            parser.error(str(exc))
+        if robot != args.robot:
+            parser.error(f"{run_dir} walks robot {robot!r}; give --robot {robot}")
+        walked.append((run_dir.name, preset, kwargs))
+    for name, preset, extra in walked:
+        runs = [episode(preset, args.robot, s, steps, {**extra, **env_kwargs}) for s in seeds]
         speed = aggregate([r["speed_cm_per_min"] for r in runs])
         fallen = [r for r in runs if r["fell"]]
         air = aggregate([r["two_in_air"] for r in runs])

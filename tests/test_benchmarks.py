@@ -221,3 +221,29 @@ def test_a_hard_shove_throws_the_robot_for_seconds_which_bounds_any_get_up() -> 
     assert standard["airborne_until_s"] < 0.5
     again = figures.knock_over(ms, np.random.default_rng(3), push="hard", held=held)
     assert again == hard
+
+
+def test_robustness_walks_a_search_runs_best_gait_on_its_preset_and_walker(
+    tmp_path: Path,
+) -> None:
+    """``robustness.py --runs``: a search's best gait is its searched fields over its preset and
+    its searched walker settings over its walker overrides; the run's own draws give way."""
+    robustness = _benchmark("robustness")
+    from agents import search
+    from agents.config import SearchConfig
+
+    config = SearchConfig(
+        "random", "QuadGait-Speed-v0", n_trials=2, episodes=1, episode_steps=5, preset="trot",
+        fields=("beta", "cycle_time_s"), walker_fields=("swing_speed_margin",),
+        env_kwargs={"walker_overrides": {"air_path": "held"}, "friction_range": [0.3, 0.4]},
+    )  # fmt: skip
+    search.run_search(config, tmp_path)
+    (tmp_path / "config.json").write_text(json.dumps(config.to_dict()))
+    best = json.loads((tmp_path / "best_params.json").read_text())
+    preset, kwargs = robustness.run_gait(tmp_path)
+    assert preset == "trot" and "friction_range" not in kwargs
+    assert kwargs["gait_overrides"] == {f: best["params"][f] for f in ("beta", "cycle_time_s")}
+    margin = best["walker"]["swing_speed_margin"]
+    assert kwargs["walker_overrides"] == {"air_path": "held", "swing_speed_margin": margin}
+    walked = robustness.episode(preset, "ers210", 200, 3, kwargs)
+    assert not walked["fell"] and math.isfinite(walked["speed_cm_per_min"])
