@@ -79,6 +79,21 @@ QuadGait-Speed-v0-record_drawn:
   walker_fields: [swing_speed_margin]
   env_kwargs: {walker_overrides: {air_path: held, retarget_swing: true}, friction_range: [0.6, 1.2], trunk_mass_scale_range: [0.9, 1.1]}
 
+# The speed record's trials bar (--method tpe --variant record_tpe): record_more's space and
+# walker in one search of 300 trials with Optuna's TPE instead of CMA-ES (TPE samples the whole
+# box, apart from its first trial, the preset): past 1746 cm/min at trial 151 and 2101 at trial
+# 292 on its training episodes, where CMA-ES from the trot reached 1539 and from trot_fast 1221.
+QuadGait-Speed-v0-record_tpe:
+  n_trials: 300
+  episodes: 3
+  episode_steps: 625
+  preset: trot_fast
+  objective: speed
+  sigma0: 0.1
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  env_kwargs: {walker_overrides: {air_path: held, retarget_swing: true}}
+
 # The crawl's record (--variant record_crawl): the same space from the fastest hand-tuned crawl
 # (the seed's air path: the held one falls from crawl_fast), β kept at 0.75 or more so that the
 # plan has one foot at a time in the air, scored by the speed the walker plans and walks
