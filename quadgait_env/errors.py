@@ -21,6 +21,7 @@ __all__ = [
     "check_choice",
     "check_finite",
     "check_in_range",
+    "check_number",
 ]
 
 
@@ -47,6 +48,14 @@ def check_finite(name: str, value: Any) -> None:
             raise QuadGaitError(f"{name} must be a finite number, got {value!r}") from None
         if not ok:
             raise QuadGaitError(f"{name} must be finite, got {value!r}")
+
+
+def check_number(name: str, value: Any) -> None:
+    """Raises `QuadGaitError` unless ``value`` is one finite number (a list, a string or a
+    bool is not one)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise QuadGaitError(f"{name} must be a finite number, got {value!r}")
+    check_finite(name, value)
 
 
 def check_in_range(name: str, value: float, low: float, high: float) -> None:

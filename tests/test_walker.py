@@ -166,6 +166,18 @@ def test_bad_input_raises_and_leaves_the_walker_unchanged() -> None:
     for dt in (0.0, -0.008, float("nan"), float("inf")):
         with pytest.raises(QuadGaitError, match="dt"):
             walker.tick(dt)
+    # Values of the wrong kind name the argument (they used to fail deeper inside).
+    with pytest.raises(QuadGaitError, match="duration_s must be a finite number"):
+        walker.request(pose=(0.1, 0.0, 0.0), duration_s=[1.0, 2.0])  # type: ignore[arg-type]
+    with pytest.raises(QuadGaitError, match=r"twist \(vx, vy, omega\) must have 3 entries"):
+        walker.gait_speed_scale(0.1)
+    for leg in (4, -1, 1.0, True):
+        with pytest.raises(QuadGaitError, match="leg index must be 0 to 3"):
+            walker.touchdown_target(leg)  # type: ignore[arg-type]
+    with pytest.raises(QuadGaitError, match="nu must be 0, 1 or 2"):
+        walker.planned_state(np.zeros((3, 1)))  # type: ignore[arg-type]
+    with pytest.raises(ConfigError, match="phase_offsets must be one number per leg"):
+        walker.params.replace(phase_offsets=0.5)
     assert walker.t == t and walker.counters.stitches == stitches and walker.params == params
     np.testing.assert_array_equal(walker.target_twist(), target)
 

@@ -21,7 +21,7 @@ from enum import StrEnum
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.errors import ConfigError, QuadGaitError, as_vector, check_finite
+from quadgait_env.errors import ConfigError, QuadGaitError, as_vector, check_finite, check_number
 from quadgait_env.frames import to_body_xy, to_world_xy, wrap_angle
 from quadgait_env.gait.spline import PolySegment, cubic_hermite, cubic_hermite_fast, quintic_hermite
 
@@ -162,7 +162,7 @@ class BodyPath:
 
     def reset(self, t: float = 0.0, pose: npt.ArrayLike = (0.0, 0.0, 0.0)) -> None:
         """Standing still at ``pose`` from time ``t``; counters cleared."""
-        check_finite("t", t)
+        check_number("t", t)
         p = as_vector("pose", pose, 3, "(x, y, theta)")
         self._segment: PolySegment | None = None
         self._tail = _Tail(float(t), p.copy(), np.zeros(3))
@@ -182,6 +182,8 @@ class BodyPath:
 
     def evaluate(self, t: float, nu: int = 0) -> FloatArray:
         """Pose (``nu=0``), odometry-frame velocity (1) or acceleration (2) at time ``t``; (3,)."""
+        if isinstance(nu, bool) or not isinstance(nu, int | np.integer) or not 0 <= nu <= 2:
+            raise QuadGaitError(f"derivative order nu must be 0, 1 or 2, got {nu!r}")
         if t < self.last_stitch_t - 1e-12:
             raise QuadGaitError(
                 f"the body path starts at its last stitch t={self.last_stitch_t:.6f} s; "
@@ -296,8 +298,8 @@ class BodyPath:
         mean speed would exceed the velocity limits, its duration is stretched (reported as a
         clamp). The path then continues with ``end_velocity_b`` (clamped like a velocity request).
         """
-        check_finite("t", t)
-        check_finite("duration_s", duration_s)
+        check_number("t", t)
+        check_number("duration_s", duration_s)
         if duration_s <= 0.0:
             raise QuadGaitError(f"duration_s must be > 0 s, got {duration_s!r}")
         target = as_vector("pose", pose, 3, "(x, y, theta)")

@@ -167,6 +167,8 @@ class GaitParams:
             and all(type(o) is float and 0.0 <= o < 1.0 for o in given)
         ):
             return
+        if isinstance(given, str) or not isinstance(given, Sequence | np.ndarray):
+            raise ConfigError(f"phase_offsets must be one number per leg {LEGS}, got {given!r}")
         offsets = tuple(given)
         if len(offsets) != len(LEGS):
             raise ConfigError(f"phase_offsets must have one entry per leg {LEGS}, got {offsets!r}")

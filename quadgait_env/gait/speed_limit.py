@@ -31,6 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
+from quadgait_env.errors import as_vector
 from quadgait_env.gait._kernel import pack_leg_constants
 from quadgait_env.gait._stance_kernel import (
     neutral_rates_kernel,
@@ -224,7 +225,7 @@ class GaitSpeedLimit:
         Scaling the whole twist keeps the requested arc. β near 1 (standing) gives 0: a robot
         whose feet do not lift cannot move. Call `update` with ``params`` first.
         """
-        vx, vy, w = np.asarray(twist, dtype=np.float64).reshape(3).tolist()
+        vx, vy, w = as_vector("twist", twist, 3, "(vx, vy, omega)").tolist()
         if vx == 0.0 and vy == 0.0 and w == 0.0:
             return 1.0
         spread = 1.0

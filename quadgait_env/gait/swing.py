@@ -23,6 +23,8 @@ import math
 import numpy as np
 import numpy.typing as npt
 
+from quadgait_env.constants import N_LEGS
+from quadgait_env.errors import QuadGaitError
 from quadgait_env.gait.air_path import AirPath, plan_air_path
 from quadgait_env.gait.body_path import BodyPath
 from quadgait_env.gait.clock import GaitClock
@@ -160,6 +162,8 @@ class SwingPlanner:
     ) -> npt.NDArray[np.float64]:
         """(3,) where leg ``i``'s foot would be placed touching down at ``t``: the placement of
         the body path as it is then (what a swing re-targeted at its touchdown would aim for)."""
+        if isinstance(i, bool) or not isinstance(i, int | np.integer) or not 0 <= i < N_LEGS:
+            raise QuadGaitError(f"leg index must be 0 to {N_LEGS - 1} (LF, RF, LH, RH), got {i!r}")
         _, t1, t2 = swing_timing(clock, t, 1.0 - params.beta, params.neutral_phase)
         return self._placement(i, params, t1, t2).target_w
 
