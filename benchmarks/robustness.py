@@ -13,8 +13,9 @@ trunk mass (and inertia) scale from ``--mass-scale`` (`EnvConfig.friction_range`
 slowest episode; a fallen episode's distance over its time), the share of physics steps with
 two or more paws off the ground (MuJoCo's contacts: a crawl plans one foot in the air at a time)
 and the draws of the fallen episodes. ``--runs``: the best gaits of these search runs
-(``scripts/train.py --method cmaes|tpe|random`` directories) walk beside the presets, on their
-run's preset and walker (the searched walker settings included), labelled by directory name.
+(``scripts/train.py --method cmaes|tpe|random`` directories) walk on their run's preset and
+walker (the searched walker settings included), labelled by directory name; with ``--runs`` the
+presets walk only where ``--presets`` names them.
 Writes ``FILE`` (default ``runs/benchmarks/robustness.json``).
 """
 
