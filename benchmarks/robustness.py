@@ -80,14 +80,17 @@ def episode(
     }
 
 
-def run_gait(run_dir: Path) -> tuple[str, dict[str, Any]]:
-    """A search run's best gait as ``(preset, env keywords)`` that walk it held: its searched
-    fields as ``gait_overrides`` of its preset, its searched walker settings over its walker
-    overrides (the run's own draws, if any, give way to this benchmark's)."""
+def run_gait(run_dir: Path, robot: str = "ers210") -> tuple[str, dict[str, Any]]:
+    """A search run's best gait as ``(preset, env keywords)`` that walk it held on ``robot``:
+    its searched fields as ``gait_overrides`` of its preset, its searched walker settings over
+    its walker overrides (the run's own draws, if any, give way to this benchmark's)."""
     run = RunDir(run_dir)
     config = run.config()
     if "fields" not in config or "preset" not in config:
         raise QuadGaitError(f"{run_dir} is not a search run (its config.json has no fields)")
+    walks = (config.get("env_kwargs") or {}).get("robot", "ers210")
+    if walks != robot:
+        raise QuadGaitError(f"{run_dir} walks robot {walks!r}; give --robot {walks}")
     best = run.best_params()
     kwargs = walker_env_kwargs(config.get("env_kwargs") or {}, best.get("walker") or {})
     benchmark_set = ("friction_range", "trunk_mass_scale_range", "max_episode_steps", "robot")
@@ -145,12 +148,9 @@ def main() -> None:
     walked = [(name, name, {}) for name in presets]
     for run_dir in args.runs:
         try:
-            robot = (RunDir(run_dir).config().get("env_kwargs") or {}).get("robot", "ers210")
-            preset, kwargs = run_gait(run_dir)
+            preset, kwargs = run_gait(run_dir, args.robot)
         except QuadGaitError as exc:
             parser.error(str(exc))
-        if robot != args.robot:
-            parser.error(f"{run_dir} walks robot {robot!r}; give --robot {robot}")
         walked.append((run_dir.name, preset, kwargs))
     for name, preset, extra in walked:
         runs = [episode(preset, args.robot, s, steps, {**extra, **env_kwargs}) for s in seeds]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from numbers import Real
 from typing import Any
 
 import numpy as np
@@ -22,6 +23,7 @@ __all__ = [
     "check_finite",
     "check_in_range",
     "check_number",
+    "is_number",
 ]
 
 
@@ -50,18 +52,22 @@ def check_finite(name: str, value: Any) -> None:
             raise QuadGaitError(f"{name} must be finite, got {value!r}")
 
 
+def is_number(value: Any) -> bool:
+    """True for one real number (int, float or NumPy's; a bool, a string or a list is not one)."""
+    return isinstance(value, Real) and not isinstance(value, bool)
+
+
 def check_number(name: str, value: Any) -> None:
-    """Raises `QuadGaitError` unless ``value`` is one finite number (a list, a string or a
-    bool is not one)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+    """Raises `QuadGaitError` unless ``value`` is one finite number (`is_number`)."""
+    if not is_number(value):
         raise QuadGaitError(f"{name} must be a finite number, got {value!r}")
     check_finite(name, value)
 
 
 def check_in_range(name: str, value: float, low: float, high: float) -> None:
     """Raises `ConfigError` unless ``value`` is one number with ``low <= value <= high`` (and
-    finite): a list, a string or a bool is not one."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+    finite, `is_number`)."""
+    if not is_number(value):
         raise ConfigError(f"{name} must be a number in [{low}, {high}], got {value!r}")
     check_finite(name, value)
     if not low <= value <= high:
@@ -75,7 +81,7 @@ def as_pair(name: str, value: Any) -> tuple[float, float]:
         isinstance(value, str)
         or not isinstance(value, tuple | list | np.ndarray)
         or len(value) != 2
-        or any(isinstance(v, bool) or not isinstance(v, int | float | np.number) for v in value)
+        or not all(is_number(v) for v in value)
     ):
         raise ConfigError(f"{name} must be two numbers (low, high), got {value!r}")
     low, high = float(value[0]), float(value[1])

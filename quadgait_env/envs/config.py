@@ -10,14 +10,13 @@ import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
-from numbers import Real
 from typing import Any
 
 from quadgait_env.constants import GRAVITY
 from quadgait_env.envs.commands import TRACK_COMMAND_KINDS, CommandRanges
 from quadgait_env.envs.library import check_gait_library
 from quadgait_env.envs.observations import ENTRY_BOUNDS
-from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range
+from quadgait_env.errors import ConfigError, check_choice, check_finite, check_in_range, is_number
 from quadgait_env.gait.motion import ROBOTS_WITH_MOTIONS
 from quadgait_env.gait.params import PARAM_BOUNDS, TUNABLE_FIELDS
 from quadgait_env.gait.walker_types import WalkerConfig
@@ -263,7 +262,7 @@ class EnvConfig:
             )
         weights: Mapping[str, Any] = self.reward_weights
         for name, weight in weights.items():
-            if isinstance(weight, bool) or not isinstance(weight, Real):
+            if not is_number(weight):
                 raise ConfigError(f"reward_weights[{name!r}] must be a number, got {weight!r}")
             check_finite(f"reward_weights[{name!r}]", weight)
         if not isinstance(self.gait_overrides, Mapping):

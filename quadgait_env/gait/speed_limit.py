@@ -225,7 +225,12 @@ class GaitSpeedLimit:
         Scaling the whole twist keeps the requested arc. β near 1 (standing) gives 0: a robot
         whose feet do not lift cannot move. Call `update` with ``params`` first.
         """
-        vx, vy, w = as_vector("twist", twist, 3, "(vx, vy, omega)").tolist()
+        try:  # (plain floats first: this runs at every gait change; the check only on failure)
+            vx, vy, w = np.asarray(twist, dtype=np.float64).reshape(3).tolist()
+        except (TypeError, ValueError):
+            vx = vy = w = math.nan
+        if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(w)):
+            as_vector("twist", twist, 3, "(vx, vy, omega)")  # raises, naming what is wrong
         if vx == 0.0 and vy == 0.0 and w == 0.0:
             return 1.0
         spread = 1.0
