@@ -108,7 +108,7 @@ def test_record_presets_walk_20_s_at_full_speed_without_falling_along_their_plan
     speed = 6000.0 * float((ws.sim.torso_position() - start)[0]) / 20.0
     planned = 6000.0 * float(report.velocity_b[0])
     assert upright > 0.5
-    # Measured 2117 / 729 cm/min against 2100 / 756 planned: the walker's gait, not a hop or a
-    # slide past its plan (the trot plans the body path's limit, 0.35 m/s, and walks 0.8 %
+    # Measured 2134 / 729 cm/min against 2100 / 756 planned: the walker's gait, not a hop or a
+    # slide past its plan (the trot plans the body path's limit, 0.35 m/s, and walks 1.6 %
     # beyond it: about 0.5 mm a stance, its measured slip; the crawl that hopped walked 3.4 times).
     assert floor_cm_per_min < speed <= 1.02 * planned

@@ -45,7 +45,7 @@ QuadGait-Speed-v0-record_more:
   walker_fields: [swing_speed_margin]
   env_kwargs: {walker_overrides: {air_path: held, retarget_swing: true}}
 
-# The speed record (--variant record_robust; the presets' record_trot): record_more's best gait
+# The 900-trial speed record (--variant record_robust; the presets' record_trot_900): record_more's best gait
 # (trial 277, its fields rounded to 4 decimals as gait_overrides, its swing margin 1.369) searched
 # on with each episode's paw and floor friction drawn from 0.6-1.2 and its trunk mass from
 # +-10 % (benchmarks/robustness.py's draws, on the search's own seeds): record_more's best walks
@@ -93,6 +93,26 @@ QuadGait-Speed-v0-record_tpe:
   fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
   walker_fields: [swing_speed_margin]
   env_kwargs: {walker_overrides: {air_path: held, retarget_swing: true}}
+
+# The record in 300 trials, steadied (--variant record_tpe_robust): record_tpe's first 200 trials
+# (train.py --method tpe --variant record_tpe --n-trials 200: best trial 194, 1919 cm/min; its
+# fields rounded to 4 decimals as gait_overrides, its swing margin 1.120) searched on for 100 trials
+# by CMA-ES with each episode's paw and floor friction drawn from 0.6-1.2 and its trunk mass from
+# +-10 %, as record_robust: 300 trials in all. Its best (trial 67, 2164 cm/min) is the presets' record_trot.
+QuadGait-Speed-v0-record_tpe_robust:
+  n_trials: 100
+  episodes: 3
+  episode_steps: 625
+  preset: trot_fast
+  objective: speed
+  sigma0: 0.05
+  fields: [beta, cycle_time_s, step_height_m, spread_m, body_height_m, body_pitch_rad, air_ramp, neutral_front_x_m, neutral_hind_x_m, neutral_front_y_m, neutral_hind_y_m, lift_velocity_mps, touchdown_velocity_mps, neutral_phase]
+  walker_fields: [swing_speed_margin]
+  env_kwargs:
+    walker_overrides: {air_path: held, retarget_swing: true, swing_speed_margin: 1.120}
+    gait_overrides: {beta: 0.5254, cycle_time_s: 0.3245, step_height_m: 0.0022, spread_m: 0.0028, body_height_m: 0.1152, body_pitch_rad: -0.0544, air_ramp: 0.1946, neutral_front_x_m: 0.0535, neutral_hind_x_m: -0.0336, neutral_front_y_m: 0.0448, neutral_hind_y_m: 0.0886, lift_velocity_mps: 0.2213, touchdown_velocity_mps: 0.5703, neutral_phase: 0.3642}
+    friction_range: [0.6, 1.2]
+    trunk_mass_scale_range: [0.9, 1.1]
 
 # The crawl's record (--variant record_crawl): the same space from the fastest hand-tuned crawl
 # (the seed's air path: the held one falls from crawl_fast), β kept at 0.75 or more so that the

@@ -38,10 +38,23 @@ crawl_seed:
 
 record_trot:
   description: >-
-    The walker's speed record: `train.py --method cmaes --variant record_robust` (300 trials of
-    three 20 s episodes, paw and floor friction drawn from 0.6-1.2 and trunk mass from ±10 %,
-    σ 0.05, best at trial 293), after `--variant record_more` (300 trials from
-    `record_trot_first` on the model's friction) in the same space. A quick trot (β 0.50,
+    The walker's speed record, found in 300 search trials: `train.py --method tpe --variant
+    record_tpe --n-trials 200` (Optuna's TPE over the wide space from `trot_fast` with the held
+    air path, best at trial 194), then `--method cmaes --variant record_tpe_robust` (100 trials
+    from that gait with paw and floor friction drawn from 0.6-1.2 and trunk mass from ±10 %,
+    σ 0.05, best at trial 67). A quick trot (β 0.52, cycle 0.31 s) that barely lifts its feet
+    (step 3.1 mm), its swings re-planned at every request; it plans the body path's own limit
+    (0.35 m/s).
+  params: {pattern: trot, sway_m: 0.0, beta: 0.5164, cycle_time_s: 0.3076, step_height_m: 0.0031, spread_m: 0.0039, body_height_m: 0.1157, body_pitch_rad: -0.0806, air_ramp: 0.1551, neutral_front_x_m: 0.0487, neutral_hind_x_m: -0.0303, neutral_front_y_m: 0.0483, neutral_hind_y_m: 0.0908, lift_velocity_mps: 0.2607, touchdown_velocity_mps: 0.596, neutral_phase: 0.3632}
+  walker: {air_path: held, swing_speed_margin: 1.185, retarget_swing: true}
+
+record_trot_900:
+  description: >-
+    The speed record of 900 CMA-ES trials (the shipped `record_trot` until 2026-12-22): `train.py
+    --method cmaes --variant record_robust` (300 trials of three 20 s episodes, paw and floor
+    friction drawn from 0.6-1.2 and trunk mass from ±10 %, σ 0.05, best at trial 293), after
+    `--variant record_more` (300 trials from `record_trot_first` on the model's friction) in the
+    same space (the first 300, `--variant record`, found `record_trot_first`). A quick trot (β 0.50,
     cycle 0.32 s) that barely lifts its feet (step 3.3 mm) on a tall trunk, its swings
     re-planned at every request; it plans the body path's own limit (0.35 m/s).
   params: {pattern: trot, sway_m: 0.0, beta: 0.5041, cycle_time_s: 0.3221, step_height_m: 0.0033, spread_m: -0.0022, body_height_m: 0.1307, body_pitch_rad: -0.0213, air_ramp: 0.0573, neutral_front_x_m: 0.0523, neutral_hind_x_m: -0.0639, neutral_front_y_m: 0.0519, neutral_hind_y_m: 0.0882, lift_velocity_mps: 0.2198, touchdown_velocity_mps: 0.3665, neutral_phase: 0.3904}
