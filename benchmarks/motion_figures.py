@@ -16,7 +16,9 @@
    get-up of the side the robot comes to lie on: ``bound_own_getup_within_5_s``). A
    hard shove throws the robot: a get-up cannot finish before it is down for good.
 2. Kicks: a ball placed at each kick's spot (± 1 cm), ten trials per kick: how far it went along
-   the kick's direction, and how far off that direction.
+   the kick's direction, and how far off that direction; from a stand (``kicks``) and from a
+   walk, the kick then requested once more (``kicks_from_walk``: kicks in a row, where a kick
+   leaning near the detector's allowance is read as a fall).
 3. False falls: the walker issue's transition program (scripted tour + 60 s of random
    transitions) run under the motion state machine, three seeds: falls detected.
 """
@@ -197,17 +199,47 @@ def _play_push(ms: MotionSim, draw: dict[str, Any], horizon_s: float) -> dict[st
     }
 
 
-def kick_trial(ms: MotionSim, kick: MotionState, rng: np.random.Generator) -> dict[str, Any]:
-    """The ball at the kick's spot (± 1 cm), the kick requested: where the ball went."""
+#: A kick from a walk: the walk before it (s, forward m/s), and the most time the engine may
+#: take from the request to the kick's start (stopping through stand).
+WALK_BEFORE_KICK_S, WALK_BEFORE_KICK_MPS, KICK_START_WITHIN_S = 1.0, 0.05, 3.0
+
+
+def kick_trial(
+    ms: MotionSim, kick: MotionState, rng: np.random.Generator, from_walk: bool = False
+) -> dict[str, Any]:
+    """The ball at the kick's spot (± 1 cm), the kick requested: where the ball went. From a
+    stand, or ``from_walk``: the robot walks first and the kick is requested while it walks
+    (the engine stops it through stand), the ball placed at the spot of the pose the kick
+    starts from; then the same kick once more (kicks in a row, the ball gone), its falls
+    counted too. ``max_tilt_deg``: the fall detector's largest (filtered G-sensor) tilt."""
     ms.reset()
+    tilt = [0.0]
+
+    def watch(out: Any) -> None:
+        tilt[0] = max(tilt[0], out.tilt_deg)
+
+    if from_walk:
+        ms.engine.request("walk", (WALK_BEFORE_KICK_MPS, 0.0, 0.0))
+        ms.run(WALK_BEFORE_KICK_S, watch)
+        ms.engine.request(kick)
+        for _ in range(round(KICK_START_WITHIN_S / ms.control_dt)):
+            watch(ms.tick())
+            if ms.last.state == kick:
+                break
+        else:
+            raise RuntimeError(f"{kick.value} did not start within {KICK_START_WITHIN_S} s")
     position, yaw = ms.sim.torso_position()[:2], ms.sim.torso_yaw()
     c, s = math.cos(yaw), math.sin(yaw)
     spot = np.array(BALL_SPOTS[kick]) + rng.uniform(-0.01, 0.01, 2)
     ball0 = position + np.array([c * spot[0] - s * spot[1], s * spot[0] + c * spot[1]])
     ms.sim.place_ball(ball0)
-    ms.engine.request(kick)
-    ms.run(4.0)
+    if not from_walk:
+        ms.engine.request(kick)
+    ms.run(4.0, watch)
     moved = ms.sim.ball_position()[:2] - ball0
+    if from_walk:
+        ms.engine.request(kick)
+        ms.run(4.0, watch)
     direction = yaw + math.radians(KICK_DIRECTIONS_DEG[kick])
     u = np.array([math.cos(direction), math.sin(direction)])
     along = float(moved @ u)
@@ -219,6 +251,7 @@ def kick_trial(ms: MotionSim, kick: MotionState, rng: np.random.Generator) -> di
         "off_direction_deg": off,
         "success": along >= 0.3 and off <= 30.0,
         "falls_detected": out.counters.falls,
+        "max_tilt_deg": tilt[0],
         "ended": out.state.value,
         "upright": ms.sim.torso_upright(),
     }
@@ -317,22 +350,30 @@ def main() -> None:
     )
     ball = MotionSim(options=WalkerSimOptions(sim=SimOptions(mjcf=MjcfOptions(ball=True))))
     kicks: dict[str, Any] = {}
-    for kick in (MotionState.HEAD_KICK_LEFT, MotionState.HEAD_KICK_RIGHT, MotionState.DIVE_KICK):
-        rows = [kick_trial(ball, kick, rng) for _ in range(args.kick_trials)]
-        kicks[kick.value] = {
-            "successes": int(sum(r["success"] for r in rows)),
-            "trials": len(rows),
-            "median_distance_m": _median([r["distance_m"] for r in rows]),
-            "max_off_direction_deg": max(r["off_direction_deg"] for r in rows),
-            "falls_detected": int(sum(r["falls_detected"] for r in rows)),
-            "rows": rows,
-        }
-        k = kicks[kick.value]
-        print(
-            f"{kick.value}: {k['successes']}/{k['trials']} moved >= 30 cm within 30 deg;"
-            f" median {100 * k['median_distance_m']:.0f} cm, worst {k['max_off_direction_deg']:.1f}"
-            f" deg off; falls detected {k['falls_detected']}"
-        )
+    kicks_from_walk: dict[str, Any] = {}
+    for start, table in (("stand", kicks), ("walk", kicks_from_walk)):
+        for kick in (
+            MotionState.HEAD_KICK_LEFT,
+            MotionState.HEAD_KICK_RIGHT,
+            MotionState.DIVE_KICK,
+        ):
+            rows = [
+                kick_trial(ball, kick, rng, from_walk=start == "walk")
+                for _ in range(args.kick_trials)
+            ]
+            k = table[kick.value] = {
+                "successes": int(sum(r["success"] for r in rows)),
+                "trials": len(rows),
+                "median_distance_m": _median([r["distance_m"] for r in rows]),
+                "max_off_direction_deg": max(r["off_direction_deg"] for r in rows),
+                "falls_detected": int(sum(r["falls_detected"] for r in rows)),
+                "rows": rows,
+            }
+            print(
+                f"{kick.value} from a {start}: {k['successes']}/{k['trials']} moved >= 30 cm"
+                f" within 30 deg; median {100 * k['median_distance_m']:.0f} cm, worst"
+                f" {k['max_off_direction_deg']:.1f} deg off; falls detected {k['falls_detected']}"
+            )
     programs = [false_falls(0, 4.0)] if args.smoke else [false_falls(s) for s in (0, 1, 2)]
     for p in programs:
         print(
@@ -343,6 +384,7 @@ def main() -> None:
         "knock_overs": knock,
         "knock_over_trials": trials,
         "kicks": kicks,
+        "kicks_from_walk": kicks_from_walk,
         "false_falls": programs,
         "wall_s": time.perf_counter() - wall,
     }

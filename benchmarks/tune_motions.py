@@ -17,9 +17,12 @@ scores compare exactly:
   walking; score = the share walking again within 5 s of the detection, minus 0.02 per second of
   mean recovery (time to walk again, 5 s for a failure). Every get-up takes part in every
   recovery, so a search of one table is scored on the whole recovery.
-- a kick: the ball at the kick's spot ± 1 cm, the kick requested; score = the mean distance the
-  ball travels along the kick's direction, m, minus 0.5 m per rad of mean deviation, minus 1 per
-  fall.
+- a kick: the ball at the kick's spot ± 1 cm, the kick requested, from a stand (even episodes)
+  or from a walk and then once more, kicks in a row (odd ones: ``motion_figures.kick_trial``'s
+  ``from_walk``; a kick whose lean is near what the fall detector allows it passes from a stand
+  and is read as a fall in a row); score = the mean distance the ball travels along the kick's
+  direction, m, minus 0.5 m per rad of mean deviation, minus 1 per episode with a fall
+  detected or with the detector's tilt within `TILT_MARGIN_DEG` of the kick's allowance.
 
 It writes the best table (rows in the shipped format, rounded as shipped), the shipped table's
 score under the same episodes, and the search's curve. ``--evaluate FILE`` scores a result
@@ -60,6 +63,10 @@ GETUPS = (MotionState.GETUP_LEFT, MotionState.GETUP_FRONT, MotionState.GETUP_BAC
 #: The search space's scales: a unit step is this many seconds or degrees.
 DURATION_SCALE_S, ANGLE_SCALE_DEG = 0.25, 45.0
 DURATION_RANGE_S = (0.05, 1.5)
+#: A kick episode counts as a fall in the score once the fall detector's tilt comes within this
+#: many degrees of what the kick may lean on purpose (`library.MOTION_TABLES`): a kick that
+#: leans to the allowance passes some episodes and is read as a fall in others.
+TILT_MARGIN_DEG = 5.0
 ROW = 1 + 12 + 3  # duration, legs, neck
 
 
@@ -98,6 +105,7 @@ class Scorer:
     def __init__(self, state: MotionState, episodes: int, pushes: str, seed: int) -> None:
         self.state, self.episodes, self.pushes, self.seed = state, episodes, pushes, seed
         self.kick = state not in GETUPS
+        self.allowed_tilt_deg = MOTION_TABLES[state][2]
         self.options = WalkerSimOptions(sim=SimOptions(mjcf=MjcfOptions(ball=self.kick)))
 
     def __call__(self, table: KeyframeTable) -> tuple[float, dict[str, Any]]:
@@ -105,12 +113,23 @@ class Scorer:
         ms = MotionSim(options=self.options, motion=MotionConfig(motions=motions))
         rngs = [np.random.default_rng([self.seed, k]) for k in range(self.episodes)]
         if self.kick:
-            rows = [kick_trial(ms, self.state, rng) for rng in rngs]
+            rows = [
+                kick_trial(ms, self.state, rng, from_walk=k % 2 == 1) for k, rng in enumerate(rngs)
+            ]
             along = float(np.mean([r["distance_m"] for r in rows]))
             off = float(np.mean([math.radians(r["off_direction_deg"]) for r in rows]))
             falls = float(np.mean([r["falls_detected"] > 0 for r in rows]))
-            score = along - 0.5 * off - falls
-            detail = {"distance_m": along, "off_rad": off, "fall_rate": falls}
+            near = self.allowed_tilt_deg - TILT_MARGIN_DEG
+            risky = float(
+                np.mean([r["falls_detected"] > 0 or r["max_tilt_deg"] > near for r in rows])
+            )
+            score = along - 0.5 * off - risky
+            detail = {
+                "distance_m": along,
+                "off_rad": off,
+                "fall_rate": falls,
+                "near_fall_rate": risky,
+            }
         else:
             trials = [knock_over(ms, rng, push=self.pushes) for rng in rngs]
             walked = [bool(t["recovered_in_time"]) for t in trials]

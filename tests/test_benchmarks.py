@@ -21,7 +21,7 @@ BENCHMARKS = sorted(p.name for p in (ROOT / "benchmarks").glob("*.py"))
 KEYS = {
     "env_throughput.py": {"QuadGait-Speed-v0 gait, held action", "vec_env"},
     "learning_efficiency.py": {"targets_cm_per_min", "gait", "joints", "search"},
-    "motion_figures.py": {"knock_overs", "kicks", "false_falls"},
+    "motion_figures.py": {"knock_overs", "kicks", "kicks_from_walk", "false_falls"},
     "walk_figures.py": {"straight", "program", "turning", "spread", "tick_cost"},
     "seed_schedule.py": {"crawl", "crawl_seed"},
     "premise.py": {"bands", "distinct_best_gaits", "reversals", "tuned", "tuned_reversals"},
