@@ -109,13 +109,17 @@ def test_joint_targets_are_continuous_across_every_motion_switch() -> None:
 
 def test_a_motion_that_ends_on_the_stand_pose_goes_on_without_a_stand_blend() -> None:
     """A get-up or kick that ends exactly on the stand pose goes on to the walk requested next
-    at the next tick; one whose return the servos could not follow (the shipped head kick ends
-    0.26 rad off) blends to the stand pose first, over ``stand_blend_s``."""
+    at the next tick; one whose return the servos could not follow (a pose 0.5 rad off the stand
+    pose left in 20 ms; the head kick before the tuned one of 2026-12-22 ended 0.26 rad off)
+    blends to the stand pose first, over ``stand_blend_s``."""
     from quadgait_env.gait.motion import Keyframe, KeyframeMotion, MotionConfig
 
     gentle = KeyframeMotion((Keyframe(0.3), Keyframe(0.1)), max_tilt_deg=75.0)
-    for motion, blend in ((gentle, 0.0), (None, MotionConfig().stand_blend_s)):
-        config = MotionConfig(motions={} if motion is None else {S.HEAD_KICK_LEFT: motion})
+    stand = MotionEngine(Walker()).stand_pose
+    far = Keyframe(0.3, stand[:12] + np.where(np.arange(12) % 3 == 2, -1.0, 1.0) * 0.5)
+    abrupt = KeyframeMotion((far, Keyframe(0.02), Keyframe(0.1)), max_tilt_deg=75.0)
+    for motion, blend in ((gentle, 0.0), (abrupt, MotionConfig().stand_blend_s)):
+        config = MotionConfig(motions={S.HEAD_KICK_LEFT: motion})
         engine = MotionEngine(Walker(), config)
         engine.reset()
         engine.request(S.HEAD_KICK_LEFT)

@@ -49,7 +49,8 @@ ROBOTS_WITH_MOTIONS: Final = ("ers210",)
 #: Each tabled motion: its table in `quadgait_env.robots.ers210_motions`, its hold at the stand
 #: pose, the trunk tilt it may reach on purpose, and the state its mirror image plays. (The head
 #: kick's lean and its swing read up to 66° on the G-sensor, 56° at the median, over 48 kicks in
-#: a row from a walk: at 60° the detector called one kick in five a fall.)
+#: a row from a walk: at 60° the detector called one kick in five a fall. The table tuned on
+#: 2026-12-22, searched to stay 5° inside this allowance, reads up to 64° over 30 in a row.)
 MOTION_TABLES: Final[Mapping[MotionState, tuple[str, float, float, MotionState | None]]] = {
     MotionState.GETUP_LEFT: ("GETUP_LEFT", GETUP_HOLD_S, 180.0, MotionState.GETUP_RIGHT),
     MotionState.GETUP_FRONT: ("GETUP_FRONT", GETUP_HOLD_S, 180.0, None),
