@@ -45,8 +45,8 @@ QuadGait-Speed-v0-record_more:
   walker_fields: [swing_speed_margin]
   env_kwargs: {walker_overrides: {air_path: held, retarget_swing: true}}
 
-# The 900-trial speed record (--variant record_robust; the presets' record_trot_900): record_more's best gait
-# (trial 277, its fields rounded to 4 decimals as gait_overrides, its swing margin 1.369) searched
+# The 900-trial speed record (--variant record_robust; the presets' record_trot_900): record_more's
+# best gait (trial 277, its fields rounded to 4 decimals as gait_overrides, its swing margin 1.369) searched
 # on with each episode's paw and floor friction drawn from 0.6-1.2 and its trunk mass from
 # +-10 % (benchmarks/robustness.py's draws, on the search's own seeds): record_more's best walks
 # 1969 cm/min on 5 held-out seeds but falls in 19 of robustness.py's 30 draws.
@@ -98,7 +98,8 @@ QuadGait-Speed-v0-record_tpe:
 # (train.py --method tpe --variant record_tpe --n-trials 200: best trial 194, 1919 cm/min; its
 # fields rounded to 4 decimals as gait_overrides, its swing margin 1.120) searched on for 100 trials
 # by CMA-ES with each episode's paw and floor friction drawn from 0.6-1.2 and its trunk mass from
-# +-10 %, as record_robust: 300 trials in all. Its best (trial 67, 2164 cm/min) is the presets' record_trot.
+# +-10 %, as record_robust: 300 trials in all. Its best (trial 67, 2164 cm/min) is the presets'
+# record_trot.
 QuadGait-Speed-v0-record_tpe_robust:
   n_trials: 100
   episodes: 3

@@ -16,7 +16,8 @@ scores the shipped tables on the same episodes as its candidates).
 - Get-up from the left side; from the front; from the back, which rolls the robot onto its left
   side and goes on as the side get-up does (the two searched as one).
 - Head kick left: dip down and forward, swing the head sideways through the ball at
-  `BALL_SPOTS` toward `KICK_DIRECTIONS_DEG`.
+  `BALL_SPOTS` toward `KICK_DIRECTIONS_DEG`. Its table is ``tune_motions.py --motion
+  head_kick_left`` (150 trials of 16 episodes from the table before, seed 0; 2026-12-22).
 - Dive kick: the trunk thrown forward and down onto the front legs (measured: 17° nose down,
   3.6 cm lower), hitting the ball with the head.
 
