@@ -46,10 +46,10 @@ QuadGait-Speed-v0-record_more:
   env_kwargs: {walker_overrides: {air_path: held, retarget_swing: true}}
 
 # The 900-trial speed record (--variant record_robust; the presets' record_trot_900): record_more's
-# best gait (trial 277, its fields rounded to 4 decimals as gait_overrides, its swing margin 1.369) searched
-# on with each episode's paw and floor friction drawn from 0.6-1.2 and its trunk mass from
-# +-10 % (benchmarks/robustness.py's draws, on the search's own seeds): record_more's best walks
-# 1969 cm/min on 5 held-out seeds but falls in 19 of robustness.py's 30 draws.
+# best gait (trial 277, its fields rounded to 4 decimals as gait_overrides, its swing margin
+# 1.369) searched on with each episode's paw and floor friction drawn from 0.6-1.2 and its trunk
+# mass from +-10 % (benchmarks/robustness.py's draws, on the search's own seeds): record_more's
+# best walks 1969 cm/min on 5 held-out seeds but falls in 19 of robustness.py's 30 draws.
 QuadGait-Speed-v0-record_robust:
   n_trials: 300
   episodes: 3
