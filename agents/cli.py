@@ -83,7 +83,8 @@ def parse_train(argv: list[str] | None = None) -> TrainRequest:
         "--processes",
         type=int,
         default=1,
-        help="RL: processes stepping the config's n_envs environments, this one included "
+        help="RL: processes stepping the config's n_envs environments, this one included; "
+        "search: processes playing each trial's episodes side by side "
         "(default 1; the same results, faster on several cores)",
     )
     parser.add_argument(
@@ -187,7 +188,15 @@ def parse_evaluate(
     parser.add_argument(
         "--robot", help="robot of the presets (default: the first run's, else ers210)"
     )
+    parser.add_argument(
+        "--processes",
+        type=int,
+        default=1,
+        help="processes that evaluate the policies side by side (default 1; the same report)",
+    )
     ns = parser.parse_args(argv)
+    if ns.processes < 1:
+        parser.error(f"--processes must be >= 1, got {ns.processes}")
     if ns.seeds < 1:
         parser.error(f"--seeds must be >= 1, got {ns.seeds}")
     if ns.episode_steps is not None and ns.episode_steps < 4:
@@ -216,6 +225,7 @@ def evaluate_main(argv: list[str] | None = None) -> int:
         episode_steps=ns.episode_steps,
         video=not ns.no_video,
         robot=ns.robot,
+        processes=ns.processes,
     )
     try:
         robot = resolve_robot(request)

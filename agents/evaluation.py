@@ -236,8 +236,9 @@ def run_episode(
     max_steps: int,
     on_frame: Callable[[Any], None] | None = None,
 ) -> tuple[dict[str, float], EpisodeLog]:
-    """Rolls out one episode; returns its metrics and traces. ``on_frame`` gets the env's
-    MuJoCo data after every step (for a video)."""
+    """Rolls out one episode; returns its metrics and traces. ``on_frame`` gets the
+    unwrapped env after the reset and after every step, to render a video of the episode as it
+    is played."""
     env = policy.make_env(env_id, max_steps)
     u: Any = env.unwrapped
     meter = FootSlipMeter()
@@ -253,6 +254,8 @@ def run_episode(
 
         walker.on_stitch = on_stitch
     obs, info = env.reset(seed=seed)
+    if on_frame is not None:
+        on_frame(u)
     start = u.sim.torso_position()[:2].copy()
     heading = u.sim.torso_yaw()
     mass = float(u.sim.model.body_subtreemass[u.sim.model.body("torso").id])
@@ -283,7 +286,7 @@ def run_episode(
             if "gait_params" in info:
                 log.gait_params.append(np.asarray(info["gait_params"], dtype=np.float64))
         if on_frame is not None:
-            on_frame(u.sim.data)
+            on_frame(u)
     t_end = max(log.t[-1], 1e-9)
     c, s = math.cos(heading), math.sin(heading)
     dx, dy = log.position[-1] - start
