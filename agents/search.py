@@ -39,7 +39,7 @@ from agents.search_space import (
     walker_values,
     with_gait_overrides,
 )
-from agents.trials import TrialResult, evaluate_params
+from agents.trials import EpisodePool, TrialResult, evaluate_params
 from quadgait_env.errors import ConfigError
 from quadgait_env.gait.params import from_normalized
 from quadgait_env.presets import load_gait_presets
@@ -243,10 +243,17 @@ def _wait_for_running(study: optuna.Study, timeout_s: float = 3600.0) -> None:
 
 
 def run_search(
-    config: SearchConfig, out_dir: Path, storage: str | None = None, n_jobs: int = 1, seed: int = 0
+    config: SearchConfig,
+    out_dir: Path,
+    storage: str | None = None,
+    n_jobs: int = 1,
+    seed: int = 0,
+    processes: int = 1,
 ) -> optuna.Study:
     """Runs (or continues) the study up to ``config.n_trials`` completed trials, shared with any
-    other worker on the same storage; writes ``best_params.json`` in ``out_dir``.
+    other worker on the same storage; writes ``best_params.json`` in ``out_dir``. With
+    ``processes`` > 1 each trial's episodes are played side by side in that many processes
+    (`EpisodePool`, at most one per episode): the same trials, sooner.
 
     Every worker gets its own sampler seed (``seed`` plus the trials already stored), the study
     never completes more than ``n_trials`` (a worker's surplus trial is pruned, not run), and a
@@ -277,6 +284,9 @@ def run_search(
         load_if_exists=True,
     )
     name = study.study_name
+    # (Spawned before the first trial; closed when the search ends, however it ends.)
+    episode_processes = min(processes, config.episodes)
+    pool = EpisodePool(episode_processes) if episode_processes > 1 else None
 
     def objective(trial: optuna.Trial) -> float:
         # Its first heartbeat before the mark: Optuna's heartbeat thread may not have written
@@ -299,6 +309,7 @@ def run_search(
             config.episode_steps,
             config.preset,
             walker_env_kwargs(config.env_kwargs, walker),
+            pool=pool,
         )
         trial.set_user_attr("mean_return", result.mean_return)
         trial.set_user_attr("speed_cm_per_min", result.speed_cm_per_min)
@@ -309,22 +320,26 @@ def run_search(
         return result.score(config.objective)
 
     complete = optuna.trial.TrialState.COMPLETE
-    for attempt in range(MAX_TOLD_ELSEWHERE + 1):
-        if len(study.get_trials(states=(complete,))) >= config.n_trials:
-            break
-        try:
-            study.optimize(
-                objective,
-                n_jobs=n_jobs,
-                callbacks=[optuna.study.MaxTrialsCallback(config.n_trials, states=(complete,))],
-            )
-            break
-        except ValueError as exc:
-            # Two workers on SQLite can pop the same waiting trial (the enqueued preset, a
-            # retried one: optuna/optuna#4002); the one that tells it second finds it finished.
-            # Its result is the other's: nothing is lost, the search goes on.
-            if not str(exc).startswith("Cannot tell a") or attempt == MAX_TOLD_ELSEWHERE:
-                raise
+    try:
+        for attempt in range(MAX_TOLD_ELSEWHERE + 1):
+            if len(study.get_trials(states=(complete,))) >= config.n_trials:
+                break
+            try:
+                study.optimize(
+                    objective,
+                    n_jobs=n_jobs,
+                    callbacks=[optuna.study.MaxTrialsCallback(config.n_trials, states=(complete,))],
+                )
+                break
+            except ValueError as exc:
+                # Two workers on SQLite can pop the same waiting trial (the enqueued preset, a
+                # retried one: optuna/optuna#4002); the one that tells it second finds it
+                # finished. Its result is the other's: nothing is lost, the search goes on.
+                if not str(exc).startswith("Cannot tell a") or attempt == MAX_TOLD_ELSEWHERE:
+                    raise
+    finally:
+        if pool is not None:
+            pool.close()
     _wait_for_running(study)
     best = study.best_trial
     params = from_normalized([best.params[f] for f in config.fields], base, config.fields, bounds)

@@ -46,7 +46,8 @@ class TrainRequest:
             together (None: train all of ``total_timesteps``); the result then records the
             steps reached.
         processes: RL: processes that step the config's ``n_envs`` environments, this one
-            included (1: all here; the results are the same either way).
+            included; search: processes that play each trial's episodes side by side (1: all
+            here; the results are the same either way).
         eval_freq: RL: evaluate the deterministic policy every this many env steps (and
             before learning and at the end) on ``eval_episodes`` training seeds and keep the
             best (`agents.callbacks.BestPolicySelection`); the run's model is then the best
@@ -307,7 +308,12 @@ def train_search(config: SearchConfig, request: TrainRequest) -> None:
     run.write_config({"method": request.method, "seed": request.seed, **config.to_dict()})
     try:
         study = run_search(
-            config, run.path, storage=request.storage, n_jobs=request.n_jobs, seed=request.seed
+            config,
+            run.path,
+            storage=request.storage,
+            n_jobs=request.n_jobs,
+            seed=request.seed,
+            processes=request.processes,
         )
     except KeyboardInterrupt:
         print("interrupted; rerun the same command to continue the study", file=sys.stderr)

@@ -16,7 +16,7 @@ import pytest
 from agents.config import TRAINING_SEED_BASE, RLConfig, SearchConfig, load_method_config
 from agents.evaluation import METRICS
 from agents.search import evaluate_params
-from quadgait_env.errors import ConfigError
+from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.gait.params import TUNABLE_FIELDS, GaitParams
 from quadgait_env.presets import load_gait_presets
 
@@ -71,6 +71,37 @@ def test_every_method_trains_and_evaluates(trained: dict[str, Path], tmp_path: P
         assert (report_dir / plot).stat().st_size > 1000
 
 
+def test_evaluation_in_several_processes_writes_the_same_report(
+    trained: dict[str, Path], tmp_path: Path
+) -> None:
+    """Workers rebuild each policy (presets, a search's gait, SB3 models) from its source and
+    play the same seeded episodes: the report's metrics are the same to the last bit."""
+    runs = [str(trained[m]) for m in ("cmaes", "ppo", "sac", "ars")]
+    reports = {}
+    for processes in ("1", "2"):
+        out = tmp_path / f"processes_{processes}"
+        flags = ["--seeds", "2", "--episode-steps", "30", "--no-video", "--out", str(out)]
+        proc = _run(
+            EVALUATE,
+            "--runs",
+            *runs,
+            "--presets",
+            "crawl",
+            "trot",
+            "--processes",
+            processes,
+            *flags,
+        )
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        reports[processes] = json.loads((out / "report.json").read_text())
+    one, two = reports["1"]["policies"], reports["2"]["policies"]
+    assert list(one) == list(two) and len(one) == 6  # the same policies, in the same order
+    for name in one:
+        assert one[name]["metrics"] == two[name]["metrics"], name
+    proc = _run(EVALUATE, "--presets", "crawl", "--processes", "0", "--out", str(tmp_path / "x"))
+    assert proc.returncode == 2 and "--processes must be >= 1, got 0" in proc.stderr
+
+
 def test_training_and_search_episodes_are_apart_from_the_evaluation_seeds(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -111,9 +142,9 @@ def test_a_search_varies_walker_settings_beside_the_gait(
     seen: list[dict[str, object]] = []
     real = search.evaluate_params
 
-    def spy(params, env_id, fields, seeds, steps, preset, env_kwargs):  # type: ignore[no-untyped-def]
+    def spy(params, env_id, fields, seeds, steps, preset, env_kwargs, **kw):  # type: ignore[no-untyped-def]
         seen.append(dict(env_kwargs["walker_overrides"]))
-        return real(params, env_id, fields, seeds, steps, preset, env_kwargs)
+        return real(params, env_id, fields, seeds, steps, preset, env_kwargs, **kw)
 
     monkeypatch.setattr(search, "evaluate_params", spy)
     fields = ("beta", "cycle_time_s")
@@ -187,9 +218,9 @@ def test_a_search_goes_on_from_the_gait_its_env_starts_in(
     seen: list[GaitParams] = []
     real = search.evaluate_params
 
-    def spy(params, env_id, fields, seeds, steps, preset, env_kwargs):  # type: ignore[no-untyped-def]
+    def spy(params, env_id, fields, seeds, steps, preset, env_kwargs, **kw):  # type: ignore[no-untyped-def]
         seen.append(params)
-        return real(params, env_id, fields, seeds, steps, preset, env_kwargs)
+        return real(params, env_id, fields, seeds, steps, preset, env_kwargs, **kw)
 
     monkeypatch.setattr(search, "evaluate_params", spy)
     overrides = {"beta": 0.55, "cycle_time_s": 0.5, "step_height_m": 0.004}
@@ -362,6 +393,35 @@ def test_config_loader_is_strict_and_coerces_numbers(tmp_path: Path) -> None:
     path.write_text("E: {n_trials: 5, objective: distance}\n")
     with pytest.raises(ConfigError, match=r"'E'.*unknown search objective 'distance'.*'speed'"):
         load_method_config("cmaes", "E", path)
+
+
+def test_a_trials_episodes_in_several_processes_score_the_same(tmp_path: Path) -> None:
+    """`EpisodePool`: each episode is its seed's alone, so a trial's episodes played side by side
+    (each worker keeping its env across trials, in another order) score as one after another
+    here, a falling episode and a walker setting included; a search with ``processes`` keeps
+    every trial's value."""
+    from agents.search import run_search
+    from agents.trials import EpisodePool
+
+    trot = load_gait_presets()["trot"].params
+    dive = dataclasses.replace(trot, beta=0.5, cycle_time_s=1.8, body_pitch_rad=0.3)
+    walker = {"walker_overrides": {"swing_speed_margin": 1.2}}
+    cases = [(trot, None), (dive, None), (trot, walker), (trot, None)]
+    with EpisodePool(2) as pool:
+        for params, kwargs in cases:
+            args = (params, "QuadGait-Speed-v0", TUNABLE_FIELDS, range(3), 80, "trot", kwargs)
+            alone, side_by_side = evaluate_params(*args), evaluate_params(*args, pool=pool)
+            assert side_by_side == alone
+    with pytest.raises(QuadGaitError, match="needs >= 2 processes, got 1"):
+        EpisodePool(1)
+    values = {}
+    for processes in (1, 2):
+        config = SearchConfig(
+            "cmaes", "QuadGait-Speed-v0", n_trials=4, episodes=2, episode_steps=40, preset="trot"
+        )
+        study = run_search(config, tmp_path / f"p{processes}", processes=processes)
+        values[processes] = [t.value for t in study.trials]
+    assert values[1] == values[2] and len(values[1]) == 4
 
 
 def test_search_objective_speed_scores_a_fallen_episode_zero() -> None:
