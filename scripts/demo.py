@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from quadgait_env.io import write_json_atomic
@@ -41,9 +43,15 @@ def main() -> None:
     # MuJoCo is imported only now, once the GL backend is chosen.
     from quadgait_env.viz.demo import motion_demo, walk_demo
 
-    summary = walk_demo(ns.out, ns.seed, ns.program_s, video, ns.robot)
-    if ns.robot == "ers210":  # the keyframe motions (kicks, get-ups) are the ERS-210's
-        summary["motions"] = motion_demo(ns.out, video)
+    ns.out.mkdir(parents=True, exist_ok=True)
+    # The motion demo plays in a second process beside the walk demo (each renders its video):
+    # nothing of one depends on the other.
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        # The keyframe motions (kicks, get-ups) are the ERS-210's.
+        motions = pool.submit(motion_demo, ns.out, video) if ns.robot == "ers210" else None
+        summary = walk_demo(ns.out, ns.seed, ns.program_s, video, ns.robot)
+        if motions is not None:
+            summary["motions"] = motions.result()
     write_json_atomic(ns.out / "summary.json", summary)
     print(json.dumps(summary, indent=2))
     motions = "motions.mp4, " if ns.robot == "ers210" else ""

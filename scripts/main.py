@@ -3,10 +3,12 @@
     python scripts/main.py --out runs/main
 
 1. the walk-engine demo (video, footfall diagram, body path, velocities) in ``<out>/demo``;
-2. a CMA-ES search of the walker's gait parameters on QuadGait-Speed-v0 (``<out>/cmaes``);
+2. a CMA-ES search of the walker's gait parameters on QuadGait-Speed-v0 (``<out>/cmaes``), each
+   trial's episodes played side by side, a process per core;
 3. a short PPO run on the same parameters (``<out>/ppo``) and, as long, the end-to-end baseline:
-   PPO on raw joint targets (``<out>/ppo_joints``);
-4. ``scripts/evaluate.py`` of the three against the hand-tuned walker (``<out>/report``).
+   PPO on raw joint targets (``<out>/ppo_joints``), their two envs in two processes;
+4. ``scripts/evaluate.py`` of the three against the hand-tuned walker (``<out>/report``), in a
+   process per core.
 
 A rerun continues: the search's study and the PPO runs resume where they stopped.
 """
@@ -14,6 +16,7 @@ A rerun continues: the search's study and the PPO runs resume where they stopped
 from __future__ import annotations
 
 import argparse
+import os
 import subprocess
 import sys
 import time
@@ -47,9 +50,13 @@ def main() -> int:
     try:
         _run(str(SCRIPTS / "demo.py"), "--out", str(out / "demo"))
         trials = [] if args.n_trials is None else ["--n-trials", str(args.n_trials)]
-        _run(str(SCRIPTS / "train.py"), "--method", "cmaes", *trials, "--out", str(out / "cmaes"))
+        cores = str(min(os.cpu_count() or 1, 8))
+        search = ["--method", "cmaes", *trials, "--processes", cores]  # episodes side by side
+        _run(str(SCRIPTS / "train.py"), *search, "--out", str(out / "cmaes"))
         for name, variant in (("ppo", []), ("ppo_joints", ["--variant", "joints"])):
             ppo = ["--method", "ppo", *variant, "--total-timesteps", str(args.ppo_steps)]
+            # The config's two envs stepped in two processes: the same model, sooner.
+            ppo += ["--processes", str(min(int(cores), 2))]
             if (out / name / "checkpoint.zip").exists():
                 ppo.append("--resume")
             _run(str(SCRIPTS / "train.py"), *ppo, "--out", str(out / name))
@@ -60,6 +67,8 @@ def main() -> int:
             *runs,
             "--seeds",
             str(args.seeds),
+            "--processes",
+            cores,  # the policies evaluated side by side
             "--out",
             str(out / "report"),
         )
