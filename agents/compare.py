@@ -3,10 +3,8 @@ write the report (``report.json`` with fixed metric names, ``report.md``, plots,
 
 from __future__ import annotations
 
-import multiprocessing
 import time
 from collections.abc import Iterable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -23,6 +21,7 @@ from agents.evaluation import (
     preset_policy,
     run_episode,
 )
+from agents.parallel import map_in_processes
 from agents.report import write_plots, write_report
 from agents.runs import RunDir
 from quadgait_env.errors import QuadGaitError
@@ -116,11 +115,10 @@ def evaluate(request: EvaluationRequest) -> Path:
         _Job(source, env_id, request.seeds, steps, _video_path(request, policy))
         for source, policy in zip(sources, policies, strict=True)
     ]
-    if request.processes > 1 and len(jobs) > 1:
-        context = multiprocessing.get_context("spawn")  # no GL or torch state forked
-        with ProcessPoolExecutor(min(request.processes, len(jobs)), mp_context=context) as pool:
-            played = _report_each(pool.map(_play_job, jobs), policies, report)
-    else:
+    if request.processes > 1 and len(jobs) > 1:  # each worker rebuilds its policies
+        in_workers = map_in_processes(_play_job, jobs, request.processes)
+        played = _report_each(in_workers, policies, report)
+    else:  # the policies built above
         played = _report_each(
             (_play(policy, job) for policy, job in zip(policies, jobs, strict=True)),
             policies,

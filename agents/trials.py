@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import math
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -14,6 +12,7 @@ import numpy.typing as npt
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.config import SEARCH_OBJECTIVES
+from agents.parallel import spawn_pool
 from quadgait_env.errors import QuadGaitError, check_choice
 from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
 
@@ -60,8 +59,7 @@ class EpisodePool:
         if processes < 2:
             raise QuadGaitError(f"an episode pool needs >= 2 processes, got {processes}")
         self.processes = processes
-        context = multiprocessing.get_context("spawn")  # nothing of this process is forked
-        self._executor = ProcessPoolExecutor(processes, mp_context=context)
+        self._executor = spawn_pool(processes)
 
     def map(self, episodes: list[_Episode]) -> list[_Played]:
         """The episodes' outcomes, in their order."""

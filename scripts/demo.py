@@ -13,10 +13,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from agents.parallel import spawn_pool
 from quadgait_env.io import write_json_atomic
 from quadgait_env.viz.video import ensure_gl_backend
 
@@ -46,7 +45,7 @@ def main() -> None:
     ns.out.mkdir(parents=True, exist_ok=True)
     # The motion demo plays in a second process beside the walk demo (each renders its video):
     # nothing of one depends on the other.
-    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with spawn_pool(1) as pool:
         # The keyframe motions (kicks, get-ups) are the ERS-210's.
         motions = pool.submit(motion_demo, ns.out, video) if ns.robot == "ers210" else None
         summary = walk_demo(ns.out, ns.seed, ns.program_s, video, ns.robot)
