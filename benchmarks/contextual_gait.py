@@ -170,10 +170,16 @@ def origin_policy(paths: dict[str, Path], env_id: str, steps: int) -> Policy:
 
 
 def search(
-    config: Path, env_id: str, preset: str, budget: int, run_dir: Path, episodes: int
+    config: Path,
+    env_id: str,
+    preset: str,
+    budget: int,
+    run_dir: Path,
+    episodes: int,
+    processes: int = 1,
 ) -> None:
-    """CMA-ES on the task's return from ``preset``, trials of ``episodes`` episodes, as many as
-    fit in ``budget``."""
+    """CMA-ES on the task's return from ``preset``, trials of ``episodes`` episodes (played in
+    ``processes`` processes), as many as fit in ``budget``."""
     data = yaml.safe_load(config.read_text())
     entry = data[env_id]
     entry["preset"] = preset
@@ -182,7 +188,7 @@ def search(
     path = run_dir.parent / f"{run_dir.name}.search.yml"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(data, sort_keys=False))
-    train(TrainRequest("cmaes", env_id, run_dir, config=path))
+    train(TrainRequest("cmaes", env_id, run_dir, config=path, processes=processes))
 
 
 def learning_steps(remaining: int, every: int, episode_steps: int) -> int:

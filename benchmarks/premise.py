@@ -1,7 +1,7 @@
 """The premise of contextual gait learning, measured: the best fixed gait of each context band.
 
     python benchmarks/premise.py [--robot ers210 | go1] [--seeds 5] [--seed-base 100]
-        [--tuned-trials 80] [--smoke] [--out FILE]
+        [--tuned-trials 80] [--processes 1] [--smoke] [--out FILE]
 
 Every hand-tuned preset, and a gait tuned for each band by CMA-ES (``cmaes_<band>``, with
 ``--tuned-trials`` > 0), walks QuadGait-Track-v0 with its gait held (no learning) in each band:
@@ -20,7 +20,8 @@ training seeds) on the band itself: its command held (``command_ranges.held_twis
 robot or ground. Every gait is scored on the held-out seeds from ``--seed-base``, and every
 tuned gait walks every band, so ``tuned_reversals`` says whether the gaits tuned for two bands
 each beat the other in its own (the runs live beside the result file, ``<out>_runs/<band>``,
-and continue where they stopped).
+and continue where they stopped). ``--processes N`` plays the evaluations, and each search
+trial's episodes, in N processes: the same file, sooner.
 
 The bands are the ERS-210's; on another robot (``--robot``) the commands scale component-wise
 with its transition programs' twist (`EnvScales.program_twist`), the payload with its mass and
@@ -31,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +43,7 @@ from contextual_gait import search  # the benchmark beside this one
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
+from agents.parallel import map_in_processes
 from agents.runs import RunDir
 from quadgait_env.envs.config import EnvConfig
 from quadgait_env.gait.params import TUNABLE_FIELDS
@@ -133,11 +136,17 @@ def episode(
 
 
 def tune_band(
-    band: str, preset: str, trials: int, steps: int, run_dir: Path, robot: str
+    band: str,
+    preset: str,
+    trials: int,
+    steps: int,
+    run_dir: Path,
+    robot: str,
+    processes: int = 1,
 ) -> dict[str, float]:
     """The gait CMA-ES tunes for ``band`` from ``preset`` in ``trials`` trials of
-    `TUNED_EPISODES` episodes of ``steps`` steps (`contextual_gait.search`): its
-    `TUNED_FIELDS`, SI units."""
+    `TUNED_EPISODES` episodes of ``steps`` steps (`contextual_gait.search`, each trial's
+    episodes in ``processes`` processes): its `TUNED_FIELDS`, SI units."""
     twist, kwargs = scaled_band(band, robot)
     entry = {
         "episode_steps": steps,
@@ -150,7 +159,7 @@ def tune_band(
     config.parent.mkdir(parents=True, exist_ok=True)
     config.write_text(yaml.safe_dump({"QuadGait-Track-v0": entry}, sort_keys=False))
     budget = trials * TUNED_EPISODES * steps
-    search(config, "QuadGait-Track-v0", preset, budget, run_dir, TUNED_EPISODES)
+    search(config, "QuadGait-Track-v0", preset, budget, run_dir, TUNED_EPISODES, processes)
     params = RunDir(run_dir).best_params()["params"]
     return {name: float(params[name]) for name in TUNED_FIELDS}
 
@@ -208,6 +217,11 @@ def evaluate(
     return {key: aggregate([r[key] for r in runs]) for key in runs[0]}
 
 
+def _evaluate_job(job: tuple[str, dict[str, float] | None, str], args: argparse.Namespace) -> Any:
+    """`evaluate` of one (preset, gait, band), as a worker process runs it."""
+    return evaluate(*job, args)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -223,6 +237,12 @@ def main() -> None:
         default=80,
         help="CMA-ES trials of each band's tuned gait (0: the presets only)",
     )
+    parser.add_argument(
+        "--processes",
+        type=int,
+        default=1,
+        help="processes playing the evaluations and each trial's episodes (the same results)",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: 2 bands, 2 presets")
     parser.add_argument("--robot", default="ers210", help="robot name (ers210, go1)")
     parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
@@ -234,8 +254,11 @@ def main() -> None:
     if args.smoke:
         presets, bands, args.seeds, args.seconds = presets[:2], bands[:2], 2, 9.0
         args.tuned_trials = min(args.tuned_trials, 2)
-    if args.seeds < 2 or args.seconds < 9.0 or args.tuned_trials < 0:
-        parser.error("--seeds must be >= 2, --seconds >= 9 and --tuned-trials >= 0")
+    if args.seeds < 2 or args.seconds < 9.0 or args.tuned_trials < 0 or args.processes < 1:
+        parser.error(
+            "--seeds must be >= 2, --seconds >= 9, --tuned-trials >= 0 and --processes >= 1"
+        )
+    play = partial(_evaluate_job, args=args)
     results: dict[str, Any] = {
         "robot": args.robot,
         "seeds": args.seeds,
@@ -245,9 +268,10 @@ def main() -> None:
     }
     steps = round(args.seconds / EnvConfig(robot=args.robot).agent_dt_s)
     rows: dict[str, dict[str, Any]] = {band: {} for band in bands}
-    for band in bands:
-        for preset in presets:
-            rows[band][preset] = evaluate(preset, None, band, args)
+    jobs = [(preset, None, band) for band in bands for preset in presets]
+    played = map_in_processes(play, jobs, args.processes)
+    for (preset, _, band), row in zip(jobs, played, strict=True):
+        rows[band][preset] = row
     results["tuned"] = {}
     if args.tuned_trials:
         fixed = {
@@ -259,12 +283,19 @@ def main() -> None:
                 key=lambda p: rows[band][p]["return_per_s"]["mean"],
             )
             run_dir = args.out.parent / f"{args.out.stem}_runs" / band
-            gait = tune_band(band, start, args.tuned_trials, steps, run_dir, args.robot)
+            gait = tune_band(
+                band, start, args.tuned_trials, steps, run_dir, args.robot, args.processes
+            )
             results["tuned"][f"cmaes_{band}"] = {"band": band, "preset": start, "params": gait}
             print(f"tuned for {band} from {start}: {gait}", flush=True)
-        for name, tuned in results["tuned"].items():
-            for band in bands:
-                rows[band][name] = evaluate(tuned["preset"], tuned["params"], band, args)
+        tuned_jobs = [
+            (name, (tuned["preset"], tuned["params"], band))
+            for name, tuned in results["tuned"].items()
+            for band in bands
+        ]
+        played = map_in_processes(play, [job for _, job in tuned_jobs], args.processes)
+        for (name, (_, _, band)), row in zip(tuned_jobs, played, strict=True):
+            rows[band][name] = row
     for band in bands:
         ranked = sorted(rows[band], key=lambda p: rows[band][p]["return_per_s"]["mean"])[::-1]
         best, second = rows[band][ranked[0]]["return_per_s"], rows[band][ranked[1]]["return_per_s"]
