@@ -2,7 +2,7 @@
 
     python benchmarks/robustness.py [--robot ers210 | go1] [--presets a,b] [--runs DIR ...]
         [--seeds 30] [--seed-base 200] [--seconds 20] [--friction 0.6 1.2]
-        [--mass-scale 0.9 1.1] [--smoke] [--out FILE]
+        [--mass-scale 0.9 1.1] [--processes 1] [--smoke] [--out FILE]
 
 Each preset of the robot's presets file walks ``QuadGait-Speed-v0`` (the request full speed
 ahead, which the walker clamps to the gait's ``max_velocity()``) with its gait held, for
@@ -16,6 +16,7 @@ and the draws of the fallen episodes. ``--runs``: the best gaits of these search
 (``scripts/train.py --method cmaes|tpe|random`` directories) walk on their run's preset and
 walker (the searched walker settings included), labelled by directory name; with ``--runs`` the
 presets walk only where ``--presets`` names them.
+``--processes N`` plays the episodes in N processes: the same file, sooner.
 Writes ``FILE`` (default ``runs/benchmarks/robustness.json``).
 """
 
@@ -30,6 +31,7 @@ import numpy as np
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
+from agents.parallel import map_in_processes
 from agents.runs import RunDir
 from agents.search_space import walker_env_kwargs
 from quadgait_env.envs.config import EnvConfig
@@ -80,6 +82,11 @@ def episode(
     }
 
 
+def _episode_job(job: tuple[str, str, int, int, dict[str, Any]]) -> dict[str, Any]:
+    """`episode` of one (preset, robot, seed, steps, env keywords), as a worker process runs it."""
+    return episode(*job)
+
+
 def run_gait(run_dir: Path, robot: str = "ers210") -> tuple[str, dict[str, Any]]:
     """A search run's best gait as ``(preset, env keywords)`` that walk it held on ``robot``:
     its searched fields as ``gait_overrides`` of its preset, its searched walker settings over
@@ -116,6 +123,9 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--friction", type=float, nargs=2, default=(0.6, 1.2))
     parser.add_argument("--mass-scale", type=float, nargs=2, default=(0.9, 1.1))
+    parser.add_argument(
+        "--processes", type=int, default=1, help="processes playing the episodes (the same file)"
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: 2 presets, 2 short runs")
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/robustness.json"))
     args = parser.parse_args()
@@ -132,6 +142,8 @@ def main() -> None:
         presets, args.seeds, args.seconds = presets[:2], 2, 1.0
     if args.seeds < 2 or args.seconds <= 0.0:
         parser.error(f"--seeds must be >= 2 and --seconds > 0, got {args.seeds}, {args.seconds}")
+    if args.processes < 1:
+        parser.error(f"--processes must be >= 1, got {args.processes}")
     env_kwargs = {
         "friction_range": list(args.friction),
         "trunk_mass_scale_range": list(args.mass_scale),
@@ -152,8 +164,14 @@ def main() -> None:
         except QuadGaitError as exc:
             parser.error(str(exc))
         walked.append((run_dir.name, preset, kwargs))
-    for name, preset, extra in walked:
-        runs = [episode(preset, args.robot, s, steps, {**extra, **env_kwargs}) for s in seeds]
+    jobs = [
+        (preset, args.robot, s, steps, {**extra, **env_kwargs})
+        for _, preset, extra in walked
+        for s in seeds
+    ]
+    played = map_in_processes(_episode_job, jobs, args.processes)  # in order, as they finish
+    for name, _, _ in walked:
+        runs = [next(played) for _ in seeds]
         speed = aggregate([r["speed_cm_per_min"] for r in runs])
         fallen = [r for r in runs if r["fell"]]
         air = aggregate([r["two_in_air"] for r in runs])

@@ -249,20 +249,23 @@ def test_robustness_walks_a_search_runs_best_gait_on_its_preset_and_walker(
     assert not walked["fell"] and math.isfinite(walked["speed_cm_per_min"])
 
 
-def test_the_premise_in_two_processes_writes_the_same_file(tmp_path: Path) -> None:
-    """``premise.py --processes 2``: the evaluations (presets and tuned gaits in every band) and
-    each tuned search's trial episodes play in two workers, and the file is the same to the last
-    bit as from one process."""
+@pytest.mark.parametrize("name", ["premise.py", "robustness.py"])
+def test_a_benchmark_in_two_processes_writes_the_same_file(name: str, tmp_path: Path) -> None:
+    """``--processes 2``: the premise's evaluations (presets and tuned gaits in every band) and
+    each tuned search's trial episodes, or the robustness episodes, play in two workers, and the
+    file is the same to the last bit as from one process."""
+    script = str(ROOT / "benchmarks" / name)
     results = {}
     for processes in ("1", "2"):
-        out = tmp_path / f"p{processes}" / "premise.json"
-        script = str(ROOT / "benchmarks" / "premise.py")
+        out = tmp_path / f"p{processes}" / "result.json"
         command = [sys.executable, script, "--smoke", "--processes", processes, "--out", str(out)]
         done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
         assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
         results[processes] = json.loads(out.read_text())
-    assert results["1"]["tuned"] and results["1"] == results["2"]
+    assert results["1"] == results["2"]
+    filled = results["1"]["tuned"] if name == "premise.py" else results["1"]["presets"]
+    assert len(filled) >= 2
     done = subprocess.run(
         [sys.executable, script, "--smoke", "--processes", "0"], capture_output=True, text=True
     )
-    assert done.returncode == 2 and "--processes >= 1" in done.stderr
+    assert done.returncode == 2 and "--processes" in done.stderr and ">= 1" in done.stderr
