@@ -50,13 +50,13 @@ def main() -> int:
     try:
         _run(str(SCRIPTS / "demo.py"), "--out", str(out / "demo"))
         trials = [] if args.n_trials is None else ["--n-trials", str(args.n_trials)]
-        cores = str(min(os.cpu_count() or 1, 8))
-        search = ["--method", "cmaes", *trials, "--processes", cores]  # episodes side by side
+        cores = min(os.cpu_count() or 1, 8)
+        search = ["--method", "cmaes", *trials, "--processes", str(cores)]  # episodes side by side
         _run(str(SCRIPTS / "train.py"), *search, "--out", str(out / "cmaes"))
         for name, variant in (("ppo", []), ("ppo_joints", ["--variant", "joints"])):
             ppo = ["--method", "ppo", *variant, "--total-timesteps", str(args.ppo_steps)]
             # The config's two envs stepped in two processes: the same model, sooner.
-            ppo += ["--processes", str(min(int(cores), 2))]
+            ppo += ["--processes", str(min(cores, 2))]
             if (out / name / "checkpoint.zip").exists():
                 ppo.append("--resume")
             _run(str(SCRIPTS / "train.py"), *ppo, "--out", str(out / name))
@@ -68,7 +68,7 @@ def main() -> int:
             "--seeds",
             str(args.seeds),
             "--processes",
-            cores,  # the policies evaluated side by side
+            str(cores),  # the policies evaluated side by side
             "--out",
             str(out / "report"),
         )
