@@ -4,9 +4,10 @@ A numeric setting (`WALKER_SEARCH_BOUNDS`: the swing margin, the lift's servo sh
 trial parameter ``walker.<name>`` in [-1, 1], mapped linearly onto its bounds (narrowed by the
 search config's ``bounds``, as the gait fields' `param_bounds` are: `search_bounds`) like a
 gait field, so that CMA-ES searches it with the gait in one normalised space; a choice
-(`WALKER_SEARCH_CHOICES`: the air path's shape, mid-swing re-targeting) is a categorical trial
-parameter (CMA-ES leaves those to Optuna's independent sampler). A trial's values go over the
-study's ``env_kwargs["walker_overrides"]``; the search starts from the preset's own settings.
+(`WALKER_SEARCH_CHOICES`: the air path's shape, mid-swing re-targeting, landing at the servos)
+is a categorical trial parameter (CMA-ES leaves those to Optuna's independent sampler). A
+trial's values go over the study's ``env_kwargs["walker_overrides"]``; the search starts from
+the preset's own settings.
 """
 
 from __future__ import annotations

@@ -6,7 +6,9 @@ from the planned no-slip feet, and what the air-path profile changes (about two 
 
 For each walker set-up of `VARIANTS`: the air-path profile (`WalkerConfig.air_path`: the seed's
 cubic halves, the held profile), with the lift as the gait asks or planned within half the
-servos' speed (`WalkerConfig.lift_servo_share` 0.5):
+servos' speed (`WalkerConfig.lift_servo_share` 0.5), the swings re-planned at every change
+(`retarget_swing`), and a foot held back by the servos landing where they put it
+(`land_at_servos`):
 
 1. ``program``: the walker alone (its commanded joints are the servo targets; no physics needed)
    over the transition program of `walk_figures` (from the crawl: scripted tour, then random
@@ -25,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
 import time
 from pathlib import Path
@@ -58,6 +61,12 @@ VARIANTS: dict[str, dict[str, Any]] = {
     "held_lift_0.5": {"air_path": "held", "lift_servo_share": 0.5, "retarget_swing": False},
     "retarget": {"retarget_swing": True},
     "retarget_lift_0.5": {"retarget_swing": True, "lift_servo_share": 0.5},
+    "retarget_land": {"retarget_swing": True, "land_at_servos": True},
+    "retarget_lift_0.5_land": {
+        "retarget_swing": True,
+        "lift_servo_share": 0.5,
+        "land_at_servos": True,
+    },
 }
 
 
@@ -125,8 +134,13 @@ def _foothold_errors(walker: Walker, before: np.ndarray, out: Any) -> list[float
 
 
 def straight(preset: GaitPreset, robot: RobotDescription, seconds: float) -> dict[str, Any]:
+    """`walk_figures.straight_speed`; a walk that fell before any stance ended has no slip
+    (None, not NaN, in the file)."""
     walk_figures.ROBOT = robot
-    return walk_figures.straight_speed(preset, seconds)
+    walk: dict[str, Any] = dict(walk_figures.straight_speed(preset, seconds))
+    if math.isnan(walk["foot_slip_mm_per_stance"]):
+        walk["foot_slip_mm_per_stance"] = None
+    return walk
 
 
 def lift_load(preset: GaitPreset, robot: RobotDescription) -> float:
@@ -216,10 +230,11 @@ def main() -> None:
             preset = _variant(base, variant)
             walk = entry[variant] = straight(preset, robot, seconds)
             walk["rate_limited_share"] = straight_load(preset, robot, seconds)
+            slip = walk["foot_slip_mm_per_stance"]
             print(
                 f"{name:<11} {variant:<17} straight {walk['speed_cm_per_min']:.0f} cm/min"
                 f" (planned {walk['planned_cm_per_min']:.0f}), fell={walk['fell']}, slip"
-                f" {walk['foot_slip_mm_per_stance']:.2f} mm, rate-limited"
+                f" {'none' if slip is None else f'{slip:.2f}'} mm, rate-limited"
                 f" {100 * walk['rate_limited_share']:.1f} % of joint-ticks"
             )
         print(

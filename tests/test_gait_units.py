@@ -498,3 +498,43 @@ def test_re_targeting_moves_the_footholds_toward_the_latest_request() -> None:
             down = out.down.copy()
         errors[retarget] = float(np.mean(gaps))
     assert errors[True] < 0.1 * errors[False]
+
+
+def _touchdown_gaps(walker: Walker, seconds: float) -> tuple[list[float], list[float]]:
+    """Horizontal gaps (m) between the commanded foot (forward kinematics of the joint targets)
+    and the planned one, at each touchdown tick and at every stance tick."""
+    kin = LegKinematics(ERS210)
+    down = walker.last.down.copy()
+    landing, stance = [], []
+    for out in _run(walker, seconds):
+        gap = np.hypot(*(kin.forward(out.joint_targets.reshape(4, 3)) - out.feet_b)[:, :2].T)
+        stance.extend(gap[out.down].tolist())
+        landing.extend(gap[out.down & ~down].tolist())
+        down = out.down.copy()
+    return landing, stance
+
+
+def test_a_foot_held_back_by_the_servos_lands_where_they_put_it() -> None:
+    """A fast trot planned past its servos (the rate limit holds its swings back): the
+    commanded feet land millimetres short of the planned footholds (centimetres at a start) and
+    are dragged there along the ground; with ``land_at_servos`` each lands where its commanded
+    joints are and stays, so the commanded stance foot is the planned no-slip foot but for the
+    stance's own rate-limited ticks (under a millimetre here)."""
+    from quadgait_env.presets import load_gait_presets
+
+    preset = load_gait_presets("ers210")["trot_fast"]
+    gaps = {}
+    for land in (False, True):
+        walker = Walker(ERS210, preset.params, preset.walker.updated({"land_at_servos": land}))
+        walker.request(velocity=(10.0, 0.0, 0.0))
+        _run(walker, 1.0)
+        gaps[land] = _touchdown_gaps(walker, 6.0)
+    (landing_off, stance_off), (landing_on, stance_on) = gaps[False], gaps[True]
+    assert len(landing_on) > 40 and max(landing_off) > 0.003
+    assert max(landing_on) < 1e-9
+    assert max(stance_on) < 1e-3 < 3e-3 < max(stance_off)
+
+
+def test_land_at_servos_is_checked() -> None:
+    with pytest.raises(ConfigError, match="land_at_servos"):
+        WalkerConfig(land_at_servos="yes")  # type: ignore[arg-type]

@@ -111,6 +111,8 @@ class Legs:
         self._lift_t = [0.0] * N_LEGS
         self.lift_offs = 0
         self.touch_downs = 0
+        #: The legs that touched down at the last `step`.
+        self.landed: list[int] = []
 
     @property
     def down(self) -> npt.NDArray[np.bool_]:
@@ -135,6 +137,8 @@ class Legs:
             plan: plans a leg's air path at lift-off.
         """
         down, cycle = self._down, self._cycle
+        if self.landed:
+            self.landed = []
         for i in range(N_LEGS):
             if down[i]:
                 n = math.floor(psi[i])
@@ -189,6 +193,7 @@ class Legs:
         self._air[i] = None
         self._swing[i] = 0.0
         self.touch_downs += 1
+        self.landed.append(i)
 
     def snapshot(self) -> LegsSnapshot:
         """A frozen copy of the state."""

@@ -28,6 +28,7 @@ from quadgait_env.gait.air_path import AirPath
 from quadgait_env.gait.body_path import BodyPath, StitchReport
 from quadgait_env.gait.clock import GaitClock, SmoothRamp
 from quadgait_env.gait.kinematics import LegKinematics
+from quadgait_env.gait.landing import land_at_servos
 from quadgait_env.gait.legs import Legs, LegsSnapshot, start_cycles, start_phase
 from quadgait_env.gait.params import GaitParams, check_params
 from quadgait_env.gait.schedule import gait_in_force
@@ -268,8 +269,7 @@ class Walker:
     def max_velocity(self) -> FloatArray:
         """(3,) the largest ``(vx, vy, ω)`` the current gait walks, each on its own, m/s, rad/s
         (with the seed's schedule: at its fastest cycle)."""
-        cfg = self.config
-        params = self.params
+        cfg, params = self.config, self.params
         if cfg.schedule != "fixed":
             params = self._base.replace(cycle_time_s=cfg.schedule_cycle_time_s[0])
         limits = np.array(cfg.path.max_velocity)
@@ -353,20 +353,18 @@ class Walker:
         t = self._t
         pose_velocity = self._path.pose_velocity(t)
         shift_x, shift_y = self._sway(t, self._clock.phase)
-        height = self._height(t)
-        pitch = self._pitch(t)
+        height, pitch = self._height(t), self._pitch(t)
+        lift = self.robot.paw_radius - height
         limit = dt is not None and self._has_q
         if dt is not None and dt != self._step_dt:
-            self._step_dt = dt
-            self._step_max = self.robot.servo_step_max(dt)[: 3 * N_LEGS]
-        buf = np.empty(OUT_SIZE)
-        legs = self._legs
+            self._step_dt, self._step_max = dt, self.robot.servo_step_max(dt)[: 3 * N_LEGS]
+        buf, legs = np.empty(OUT_SIZE), self._legs
         clamped, limited, finite = tick_kernel(
             legs.feet_w,
             pose_velocity,
             shift_x,
             shift_y,
-            self.robot.paw_radius - height,
+            lift,
             pitch,
             (psi[0], psi[1], psi[2], psi[3]),
             self._leg_constants,
@@ -380,6 +378,8 @@ class Walker:
         )
         if not finite:
             raise QuadGaitError(f"non-finite joint targets at t={t:.4f} s: {buf[_Q].tolist()}")
+        if legs.landed and limit and self.config.land_at_servos:
+            land_at_servos(self.kinematics, legs, buf, lift, pitch)
         self._has_q = True
         self._clamped_ik += clamped
         self._rate_limited += limited

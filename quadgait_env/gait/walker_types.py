@@ -41,6 +41,7 @@ WALKER_SEARCH_BOUNDS: dict[str, tuple[float, float]] = {
 WALKER_SEARCH_CHOICES: dict[str, tuple[Any, ...]] = {
     "air_path": AIR_PATHS,
     "retarget_swing": (False, True),
+    "land_at_servos": (False, True),
 }
 
 FloatArray = npt.NDArray[np.float64]
@@ -110,6 +111,10 @@ class WalkerConfig:
             leg stands through its missed swing and a whole stance, twice its usual reach
             behind neutral at a fast start (`crawl_fast` at full speed fell in 3 of 200 starts
             so, in none of 400 with it).
+        land_at_servos: a foot that lands where the servo-rate limit held its swing back
+            keeps the horizontal position its commanded joints reached, not the planned
+            foothold (`gait.landing`): the stance foot of the commanded joints is then the
+            no-slip foot. Off by default.
         first_step_s: with ``lift_at_reset``, at a reset whose legs due in the air wait for
             their next cycle (a trot's diagonal pair), the clock starts late enough in its
             cycle that the other legs lift off at most this long after the start
@@ -138,6 +143,7 @@ class WalkerConfig:
     retarget_until: float = 1.0
     speed_up_after_change: bool = False
     lift_at_reset: bool = True
+    land_at_servos: bool = False
     first_step_s: float = 0.2
 
     def __post_init__(self) -> None:
@@ -153,7 +159,7 @@ class WalkerConfig:
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
         check_choice("walker schedule", self.schedule, ("fixed", "seed"))
         check_choice("air path", self.air_path, AIR_PATHS)
-        for name in ("retarget_swing", "lift_at_reset"):
+        for name in ("retarget_swing", "lift_at_reset", "land_at_servos"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"{name} must be True or False, got {getattr(self, name)!r}")
         check_in_range("retarget_until", self.retarget_until, 0.0, 1.0)
