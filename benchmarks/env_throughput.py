@@ -206,13 +206,15 @@ def _echo(conn: Any) -> None:
 WORKER_ENVS = (2, 4, 8)
 
 
-def vec_env_scaling(steps: int, robot: str = "ers210", repeats: int = 3) -> dict[str, float]:
+def vec_env_scaling(
+    steps: int, robot: str = "ers210", repeats: int = 3, worker_envs: tuple[int, ...] = WORKER_ENVS
+) -> dict[str, float]:
     """Agent steps per second of one env (DummyVecEnv), of SB3's SubprocVecEnv with two workers
-    and of `agents.vec_env.WorkerVecEnv` with 2, 4 and 8 environments over two processes (the
-    main one stepping its share), held gait action, in ``repeats`` interleaved rounds (medians;
-    a speed-up is the median of each round's, against that round's one env: this VM's second
-    core comes and goes with its neighbours' load); and the machine's pipe round trip, which a
-    worker pays every step."""
+    and of `agents.vec_env.WorkerVecEnv` with ``worker_envs`` (2, 4 and 8) environments over two
+    processes (the main one stepping its share), held gait action, in ``repeats`` interleaved
+    rounds (medians; a speed-up is the median of each round's, against that round's one env:
+    this VM's second core comes and goes with its neighbours' load); and the machine's pipe
+    round trip, which a worker pays every step."""
     import multiprocessing
 
     from stable_baselines3.common.env_util import make_vec_env
@@ -238,7 +240,7 @@ def vec_env_scaling(steps: int, robot: str = "ers210", repeats: int = 3) -> dict
         two = rate(2, SubprocVecEnv)
         rounds["subproc_2_steps_per_s"].append(two)
         rounds["speedup"].append(two / one)
-        for n_envs in WORKER_ENVS:
+        for n_envs in worker_envs:
             r = rate(n_envs, WorkerVecEnv, n_processes=2)
             rounds[f"worker_2_processes_{n_envs}_envs_steps_per_s"].append(r)
             rounds[f"worker_2_processes_{n_envs}_envs_speedup"].append(r / one)
@@ -265,7 +267,9 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--robot", default="ers210", help="robot name (ers210, go1)")
     parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
-    parser.add_argument("--smoke", action="store_true", help="seconds: 50 steps, one repeat")
+    parser.add_argument(
+        "--smoke", action="store_true", help="seconds: 50 steps, one repeat, 2 WorkerVecEnv envs"
+    )
     args = parser.parse_args()
     suffix = "" if args.robot == "ers210" else f"_{args.robot}"
     args.out = args.out or Path(f"runs/benchmarks/env_throughput{suffix}.json")
@@ -343,14 +347,15 @@ def main() -> None:
         for part, us in profile.items():
             print(f"    {part:<54} {us:6.1f} us")
         env.close()
-    results["vec_env"] = vec_env_scaling(args.steps, args.robot, args.repeats)
+    worker_envs = WORKER_ENVS[:1] if args.smoke else WORKER_ENVS
+    results["vec_env"] = vec_env_scaling(args.steps, args.robot, args.repeats, worker_envs)
     v = results["vec_env"]
     print(
         f"SubprocVecEnv x2 {v['subproc_2_steps_per_s']:.0f} agent steps/s vs one env "
         f"{v['one_env_steps_per_s']:.0f}/s: {v['speedup']:.2f}x (pipe round trip "
         f"{v['pipe_round_trip_us']:.0f} us)"
     )
-    for n_envs in WORKER_ENVS:
+    for n_envs in worker_envs:
         print(
             f"WorkerVecEnv, {n_envs} envs over 2 processes: "
             f"{v[f'worker_2_processes_{n_envs}_envs_steps_per_s']:.0f} agent steps/s, "

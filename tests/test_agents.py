@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import optuna
@@ -31,18 +32,22 @@ def _run(*args: str, timeout: int = 600) -> subprocess.CompletedProcess[str]:
 
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """One run of every method, trained two at a time (one per core: each is a process)."""
     base = tmp_path_factory.mktemp("runs")
-    runs = {}
     budgets = {"ppo": "512", "sac": "600", "td3": "600", "tqc": "600", "ars": "600"}
-    for method in ("cmaes", "tpe", "random", "ppo", "sac", "td3", "tqc", "ars"):
-        out = base / method
-        budget = (
-            ["--n-trials", "3"] if method not in budgets else ["--total-timesteps", budgets[method]]
-        )
-        proc = _run(TRAIN, "--method", method, *budget, "--out", str(out))
-        assert proc.returncode == 0, proc.stderr[-3000:]
-        assert (out / "config.json").exists() and (out / "result.json").exists()
-        runs[method] = out
+    methods = ("cmaes", "tpe", "random", "ppo", "sac", "td3", "tqc", "ars")
+    runs = {method: base / method for method in methods}
+
+    def train(method: str) -> subprocess.CompletedProcess[str]:
+        budget = budgets.get(method)
+        flags = ["--n-trials", "3"] if budget is None else ["--total-timesteps", budget]
+        return _run(TRAIN, "--method", method, *flags, "--out", str(runs[method]))
+
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        done = dict(zip(methods, pool.map(train, methods), strict=True))
+    for method, proc in done.items():
+        assert proc.returncode == 0, f"{method}: {proc.stderr[-3000:]}"
+        assert (runs[method] / "config.json").exists() and (runs[method] / "result.json").exists()
     return runs
 
 

@@ -62,7 +62,12 @@ def test_every_benchmark_is_covered() -> None:
     assert set(BENCHMARKS) == set(KEYS)
 
 
-@pytest.mark.parametrize("name", BENCHMARKS)
+#: Benchmarks with ``--processes``: their smoke run is `test_a_benchmark_in_two_processes_...`'s
+#: (once with one process, once with two).
+IN_PROCESSES = ["premise.py", "robustness.py"]
+
+
+@pytest.mark.parametrize("name", [name for name in BENCHMARKS if name not in IN_PROCESSES])
 def test_benchmark_smoke_run_writes_its_results(name: str, tmp_path: Path) -> None:
     out = tmp_path / "result.json"
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
@@ -249,7 +254,7 @@ def test_robustness_walks_a_search_runs_best_gait_on_its_preset_and_walker(
     assert not walked["fell"] and math.isfinite(walked["speed_cm_per_min"])
 
 
-@pytest.mark.parametrize("name", ["premise.py", "robustness.py"])
+@pytest.mark.parametrize("name", IN_PROCESSES)
 def test_a_benchmark_in_two_processes_writes_the_same_file(name: str, tmp_path: Path) -> None:
     """``--processes 2``: the premise's evaluations (presets and tuned gaits in every band) and
     each tuned search's trial episodes, or the robustness episodes, play in two workers, and the
@@ -262,6 +267,7 @@ def test_a_benchmark_in_two_processes_writes_the_same_file(name: str, tmp_path: 
         done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
         assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
         results[processes] = json.loads(out.read_text())
+    assert KEYS[name] <= set(results["1"])
     assert results["1"] == results["2"]
     filled = results["1"]["tuned"] if name == "premise.py" else results["1"]["presets"]
     assert len(filled) >= 2
