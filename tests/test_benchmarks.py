@@ -44,6 +44,7 @@ KEYS = {
         "full_budget_trials",
     },
     "trot_starts.py": {"robot", "seeds", "friction_range", "cases"},
+    "track_oracle.py": {"fixed_params", "kinds", "oracle"},
 }
 
 #: Benchmarks run once more on the second robot.
