@@ -13,7 +13,8 @@ the planned trunk pose, sway, height and pitch) and stays there for its stance: 
 guarantee then holds for the commanded joints, and what the servos could not cover becomes a
 foothold error instead of a drag. The planned height of the foothold (the ground) is kept: a
 foot still a little above it comes down through the first stance ticks, it does not stand in
-the air.
+the air. A foot the servos did follow lands on its planned foothold (to rounding), and one whose
+foothold lay out of the leg's reach lands where the clamped IK put it.
 """
 
 from __future__ import annotations
