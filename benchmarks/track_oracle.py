@@ -2,7 +2,8 @@
 oracle switch between the specialists (about 15 minutes with 2 processes; ``--smoke`` in CI).
 
     python benchmarks/track_oracle.py [--fixed-run DIR] [--trials 20] [--seeds 20]
-        [--kind-seeds 10] [--seed-base 100] [--processes 2] [--smoke] [--out FILE]
+        [--kind-seeds 10] [--seed-base 100] [--processes 2] [--command-ranges JSON] [--smoke]
+        [--out FILE]
 
 A learned gait policy can only beat the best fixed gait of a task if some situation of the task
 has a better gait than that one. This measures how much better, on `QuadGait-Track-v0`:
@@ -20,13 +21,15 @@ has a better gait than that one. This measures how much better, on `QuadGait-Tra
    command), against the fixed gait, paired per episode (``oracle``).
 
 If the oracle does not beat the fixed gait, no policy that picks a gait by the command can:
-the task is not contextual enough for learning on top of the walker to pay. Runs live beside
-the result file (``<out>_runs/``) and continue where they stopped.
+the task is not contextual enough for learning on top of the walker to pay. ``--command-ranges``
+widens (or narrows) Track's commands for every search and episode, to measure a wider task the
+same way. Runs live beside the result file (``<out>_runs/``) and continue where they stopped.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +42,8 @@ from contextual_gait import SEARCH_EPISODES, search, write_configs  # the benchm
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import aggregate
 from agents.runs import RunDir
-from quadgait_env.envs.commands import TRACK_COMMAND_KINDS
+from quadgait_env.envs.commands import TRACK_COMMAND_KINDS, CommandRanges
+from quadgait_env.errors import ConfigError
 from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
 from quadgait_env.io import write_json_atomic
 
@@ -54,25 +58,30 @@ def _gait(run_dir: Path) -> tuple[dict[str, float], tuple[str, ...]]:
     return run.best_params()["params"], tuple(run.config()["fields"])
 
 
+def with_env(base: Path, path: Path, env_kwargs: dict[str, Any], **entry: Any) -> Path:
+    """The search config ``base`` with ``env_kwargs`` over its Track entry's and ``entry``'s
+    keys over the rest, written to ``path``."""
+    data = yaml.safe_load(base.read_text())
+    track = data[ENV_ID]
+    track.update(entry, env_kwargs={**(track.get("env_kwargs") or {}), **env_kwargs})
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
 def search_specialist(
     base: Path, kind: str, start: dict[str, float], fields: tuple[str, ...], trials: int,
-    steps: int, episodes: int, processes: int, folder: Path,
+    steps: int, episodes: int, processes: int, folder: Path, ranges: dict[str, Any],
 ) -> Path:  # fmt: skip
-    """CMA-ES from ``start`` on Track's program of ``kind`` alone; its run directory."""
-    data = yaml.safe_load(base.read_text())
-    entry = data[ENV_ID]
-    entry.update(
-        fields=list(fields),
-        sigma0=0.1,
-        env_kwargs={
-            **(entry.get("env_kwargs") or {}),
-            "command_ranges": {"kinds": [kind]},
-            "gait_overrides": {f: float(start[f]) for f in fields},
-        },
+    """CMA-ES from ``start`` on Track's program of ``kind`` alone (command ranges ``ranges``
+    otherwise); its run directory."""
+    env_kwargs = {
+        "command_ranges": {**ranges, "kinds": [kind]},
+        "gait_overrides": {f: float(start[f]) for f in fields},
+    }
+    config = with_env(
+        base, folder / f"{kind}.search.yml", env_kwargs, fields=list(fields), sigma0=0.1
     )
-    config = folder / f"{kind}.search.yml"
-    config.parent.mkdir(parents=True, exist_ok=True)
-    config.write_text(yaml.safe_dump(data, sort_keys=False))
     run_dir = folder / kind
     search(config, ENV_ID, FIXED_PRESET, trials * episodes * steps, run_dir, episodes, processes)
     return run_dir
@@ -80,17 +89,17 @@ def search_specialist(
 
 def play(
     actions: dict[str, npt.NDArray[np.float32]], fields: tuple[str, ...], seed: int, steps: int,
-    kinds: list[str] | None = None,
+    ranges: dict[str, Any], kinds: list[str] | None = None,
 ) -> dict[str, Any]:  # fmt: skip
-    """One Track episode with the gait action of the command's kind (``actions``: kind ->
-    absolute gait action; key ``"*"``: every kind) held while that kind lasts; on the program
-    of ``kinds`` only, or the whole one. Its return and the reward per step of each kind."""
+    """One Track episode (command ranges ``ranges``) with the gait action of the command's kind
+    (``actions``: kind -> absolute gait action; key ``"*"``: every kind) held while that kind
+    lasts; on the program of ``kinds`` only, or the whole one. Its return and the reward per
+    step of each kind."""
     kwargs: dict[str, Any] = {
         "action_mode": "gait", "preset": FIXED_PRESET, "gait_fields": fields,
         "gait_action": "absolute",
+        "command_ranges": {**ranges, **({} if kinds is None else {"kinds": kinds})},
     }  # fmt: skip
-    if kinds is not None:
-        kwargs["command_ranges"] = {"kinds": kinds}
     env = gym.make(ENV_ID, max_episode_steps=steps, **kwargs)
     _, info = env.reset(seed=seed)
     total, fell, done = 0.0, False, False
@@ -132,6 +141,13 @@ def main() -> None:
     parser.add_argument("--kind-seeds", type=int, default=10, help="held-out programs per kind")
     parser.add_argument("--seed-base", type=int, default=100)
     parser.add_argument("--processes", type=int, default=2, help="for the searches' episodes")
+    parser.add_argument(
+        "--command-ranges",
+        type=json.loads,
+        default={},
+        help="JSON: Track's command ranges over the defaults (a wider task, e.g. "
+        "'{\"fast_mps\": 0.3}'), for every search and episode",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: tiny budgets (tests)")
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/track_oracle.json"))
     args = parser.parse_args()
@@ -141,14 +157,21 @@ def main() -> None:
         steps, episodes = 40, 1
     if min(args.trials, args.seeds, args.kind_seeds, args.processes) < 1 or args.seed_base < 0:
         parser.error("--trials, --seeds, --kind-seeds and --processes must be >= 1")
+    ranges: dict[str, Any] = args.command_ranges
+    if not isinstance(ranges, dict) or "kinds" in ranges:
+        parser.error(f"--command-ranges must be a JSON object without kinds, got {ranges!r}")
+    try:
+        CommandRanges.from_value(ranges)
+    except ConfigError as exc:
+        parser.error(f"--command-ranges: {exc}")
     folder = args.out.parent / f"{args.out.stem}_runs"
     configs = write_configs(folder / "configs", ENV_ID, args.smoke)
     fixed_run = args.fixed_run or folder / "fixed"
     if args.fixed_run is None:
-        search(
-            configs["search"], ENV_ID, FIXED_PRESET, args.budget, fixed_run, episodes,
-            args.processes,
-        )  # fmt: skip
+        config = configs["search"]
+        if ranges:
+            config = with_env(config, folder / "fixed.search.yml", {"command_ranges": ranges})
+        search(config, ENV_ID, FIXED_PRESET, args.budget, fixed_run, episodes, args.processes)
     start, fields = _gait(fixed_run)
     bounds = param_bounds("ers210")
     base = GaitParams.from_dict(start)
@@ -162,6 +185,7 @@ def main() -> None:
     results: dict[str, Any] = {
         "fixed_run": str(fixed_run),
         "fixed_params": {f: start[f] for f in fields},
+        "command_ranges": ranges,
         "trials": args.trials,
         "seeds": args.seeds,
         "kind_seeds": args.kind_seeds,
@@ -171,13 +195,13 @@ def main() -> None:
     for kind in TRACK_COMMAND_KINDS:
         run = search_specialist(
             configs["search"], kind, start, fields, args.trials, steps, episodes,
-            args.processes, folder,
+            args.processes, folder, ranges,
         )  # fmt: skip
         params, _ = _gait(run)
         specialists[kind] = action(params)
         seeds = range(args.seed_base, args.seed_base + args.kind_seeds)
-        alone = [play(fixed, fields, s, steps, [kind]) for s in seeds]
-        tuned = [play({"*": specialists[kind]}, fields, s, steps, [kind]) for s in seeds]
+        alone = [play(fixed, fields, s, steps, ranges, [kind]) for s in seeds]
+        tuned = [play({"*": specialists[kind]}, fields, s, steps, ranges, [kind]) for s in seeds]
         entry = compare(alone, tuned)
         entry["params"] = {f: params[f] for f in fields}
         results["kinds"][kind] = entry
@@ -189,8 +213,8 @@ def main() -> None:
             flush=True,
         )
         write_json_atomic(args.out, results)
-    whole_fixed = [play(fixed, fields, s, steps) for s in held_out]
-    whole_oracle = [play(specialists, fields, s, steps) for s in held_out]
+    whole_fixed = [play(fixed, fields, s, steps, ranges) for s in held_out]
+    whole_oracle = [play(specialists, fields, s, steps, ranges) for s in held_out]
     oracle = results["oracle"] = compare(whole_fixed, whole_oracle)
     shares: dict[str, list[float]] = {}
     for episode_fixed, episode_oracle in zip(whole_fixed, whole_oracle, strict=True):

@@ -276,3 +276,14 @@ def test_a_benchmark_in_two_processes_writes_the_same_file(name: str, tmp_path: 
         [sys.executable, script, "--smoke", "--processes", "0"], capture_output=True, text=True
     )
     assert done.returncode == 2 and "--processes" in done.stderr and ">= 1" in done.stderr
+
+
+def test_the_track_oracle_refuses_bad_command_ranges(tmp_path: Path) -> None:
+    """``--command-ranges`` is checked as `CommandRanges` checks it, before any search."""
+    script = str(ROOT / "benchmarks" / "track_oracle.py")
+    for bad, named in (('{"fast_mps": -1}', "fast_mps"), ('{"kinds": ["fast"]}', "kinds")):
+        command = [sys.executable, script, "--smoke", "--command-ranges", bad]
+        done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
+        assert done.returncode == 2, done.stderr[-2000:]
+        assert "--command-ranges" in done.stderr and named in done.stderr
+    assert not (tmp_path / "runs").exists()
