@@ -2,8 +2,8 @@
 oracle switch between the specialists (about 15 minutes with 2 processes; ``--smoke`` in CI).
 
     python benchmarks/track_oracle.py [--fixed-run DIR] [--trials 20] [--seeds 20]
-        [--kind-seeds 10] [--seed-base 100] [--processes 2] [--command-ranges JSON] [--smoke]
-        [--out FILE]
+        [--kind-seeds 10] [--seed-base 100] [--processes 2] [--command-ranges JSON]
+        [--also-run DIR ...] [--smoke] [--out FILE]
 
 A learned gait policy can only beat the best fixed gait of a task if some situation of the task
 has a better gait than that one. This measures how much better, on `QuadGait-Track-v0`:
@@ -148,6 +148,14 @@ def main() -> None:
         help="JSON: Track's command ranges over the defaults (a wider task, e.g. "
         "'{\"fast_mps\": 0.3}'), for every search and episode",
     )
+    parser.add_argument(
+        "--also-run",
+        type=Path,
+        action="append",
+        default=[],
+        help="another fixed gait's search run (same preset and fields), played on the whole "
+        "program against the fixed gait too (e.g. the default Track's on a widened one)",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: tiny budgets (tests)")
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/track_oracle.json"))
     args = parser.parse_args()
@@ -173,6 +181,10 @@ def main() -> None:
             config = with_env(config, folder / "fixed.search.yml", {"command_ranges": ranges})
         search(config, ENV_ID, FIXED_PRESET, args.budget, fixed_run, episodes, args.processes)
     start, fields = _gait(fixed_run)
+    others = {str(run): _gait(run) for run in args.also_run}
+    for run, (_, other_fields) in others.items():
+        if other_fields != fields or RunDir(Path(run)).config()["preset"] != FIXED_PRESET:
+            parser.error(f"--also-run {run}: not a search of {fields} from {FIXED_PRESET!r}")
     bounds = param_bounds("ers210")
     base = GaitParams.from_dict(start)
 
@@ -222,6 +234,15 @@ def main() -> None:
             mine = episode_fixed["by_kind"].get(kind, [])
             shares.setdefault(kind, []).append(float(np.sum(rewards) - np.sum(mine)))
     oracle["gain_by_kind"] = {k: float(np.mean(v)) for k, v in shares.items()}
+    results["also"] = {}
+    for run, (params, _) in others.items():
+        played = [play({"*": action(params)}, fields, s, steps, ranges) for s in held_out]
+        entry = results["also"][run] = compare(whole_fixed, played)
+        entry["params"] = {f: params[f] for f in fields}
+        print(
+            f"also {run}: {entry['other']['mean']:.1f} ± {entry['other']['ci95']:.1f}, paired "
+            f"{entry['gain']['mean']:+.1f} ± {entry['gain']['ci95']:.1f} over the fixed gait"
+        )
     print(
         f"whole program: fixed {oracle['fixed']['mean']:.1f} ± {oracle['fixed']['ci95']:.1f}, "
         f"oracle switch {oracle['other']['mean']:.1f} ± {oracle['other']['ci95']:.1f}: paired "

@@ -287,3 +287,17 @@ def test_the_track_oracle_refuses_bad_command_ranges(tmp_path: Path) -> None:
         assert done.returncode == 2, done.stderr[-2000:]
         assert "--command-ranges" in done.stderr and named in done.stderr
     assert not (tmp_path / "runs").exists()
+
+
+def test_the_track_oracle_plays_another_fixed_run_against_its_own(tmp_path: Path) -> None:
+    """``--also-run``: a run of the same preset and fields is played on the whole program
+    against the fixed gait; the fixed run itself scores the same to the last bit."""
+    script = str(ROOT / "benchmarks" / "track_oracle.py")
+    out = tmp_path / "oracle.json"
+    base = [sys.executable, script, "--smoke", "--processes", "1", "--out", str(out)]
+    fixed = tmp_path / "oracle_runs" / "fixed"
+    for extra in ([], ["--also-run", str(fixed)]):
+        done = subprocess.run([*base, *extra], capture_output=True, text=True, cwd=tmp_path)
+        assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
+    also = json.loads(out.read_text())["also"][str(fixed)]
+    assert also["gain"]["values"] == [0.0, 0.0] and also["other"] == also["fixed"]
