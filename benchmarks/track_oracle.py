@@ -1,5 +1,6 @@
 """Is Track contextual? The best fixed gait against a specialist per kind of command, and the
-oracle switch between the specialists (about 15 minutes with 2 processes; ``--smoke`` in CI).
+oracle switch between the specialists (about 20 minutes with 2 processes, 16 given
+``--fixed-run``; ``--smoke`` in CI).
 
     python benchmarks/track_oracle.py [--fixed-run DIR] [--trials 20] [--seeds 20]
         [--kind-seeds 10] [--seed-base 100] [--processes 2] [--command-ranges JSON]
@@ -23,7 +24,9 @@ has a better gait than that one. This measures how much better, on `QuadGait-Tra
 If the oracle does not beat the fixed gait, no policy that picks a gait by the command can:
 the task is not contextual enough for learning on top of the walker to pay. ``--command-ranges``
 widens (or narrows) Track's commands for every search and episode, to measure a wider task the
-same way. Runs live beside the result file (``<out>_runs/``) and continue where they stopped.
+same way; ``--also-run DIR`` plays another fixed gait's run (the same preset and fields, e.g.
+the default Track's trot on a widened program) on the whole program against the fixed gait
+(``also``). Runs live beside the result file (``<out>_runs/``) and continue where they stopped.
 """
 
 from __future__ import annotations
