@@ -4,7 +4,7 @@ oracle switch between the specialists (about 20 minutes with 2 processes, 16 giv
 
     python benchmarks/track_oracle.py [--fixed-run DIR] [--trials 20] [--seeds 20]
         [--kind-seeds 10] [--seed-base 100] [--processes 2] [--command-ranges JSON]
-        [--also-run DIR ...] [--smoke] [--out FILE]
+        [--also-run DIR ...] [--fast-preset NAME] [--smoke] [--out FILE]
 
 A learned gait policy can only beat the best fixed gait of a task if some situation of the task
 has a better gait than that one. This measures how much better, on `QuadGait-Track-v0`:
@@ -26,7 +26,10 @@ the task is not contextual enough for learning on top of the walker to pay. ``--
 widens (or narrows) Track's commands for every search and episode, to measure a wider task the
 same way; ``--also-run DIR`` plays another fixed gait's run (the same preset and fields, e.g.
 the default Track's trot on a widened program) on the whole program against the fixed gait
-(``also``). Runs live beside the result file (``<out>_runs/``) and continue where they stopped.
+(``also``); ``--fast-preset NAME`` adds the *library oracle*: a two-gait library action, the
+fixed gait and NAME's gait (on the trot's walker settings) on fast commands only, against the
+fixed gait alone in that env (``library_oracle``). Runs live beside the result file
+(``<out>_runs/``) and continue where they stopped.
 """
 
 from __future__ import annotations
@@ -49,6 +52,7 @@ from quadgait_env.envs.commands import TRACK_COMMAND_KINDS, CommandRanges
 from quadgait_env.errors import ConfigError
 from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
 from quadgait_env.io import write_json_atomic
+from quadgait_env.presets import load_gait_presets
 
 ENV_ID = "QuadGait-Track-v0"
 #: The preset the fixed gait's search starts from (the strongest fixed gait found on Track).
@@ -119,6 +123,33 @@ def play(
     return {"return": total, "fell": fell, "by_kind": by_kind}
 
 
+def play_library(
+    library: list[Any], fast: bool, seed: int, steps: int, ranges: dict[str, Any]
+) -> dict[str, Any]:
+    """One Track episode with a two-gait library action (`EnvConfig.gait_library`: the fixed
+    gait, then another; the trot's walker settings): the second gait while the command is a
+    fast one if ``fast``, else the first throughout."""
+    env = gym.make(
+        ENV_ID, max_episode_steps=steps, action_mode="gait", preset=FIXED_PRESET,
+        gait_library=library, command_ranges=ranges,
+    )  # fmt: skip
+    first, second = np.array([-0.5], dtype=np.float32), np.array([0.5], dtype=np.float32)
+    _, info = env.reset(seed=seed)
+    total, fell, done = 0.0, False, False
+    by_kind: dict[str, list[float]] = {}
+    while not done:
+        kind = str(info["command_kind"])
+        _, reward, terminated, truncated, info = env.step(
+            second if fast and kind == "fast" else first
+        )
+        total += float(reward)
+        fell |= bool(info["fell"])
+        by_kind.setdefault(kind, []).append(float(reward))
+        done = terminated or truncated
+    env.close()
+    return {"return": total, "fell": fell, "by_kind": by_kind}
+
+
 def compare(first: list[dict[str, Any]], second: list[dict[str, Any]]) -> dict[str, Any]:
     """``second`` against ``first`` on the same episodes: each one's return, the paired gain."""
     a = [e["return"] for e in first]
@@ -159,6 +190,12 @@ def main() -> None:
         help="another fixed gait's search run (same preset and fields), played on the whole "
         "program against the fixed gait too (e.g. the default Track's on a widened one)",
     )
+    parser.add_argument(
+        "--fast-preset",
+        default=None,
+        help="a preset whose gait (on the trot's walker settings) the library oracle walks on "
+        "fast commands, the fixed gait elsewhere (e.g. record_trot on a widened Track)",
+    )
     parser.add_argument("--smoke", action="store_true", help="seconds: tiny budgets (tests)")
     parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/track_oracle.json"))
     args = parser.parse_args()
@@ -175,6 +212,11 @@ def main() -> None:
         CommandRanges.from_value(ranges)
     except ConfigError as exc:
         parser.error(f"--command-ranges: {exc}")
+    if args.fast_preset is not None and args.fast_preset not in load_gait_presets("ers210"):
+        parser.error(
+            f"--fast-preset: unknown preset {args.fast_preset!r}; allowed: "
+            f"{sorted(load_gait_presets('ers210'))}"
+        )
     folder = args.out.parent / f"{args.out.stem}_runs"
     configs = write_configs(folder / "configs", ENV_ID, args.smoke)
     fixed_run = args.fixed_run or folder / "fixed"
@@ -252,6 +294,24 @@ def main() -> None:
         f"{oracle['gain']['mean']:+.1f} ± {oracle['gain']['ci95']:.1f} (better in "
         f"{oracle['better_in']} of {args.seeds}; falls {oracle['falls']})"
     )
+    if args.fast_preset is not None:
+        library = [{f: float(start[f]) for f in fields}, args.fast_preset]
+        alone = [play_library(library, False, s, steps, ranges) for s in held_out]
+        switched = [play_library(library, True, s, steps, ranges) for s in held_out]
+        entry = results["library_oracle"] = compare(alone, switched)
+        entry["fast_preset"] = args.fast_preset
+        entry["reward_per_step_by_kind"] = {
+            name: {
+                k: float(np.mean([r for e in played for r in e["by_kind"].get(k, [])]))
+                for k in sorted({k for e in played for k in e["by_kind"]})
+            }
+            for name, played in (("fixed", alone), ("switch", switched))
+        }
+        print(
+            f"library oracle ({args.fast_preset} on fast commands): "
+            f"{entry['other']['mean']:.1f} ± {entry['other']['ci95']:.1f}, paired "
+            f"{entry['gain']['mean']:+.1f} ± {entry['gain']['ci95']:.1f} over the fixed gait"
+        )
     write_json_atomic(args.out, results)
     print(f"wrote {args.out}")
 

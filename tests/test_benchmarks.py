@@ -278,14 +278,20 @@ def test_a_benchmark_in_two_processes_writes_the_same_file(name: str, tmp_path: 
     assert done.returncode == 2 and "--processes" in done.stderr and ">= 1" in done.stderr
 
 
-def test_the_track_oracle_refuses_bad_command_ranges(tmp_path: Path) -> None:
-    """``--command-ranges`` is checked as `CommandRanges` checks it, before any search."""
+def test_the_track_oracle_refuses_bad_command_ranges_and_presets(tmp_path: Path) -> None:
+    """``--command-ranges`` is checked as `CommandRanges` checks it, and ``--fast-preset``
+    against the presets, before any search."""
     script = str(ROOT / "benchmarks" / "track_oracle.py")
-    for bad, named in (('{"fast_mps": -1}', "fast_mps"), ('{"kinds": ["fast"]}', "kinds")):
-        command = [sys.executable, script, "--smoke", "--command-ranges", bad]
+    cases = (
+        (["--command-ranges", '{"fast_mps": -1}'], "fast_mps"),
+        (["--command-ranges", '{"kinds": ["fast"]}'], "kinds"),
+        (["--fast-preset", "galop"], "galop"),
+    )
+    for extra, named in cases:
+        command = [sys.executable, script, "--smoke", *extra]
         done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
         assert done.returncode == 2, done.stderr[-2000:]
-        assert "--command-ranges" in done.stderr and named in done.stderr
+        assert extra[0] in done.stderr and named in done.stderr
     assert not (tmp_path / "runs").exists()
 
 
@@ -296,8 +302,12 @@ def test_the_track_oracle_plays_another_fixed_run_against_its_own(tmp_path: Path
     out = tmp_path / "oracle.json"
     base = [sys.executable, script, "--smoke", "--processes", "1", "--out", str(out)]
     fixed = tmp_path / "oracle_runs" / "fixed"
-    for extra in ([], ["--also-run", str(fixed)]):
+    for extra in ([], ["--also-run", str(fixed), "--fast-preset", "record_trot"]):
         done = subprocess.run([*base, *extra], capture_output=True, text=True, cwd=tmp_path)
         assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
-    also = json.loads(out.read_text())["also"][str(fixed)]
+    result = json.loads(out.read_text())
+    also = result["also"][str(fixed)]
     assert also["gain"]["values"] == [0.0, 0.0] and also["other"] == also["fixed"]
+    library = result["library_oracle"]
+    assert library["fast_preset"] == "record_trot" and library["falls"] == [0, 0]
+    assert all(math.isfinite(v) for v in library["gain"]["values"])
