@@ -107,20 +107,7 @@ def play(
         "gait_action": "absolute",
         "command_ranges": {**ranges, **({} if kinds is None else {"kinds": kinds})},
     }  # fmt: skip
-    env = gym.make(ENV_ID, max_episode_steps=steps, **kwargs)
-    _, info = env.reset(seed=seed)
-    total, fell, done = 0.0, False, False
-    by_kind: dict[str, list[float]] = {}
-    while not done:
-        kind = str(info["command_kind"])  # the command in force as the step starts
-        gait = actions[kind] if kind in actions else actions["*"]
-        _, reward, terminated, truncated, info = env.step(gait)
-        total += float(reward)
-        fell |= bool(info["fell"])
-        by_kind.setdefault(kind, []).append(float(reward))
-        done = terminated or truncated
-    env.close()
-    return {"return": total, "fell": fell, "by_kind": by_kind}
+    return _episode(gym.make(ENV_ID, max_episode_steps=steps, **kwargs), actions, seed)
 
 
 def play_library(
@@ -133,15 +120,25 @@ def play_library(
         ENV_ID, max_episode_steps=steps, action_mode="gait", preset=FIXED_PRESET,
         gait_library=library, command_ranges=ranges,
     )  # fmt: skip
-    first, second = np.array([-0.5], dtype=np.float32), np.array([0.5], dtype=np.float32)
+    actions = {"*": np.array([-0.5], dtype=np.float32)}  # the library's bins: first, second
+    if fast:
+        actions["fast"] = np.array([0.5], dtype=np.float32)
+    return _episode(env, actions, seed)
+
+
+def _episode(
+    env: gym.Env, actions: dict[str, npt.NDArray[np.float32]], seed: int
+) -> dict[str, Any]:
+    """One episode of ``env`` from ``seed``, acting ``actions[kind]`` (else ``actions["*"]``)
+    while the command in force is of that kind; its return, whether it fell and each kind's
+    rewards. Closes ``env``."""
     _, info = env.reset(seed=seed)
     total, fell, done = 0.0, False, False
     by_kind: dict[str, list[float]] = {}
     while not done:
-        kind = str(info["command_kind"])
-        _, reward, terminated, truncated, info = env.step(
-            second if fast and kind == "fast" else first
-        )
+        kind = str(info["command_kind"])  # the command in force as the step starts
+        gait = actions[kind] if kind in actions else actions["*"]
+        _, reward, terminated, truncated, info = env.step(gait)
         total += float(reward)
         fell |= bool(info["fell"])
         by_kind.setdefault(kind, []).append(float(reward))
@@ -212,11 +209,9 @@ def main() -> None:
         CommandRanges.from_value(ranges)
     except ConfigError as exc:
         parser.error(f"--command-ranges: {exc}")
-    if args.fast_preset is not None and args.fast_preset not in load_gait_presets("ers210"):
-        parser.error(
-            f"--fast-preset: unknown preset {args.fast_preset!r}; allowed: "
-            f"{sorted(load_gait_presets('ers210'))}"
-        )
+    presets = sorted(load_gait_presets("ers210"))
+    if args.fast_preset is not None and args.fast_preset not in presets:
+        parser.error(f"--fast-preset: unknown preset {args.fast_preset!r}; allowed: {presets}")
     folder = args.out.parent / f"{args.out.stem}_runs"
     configs = write_configs(folder / "configs", ENV_ID, args.smoke)
     fixed_run = args.fixed_run or folder / "fixed"
