@@ -45,6 +45,7 @@ KEYS = {
     },
     "trot_starts.py": {"robot", "seeds", "friction_range", "cases"},
     "track_oracle.py": {"fixed_params", "kinds", "oracle"},
+    "track_library.py": {"gaits", "switch_points", "methods", "fixed_full_budget"},
 }
 
 #: Benchmarks run once more on the second robot.
@@ -311,3 +312,21 @@ def test_the_track_oracle_plays_another_fixed_run_against_its_own(tmp_path: Path
     library = result["library_oracle"]
     assert library["fast_preset"] == "record_trot" and library["falls"] == [0, 0]
     assert all(math.isfinite(v) for v in library["gain"]["values"])
+
+
+def test_the_track_library_refuses_bad_arguments_before_any_search(tmp_path: Path) -> None:
+    """Command ranges whose fast commands a forward straight one could ask, or bad training
+    seeds or budgets, are refused by name before anything runs."""
+    script = str(ROOT / "benchmarks" / "track_library.py")
+    cases = (
+        (["--command-ranges", '{"fast_mps": 0.05}'], "vx_mps"),
+        (["--command-ranges", '{"fast_mps": -1}'], "fast_mps"),
+        (["--train-seeds", "1", "1"], "--train-seeds"),
+        (["--budget", "10"], "--budget"),
+    )
+    for extra, named in cases:
+        command = [sys.executable, script, "--smoke", *extra]
+        done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
+        assert done.returncode == 2, done.stderr[-2000:]
+        assert named in done.stderr
+    assert not (tmp_path / "runs").exists()

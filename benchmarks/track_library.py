@@ -1,0 +1,298 @@
+"""Learning that pays on a widened Track: a linear policy of the command, learned by ARS, choosing
+between the best fixed gait and a fast-command specialist, against the fixed gait given the same
+budget (25 minutes with 2 processes on 50 held-out programs given ``--fixed-run`` and
+``--specialist-run``, each missing run's search 5-10 minutes more; ``--smoke`` in CI).
+
+    python benchmarks/track_library.py [--fixed-run DIR] [--specialist-run DIR]
+        [--command-ranges JSON] [--trials 20] [--budget STEPS] [--train-seeds 0 1 2]
+        [--seeds 20] [--seed-base 100] [--processes 2] [--smoke] [--out FILE]
+
+`track_oracle` measured that on Track's program as it is no policy that picks its gait by the
+command can beat the best fixed gait (the oracle switch over a specialist per kind gains 0.6 %),
+and that Track widened to fast commands of 0.15-0.25 m/s (``--command-ranges``, default
+``{"fast_mps": 0.25}``) is contextual: there a gait searched on fast commands alone gains
+58 per episode on them. This benchmark learns on top of that, on the widened program:
+
+1. ``fixed``: the best fixed gait of Track, CMA-ES from the trot on the default Track's return
+   with `contextual_gait`'s constant_cmaes budget (300 000 env steps; ``--fixed-run`` reuses
+   such a run). The widened task's own search from the trot ends in a slow crawl below it
+   (`track_oracle`), so this is the fixed gait to start from.
+2. ``specialist``: CMA-ES from the fixed gait on the widened program's fast commands alone
+   (``--trials`` trials of `SEARCH_EPISODES` episodes, σ0 0.1: `track_oracle.search_specialist`;
+   ``--specialist-run`` reuses one).
+3. ``ars_library_seed<k>``: `agents.paired_ars.PairedARS` with a linear policy of the command
+   (``observation_entries: [command]``, standardised) over the two-gait library action
+   (``gait_library``: the specialist, then the fixed gait; a fresh policy acts 0, the fixed
+   gait's bin), ``--budget`` env steps each (default the specialist's search's, its
+   evaluations on the searches' training episodes included; the best evaluated policy kept),
+   once per training seed of ``--train-seeds``: whether learning finds the switch is measured
+   over training runs, not one draw.
+4. The fixed gait to beat, ``fixed_full``: CMA-ES from the fixed gait on the whole widened
+   program given what one learner had on top of it (the specialist's search and the learner's
+   budget), σ0 0.1.
+5. References: ``command_switch``, the specialist while the command asks more than the fastest
+   straight command (``command_ranges.vx_mps``: exactly the fast commands, the oracle of
+   `track_oracle`'s ``library_oracle``), and ``specialist``, the specialist's gait throughout.
+
+Each policy on ``--seeds`` held-out programs: `contextual_gait.evaluate`'s figures (return,
+tracking RMSE per step and over a cycle, falls, cost of transport), its cost in env steps
+(the searches of the gaits it walks and its own training) and its return paired with
+``fixed``'s and ``fixed_full``'s on the same programs; for each learner the command speed at
+which it switches gait (``switch_points``). Runs live beside the result file (``<out>_runs/``)
+and continue where they stopped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import numpy.typing as npt
+import yaml
+from contextual_gait import SEARCH_EPISODES, evaluate, learning_steps, search, write_configs
+from track_oracle import ENV_ID, FIXED_PRESET, search_specialist, with_env  # beside this one
+
+import quadgait_env  # noqa: F401  (registers the ids)
+from agents.evaluation import Policy, aggregate, load_run
+from agents.runs import RunDir
+from agents.training import TrainRequest, train
+from quadgait_env.envs.actions import choice_bin
+from quadgait_env.envs.commands import CommandRanges
+from quadgait_env.errors import ConfigError
+from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
+from quadgait_env.io import write_json_atomic
+
+#: The widened program (`track_oracle`'s measured one): fast commands up to 0.25 m/s.
+WIDENED = {"fast_mps": 0.25}
+#: ARS over the library action: a linear policy (bias and weights) of the standardised
+#: command, each direction's two candidates on one episode (`PairedARS`); its fresh policy acts
+#: 0, on the border of the two bins (0 is the fixed gait's), so that a direction's two
+#: candidates are mirror images: one walks the specialist on the commands the direction favours,
+#: the other on the rest. `terrain_context`'s ARS over a gait library, the same settings.
+ARS_CONFIG: dict[str, Any] = {
+    "policy": "LinearPolicy",
+    "n_envs": 1,
+    "normalize": True,
+    "n_delta": 2,
+    "n_top": 2,
+    "delta_std": 0.3,
+    "learning_rate": 0.3,
+    "policy_kwargs": "dict(with_bias=True)",
+}
+#: Env steps between the learner's evaluations.
+EVAL_FREQ = 25_000
+#: The library's gaits in bin order.
+LIBRARY = ("specialist", "fixed")
+
+
+def best_gait(run_dir: Path) -> tuple[dict[str, float], tuple[str, ...]]:
+    """A search run's best parameters (of its searched fields) and those fields."""
+    run = RunDir(run_dir)
+    fields = tuple(run.config()["fields"])
+    params = run.best_params()["params"]
+    return {f: float(params[f]) for f in fields}, fields
+
+
+def library_kwargs(gaits: dict[str, dict[str, float]], ranges: dict[str, Any]) -> dict[str, Any]:
+    """The env set-up of the library action (the trot's walker, `LIBRARY`'s gaits)."""
+    return {
+        "action_mode": "gait", "preset": FIXED_PRESET, "command_ranges": ranges,
+        "gait_library": [gaits[name] for name in LIBRARY], "observation_entries": ["command"],
+    }  # fmt: skip
+
+
+def train_learner(
+    gaits: dict[str, dict[str, float]], ranges: dict[str, Any], budget: int, steps: int,
+    eval_episodes: int, run_dir: Path, seed: int, smoke: bool,
+) -> Policy:  # fmt: skip
+    """PairedARS over the library within ``budget`` env steps, its evaluations included (or
+    continued where it stopped); the best evaluated policy."""
+    every = 200 if smoke else EVAL_FREQ
+    learn = learning_steps(budget, every, eval_episodes * steps)
+    config = dict(ARS_CONFIG, n_delta=1, n_top=1) if smoke else ARS_CONFIG
+    entry = {**config, "n_timesteps": learn, "env_kwargs": library_kwargs(gaits, ranges)}
+    if smoke:
+        entry["env_kwargs"]["max_episode_steps"] = steps
+    path = run_dir.parent / f"{run_dir.name}.ars.yml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump({f"{ENV_ID}-library": entry}, sort_keys=False))
+    request = TrainRequest(
+        "ars", ENV_ID, run_dir, config=path, variant="library", total_timesteps=learn,
+        eval_freq=every, eval_episodes=eval_episodes, eval_episode_steps=steps,
+        start_at_origin=True, seed=seed,
+    )  # fmt: skip
+    train(request)  # continues a run that stopped; a finished one stays as it is
+    return load_run(run_dir)
+
+
+def switch_points(policy: Policy, top_mps: float) -> list[dict[str, Any]]:
+    """Where a learned policy changes gait along straight commands: its action probed from
+    −``top_mps`` to ``top_mps`` forward, 1 mm/s apart, each change of bin as the forward
+    command at which it happens and the gait it goes to (the first entry: the gait at
+    −``top_mps``)."""
+    points: list[dict[str, Any]] = []
+    for vx in np.round(np.arange(-top_mps, top_mps + 1e-9, 0.001), 3).tolist():
+        action = policy.act(np.array([vx, 0.0, 0.0], dtype=np.float32))
+        gait = LIBRARY[choice_bin(float(action[0]), len(LIBRARY))]
+        if not points or points[-1]["gait"] != gait:
+            points.append({"vx_mps": vx, "gait": gait})
+    return points
+
+
+def paired(returns: list[float], base: list[float]) -> dict[str, Any]:
+    """``returns`` against ``base`` on the same programs: the mean gain, its interval, wins."""
+    gain = [a - b for a, b in zip(returns, base, strict=True)]
+    return {**aggregate(gain), "wins": int(sum(g > 0 for g in gain))}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--fixed-run", type=Path, default=None, help="the fixed gait's search")
+    parser.add_argument("--specialist-run", type=Path, default=None, help="the fast specialist's")
+    parser.add_argument("--fixed-budget", type=int, default=300_000, help="the fixed gait's steps")
+    parser.add_argument("--trials", type=int, default=20, help="the specialist's search trials")
+    parser.add_argument(
+        "--budget", type=int, default=None, help="each learner's env steps (default: the "
+        "specialist's search's)",
+    )  # fmt: skip
+    parser.add_argument("--train-seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--seeds", type=int, default=20, help="held-out whole programs")
+    parser.add_argument("--seed-base", type=int, default=100)
+    parser.add_argument("--processes", type=int, default=2, help="for the searches' episodes")
+    parser.add_argument(
+        "--command-ranges", type=json.loads, default=WIDENED,
+        help=f"JSON: Track's command ranges over the defaults (default {json.dumps(WIDENED)})",
+    )  # fmt: skip
+    parser.add_argument("--smoke", action="store_true", help="seconds: tiny budgets (tests)")
+    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/track_library.json"))
+    args = parser.parse_args()
+    if min(args.train_seeds) < 0 or len(set(args.train_seeds)) != len(args.train_seeds):
+        parser.error(f"--train-seeds must be distinct and >= 0, got {args.train_seeds}")
+    steps, episodes = int(gym.spec(ENV_ID).max_episode_steps or 938), SEARCH_EPISODES
+    if args.smoke:
+        args.fixed_budget, args.trials, args.seeds = 160, 2, 2
+        args.train_seeds = args.train_seeds[:1]
+        steps, episodes = 40, 1
+    if min(args.trials, args.seeds, args.processes) < 1 or args.seed_base < 0:
+        parser.error("--trials, --seeds and --processes must be >= 1, --seed-base >= 0")
+    if args.budget is not None and args.budget < 2 * steps * episodes:
+        parser.error(f"--budget must leave room for two evaluations: >= {2 * steps * episodes}")
+    ranges: dict[str, Any] = args.command_ranges
+    if not isinstance(ranges, dict) or "kinds" in ranges:
+        parser.error(f"--command-ranges must be a JSON object without kinds, got {ranges!r}")
+    try:
+        parsed = CommandRanges.from_value(ranges)
+    except ConfigError as exc:
+        parser.error(f"--command-ranges: {exc}")
+    if parsed.fast_mps * 0.6 <= parsed.vx_mps:
+        parser.error("--command-ranges: fast commands (0.6-1.0 of fast_mps) must lie above vx_mps")
+    folder = args.out.parent / f"{args.out.stem}_runs"
+    configs = write_configs(folder / "configs", ENV_ID, args.smoke)
+    fixed_run = args.fixed_run or folder / "fixed"
+    if args.fixed_run is None:  # on the default Track: the widened task's own search is worse
+        search(configs["search"], ENV_ID, FIXED_PRESET, args.fixed_budget, fixed_run, episodes,
+               args.processes)  # fmt: skip
+    fixed, fields = best_gait(fixed_run)
+    if RunDir(fixed_run).config()["preset"] != FIXED_PRESET:
+        parser.error(f"--fixed-run {fixed_run}: not a search from {FIXED_PRESET!r}")
+    specialist_run = args.specialist_run or search_specialist(
+        configs["search"], "fast", fixed, fields, args.trials, steps, episodes, args.processes,
+        folder, ranges,
+    )  # fmt: skip
+    specialist, specialist_fields = best_gait(specialist_run)
+    if specialist_fields != fields:
+        parser.error(f"--specialist-run {specialist_run}: searched {specialist_fields}, not "
+                     f"the fixed gait's {fields}")  # fmt: skip
+    specialist_steps = int(RunDir(specialist_run).result().get("env_steps", 0)) or (
+        args.trials * episodes * steps
+    )
+    budget = args.budget or specialist_steps
+    gaits = {"fixed": fixed, "specialist": specialist}
+    learners = {}
+    for seed in args.train_seeds:
+        name = f"ars_library_seed{seed}"
+        learners[name] = train_learner(
+            gaits, ranges, budget, steps, episodes, folder / name, seed, args.smoke
+        )
+    # The fixed gait given what a learner had on top of the fixed gait: the whole widened
+    # program's search from it, with the specialist's and one learner's env steps.
+    from_fixed = {"command_ranges": ranges, "gait_overrides": fixed}
+    config = with_env(
+        configs["search"], folder / "fixed_full.search.yml", from_fixed, fields=list(fields),
+        sigma0=0.1,
+    )  # fmt: skip
+    full_budget = specialist_steps + budget
+    search(config, ENV_ID, FIXED_PRESET, full_budget, folder / "fixed_full", episodes,
+           args.processes)  # fmt: skip
+    full, _ = best_gait(folder / "fixed_full")
+    fixed_steps = int(RunDir(fixed_run).result().get("env_steps", 0)) or args.fixed_budget
+    kwargs = library_kwargs(gaits, ranges)
+    bins = {name: np.array([-0.5 if name == LIBRARY[0] else 0.5], np.float32) for name in LIBRARY}
+    bounds, base = param_bounds("ers210"), GaitParams.from_dict(fixed)
+    full_action = to_normalized(base.replace(**full), fields, bounds).astype(np.float32)
+    index = 0  # the command's vx in the observation (its only entry)
+
+    def by_command(obs: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
+        return bins["specialist"] if float(obs[index]) > parsed.vx_mps else bins["fixed"]
+
+    absolute = {
+        "action_mode": "gait", "preset": FIXED_PRESET, "gait_fields": fields,
+        "gait_action": "absolute", "command_ranges": ranges,
+    }  # fmt: skip
+    policies: dict[str, tuple[Policy, int]] = {
+        "fixed": (Policy("fixed", "search", kwargs, lambda obs: bins["fixed"]), fixed_steps),
+        "specialist": (
+            Policy("specialist", "search", kwargs, lambda obs: bins["specialist"]),
+            fixed_steps + specialist_steps,
+        ),
+        "fixed_full": (
+            Policy("fixed_full", "search", absolute, lambda obs: full_action),
+            fixed_steps + full_budget,
+        ),
+        "command_switch": (
+            Policy("command_switch", "scripted", kwargs, by_command),
+            fixed_steps + specialist_steps,
+        ),
+        **{
+            name: (learner, fixed_steps + specialist_steps + learner.env_steps)
+            for name, learner in learners.items()
+        },
+    }
+    held_out = list(range(args.seed_base, args.seed_base + args.seeds))
+    results: dict[str, Any] = {
+        "env_id": ENV_ID,
+        "command_ranges": ranges,
+        "seeds": held_out,
+        "fixed_run": str(fixed_run),
+        "specialist_run": str(specialist_run),
+        "gaits": {"fixed": fixed, "specialist": specialist, "fixed_full": full},
+        "learner_budget": budget,
+        "fixed_full_budget": full_budget,
+        "switch_points": {name: switch_points(p, parsed.fast_mps) for name, p in learners.items()},
+        "methods": {},
+    }
+    for name, (policy, cost) in policies.items():
+        figures = evaluate(policy, ENV_ID, held_out, steps)
+        figures["env_steps"] = cost
+        results["methods"][name] = figures
+        print(f"{name:<20} {figures['return_mean']:8.1f} ± {figures['return_ci95']:.1f}, falls "
+              f"{figures['fall_rate']:.2f}", flush=True)  # fmt: skip
+    for name, figures in results["methods"].items():
+        for other in ("fixed", "fixed_full"):
+            figures[f"paired_vs_{other}"] = paired(
+                figures["returns"], results["methods"][other]["returns"]
+            )
+        d = figures["paired_vs_fixed_full"]
+        print(f"{name} - fixed_full: {d['mean']:+.1f} ± {d['ci95']:.1f} ({d['wins']} better)")
+    write_json_atomic(args.out, results)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
