@@ -330,3 +330,48 @@ def test_the_track_library_refuses_bad_arguments_before_any_search(tmp_path: Pat
         assert done.returncode == 2, done.stderr[-2000:]
         assert named in done.stderr
     assert not (tmp_path / "runs").exists()
+
+
+def test_track_library_switch_points_read_the_forward_command_of_a_switch() -> None:
+    """`track_library.switch_points`: the gait at the fastest backward command, then each
+    change of bin (specialist below 0, fixed gait above) along forward commands."""
+    from agents.evaluation import Policy
+
+    track_library = _benchmark("track_library")
+
+    def linear(obs: np.ndarray) -> np.ndarray:  # the specialist's bin from 0.08 m/s forward
+        return np.array([(0.08 - obs[0]) * 10.0], dtype=np.float32)
+
+    points = track_library.switch_points(Policy("linear", "ars", {}, linear), 0.25)
+    assert points == [
+        {"vx_mps": -0.25, "gait": "fixed"},
+        {"vx_mps": pytest.approx(0.081, abs=1.5e-3), "gait": "specialist"},
+    ]
+
+
+def test_on_a_widened_track_the_fast_commands_are_those_above_vx_mps() -> None:
+    """`track_library`'s ``command_switch`` is the oracle of the command's kind: with fast
+    commands above the straight ones, the observed command's vx exceeds ``vx_mps`` exactly
+    while the command in force is a fast one."""
+    import gymnasium as gym
+
+    import quadgait_env  # noqa: F401
+
+    env = gym.make(
+        "QuadGait-Track-v0", max_episode_steps=300, action_mode="gait", preset="trot",
+        command_ranges={"fast_mps": 0.25}, observation_entries=["command"],
+    )  # fmt: skip
+    kinds, seen = [], set()
+    for seed in (3, 4):
+        obs, info = env.reset(seed=seed)
+        done = False
+        while not done:
+            fast = info["command_kind"] == "fast"
+            assert fast == (float(obs[0]) > 0.05), (info["command_kind"], obs)
+            seen.add(info["command_kind"])
+            held = np.zeros(env.action_space.shape, np.float32)  # the trot's own gait
+            obs, _, terminated, truncated, info = env.step(held)
+            done = terminated or truncated
+            kinds.append(fast)
+    env.close()
+    assert any(kinds) and not all(kinds) and len(seen) >= 4
