@@ -21,7 +21,10 @@ and that Track widened to fast commands of 0.15-0.25 m/s (``--command-ranges``, 
    (``--trials`` trials of `SEARCH_EPISODES` episodes, σ0 0.1: `track_oracle.search_specialist`;
    ``--specialist-run`` reuses one).
 3. ``ars_library_seed<k>``: `agents.paired_ars.PairedARS` with a linear policy of the command
-   (``observation_entries: [command]``, standardised) over the two-gait library action
+   (``observation_entries: [command]``, standardised; `terrain_context.ARS_CONFIG`, its fresh
+   policy acting 0 on the border of the two bins, so that a direction's two candidates are
+   mirror images: one walks the specialist on the commands the direction favours, the other
+   on the rest) over the two-gait library action
    (``gait_library``: the specialist, then the fixed gait; a fresh policy acts 0, the fixed
    gait's bin), ``--budget`` env steps each (default the specialist's search's, its
    evaluations on the searches' training episodes included; the best evaluated policy kept),
@@ -54,7 +57,8 @@ import numpy as np
 import numpy.typing as npt
 import yaml
 from contextual_gait import SEARCH_EPISODES, evaluate, learning_steps, search, write_configs
-from track_oracle import ENV_ID, FIXED_PRESET, search_specialist, with_env  # beside this one
+from terrain_context import ARS_CONFIG  # the benchmarks beside this one: ARS over a library
+from track_oracle import ENV_ID, FIXED_PRESET, search_specialist, with_env
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from agents.evaluation import Policy, aggregate, load_run
@@ -68,21 +72,6 @@ from quadgait_env.io import write_json_atomic
 
 #: The widened program (`track_oracle`'s measured one): fast commands up to 0.25 m/s.
 WIDENED = {"fast_mps": 0.25}
-#: ARS over the library action: a linear policy (bias and weights) of the standardised
-#: command, each direction's two candidates on one episode (`PairedARS`); its fresh policy acts
-#: 0, on the border of the two bins (0 is the fixed gait's), so that a direction's two
-#: candidates are mirror images: one walks the specialist on the commands the direction favours,
-#: the other on the rest. `terrain_context`'s ARS over a gait library, the same settings.
-ARS_CONFIG: dict[str, Any] = {
-    "policy": "LinearPolicy",
-    "n_envs": 1,
-    "normalize": True,
-    "n_delta": 2,
-    "n_top": 2,
-    "delta_std": 0.3,
-    "learning_rate": 0.3,
-    "policy_kwargs": "dict(with_bias=True)",
-}
 #: Env steps between the learner's evaluations.
 EVAL_FREQ = 25_000
 #: The library's gaits in bin order.
