@@ -24,11 +24,14 @@ their logs); ``ppo_library``, PPO choosing among the three gaits at every step (
 budget; ``ars_library``, sb3-contrib's ARS choosing between the flat and the mixed gait with a
 linear policy of the ground's memory (``terrain_seen``, `ARS_CONFIG`), the same budget; and the
 fixed gait to beat, ``mixed_gait_full``: the mixed ground's search given what the
-learned switch had (the flat gait's search's trials and the switch's episodes on top). Per
-policy: the mean return with its 95 % interval and falls over the held-out seeds, the same on
-the episodes below and above half of ``top``, its cost in env steps (the searches of the gaits
-it walks and its own training), and each policy's paired difference to ``mixed_gait`` (the same
-episodes). The runs live beside the result file
+learned switch had (the flat gait's search's trials and the switch's episodes on top). For
+reference, as `contextual_gait` has them: ``seed_schedule`` (the paper's schedule, preset
+``crawl_seed``) and ``ppo_joints`` (PPO on raw joint targets, `JOINTS_BUDGET` env steps, the
+best of its evaluations). Per policy: the mean return with its 95 % interval and falls over the
+held-out seeds, the same on the episodes below and above half of ``top``, the tracking RMSE
+per step and over a cycle and the cost of transport (`POLICY_FIGURES`, mean and interval), its
+cost in env steps (the searches of the gaits it walks and its own training), and each policy's
+paired difference to ``mixed_gait`` (the same episodes). The runs live beside the result file
 (``<out>_runs/<gait>``) and continue where they stopped.
 """
 
@@ -46,6 +49,7 @@ import numpy as np
 import numpy.typing as npt
 import yaml
 from contextual_gait import (  # the benchmarks beside this one
+    FIGURES,
     SEARCH_EPISODES,
     learning_steps,
     search,
@@ -53,7 +57,7 @@ from contextual_gait import (  # the benchmarks beside this one
 from premise import TUNED_FIELDS
 
 from agents.config import CONFIG_DIR
-from agents.evaluation import Policy, aggregate, load_run, run_episode
+from agents.evaluation import Policy, aggregate, load_run, preset_policy, run_episode
 from agents.training import TrainRequest, train
 from quadgait_env.envs.actions import choice_bin, pattern_position
 from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
@@ -129,6 +133,14 @@ LEARNERS: dict[str, tuple[dict[str, Any], tuple[str, ...], tuple[str, ...]]] = {
     ),
     "ars": (ARS_CONFIG, ("terrain_seen",), ("flat_gait", "mixed_gait")),
 }
+#: What each policy reports besides its return and falls (`contextual_gait.FIGURES`'): the
+#: tracking RMSE per step and over a cycle, and the cost of transport.
+POLICY_FIGURES = tuple(
+    name for name in FIGURES if name.startswith("tracking_rmse") or name == "cost_of_transport"
+)
+#: The end-to-end baseline's budget: PPO on raw joint targets (`train_joints`), the issue's
+#: 300 000 env steps per learner.
+JOINTS_BUDGET = 300_000
 #: The env set-up every policy acts in.
 ENV_KWARGS: dict[str, Any] = {
     "action_mode": "gait",
@@ -302,6 +314,36 @@ def train_library(
     return load_run(run_dir)
 
 
+def train_joints(
+    top: float, budget: int, steps: int, eval_episodes: int, run_dir: Path, smoke: bool,
+    seed: int = 0,
+) -> Policy:  # fmt: skip
+    """The end-to-end baseline, PPO on raw joint targets (the package's ``joints`` entry for
+    Rough) on this task's ground, within ``budget`` env steps, its evaluations included (or
+    continued where it stopped); its best evaluated policy."""
+    data = yaml.safe_load((CONFIG_DIR / "ppo.yml").read_text())
+    entry = dict(data[f"{ENV_ID}-joints"])
+    entry["env_kwargs"] = {
+        **(entry.get("env_kwargs") or {}),
+        "terrain_height_range": [0.0, top],
+        **({"max_episode_steps": steps} if smoke else {}),
+    }
+    if smoke:
+        entry.update(n_steps=64, batch_size=64)
+    every = 200 if smoke else EVAL_FREQ
+    learn = learning_steps(budget, every, eval_episodes * steps)
+    entry["n_timesteps"] = learn
+    path = run_dir.parent / f"{run_dir.name}.ppo.yml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump({f"{ENV_ID}-joints": entry}, sort_keys=False))
+    request = TrainRequest(
+        "ppo", ENV_ID, run_dir, config=path, variant="joints", total_timesteps=learn,
+        eval_freq=every, eval_episodes=eval_episodes, eval_episode_steps=steps, seed=seed,
+    )  # fmt: skip
+    train(request)
+    return load_run(run_dir)
+
+
 def switch_points(policy: Policy, library: tuple[str, ...]) -> list[dict[str, Any]]:
     """Where a policy of ``terrain_seen`` alone changes gait: its action probed from 0 to 20 mm
     (the learned switch's thresholds' range) 0.05 mm apart, each change of bin as the
@@ -321,21 +363,25 @@ def episodes(
 ) -> dict[str, Any]:
     """A policy's figures over ``seeds`` (a fresh one per episode, whose bumps reach
     ``heights``), and by drawn height."""
-    returns, falls = [], []
-    for seed in seeds:
-        metrics, _ = run_episode(make(), ENV_ID, seed, steps)
-        returns.append(metrics["episode_return"])
-        falls.append(metrics["fall_rate"])
+    runs = [run_episode(make(), ENV_ID, seed, steps)[0] for seed in seeds]
+    returns = [m["episode_return"] for m in runs]
     r, h = np.array(returns), np.array(heights)
     low, high = r[h < top / 2.0], r[h >= top / 2.0]
     return {
         "return": aggregate(returns),
-        "falls": int(np.sum(falls)),
+        "falls": int(sum(m["fall_rate"] for m in runs)),
         "return_low_bumps": aggregate(low.tolist()) if len(low) > 1 else None,
         "return_high_bumps": aggregate(high.tolist()) if len(high) > 1 else None,
+        # Tracking (per step and over a cycle) and the cost of transport: mean, 95 % interval.
+        **{name: _mean_ci([m[name] for m in runs]) for name in POLICY_FIGURES},
         "returns": returns,
         "heights_m": heights,
     }
+
+
+def _mean_ci(values: list[float]) -> dict[str, float]:
+    figures = aggregate(values)
+    return {"mean": figures["mean"], "ci95": figures["ci95"]}
 
 
 def main() -> None:
@@ -393,6 +439,10 @@ def main() -> None:
         return lambda: Policy("held", "search", kwargs, lambda obs: action)
 
     makers = {name: held(action) for name, action in actions.items()}
+    # The paper's schedule, hand-designed, on the same ground (its own walker and actions).
+    makers["seed_schedule"] = lambda: preset_policy(
+        "crawl_seed", {"terrain_height_range": [0.0, args.top]}
+    )
     makers["terrain_switch"] = lambda: Policy(
         "terrain switch", "scripted", kwargs,
         switch_act(actions["flat_gait"], actions["mixed_gait"], index),
@@ -421,6 +471,7 @@ def main() -> None:
     found[FULL_RUN] = json.loads(path.read_text())
     makers[FULL_RUN] = held(gait_action(found[FULL_RUN]["params"]))
     print(f"{FULL_RUN}: {found[FULL_RUN]['score']:.1f} after {full_trials} trials", flush=True)
+    suffix = f"_seed{args.train_seed}" if args.train_seed else ""  # another training run
     learners = {
         algo: train_library(
             algo,
@@ -429,7 +480,7 @@ def main() -> None:
             learned["env_steps"],
             steps,
             trial_episodes,
-            folder / f"{algo}_library{f'_seed{args.train_seed}' if args.train_seed else ''}",
+            folder / f"{algo}_library{suffix}",
             args.smoke,
             args.train_seed,
         )
@@ -437,6 +488,11 @@ def main() -> None:
     }
     for algo, learner in learners.items():
         makers[f"{algo}_library"] = lambda learner=learner: learner
+    joints = train_joints(
+        args.top, JOINTS_BUDGET if not args.smoke else 400, steps, trial_episodes,
+        folder / f"ppo_joints{suffix}", args.smoke, args.train_seed,
+    )  # fmt: skip
+    makers["ppo_joints"] = lambda: joints
     results: dict[str, Any] = {
         "env_id": ENV_ID,
         "top_m": args.top,
@@ -463,12 +519,14 @@ def main() -> None:
     search_steps = args.trials * trial_episodes * steps
     costs = {name: search_steps for name in GAITS}
     costs.update(
+        seed_schedule=0,
         terrain_switch=2 * search_steps,
         learned_switch=2 * search_steps + learned["env_steps"],
         **{
             f"{algo}_library": len(LEARNERS[algo][2]) * search_steps + learner.env_steps
             for algo, learner in learners.items()
         },
+        ppo_joints=joints.env_steps,
     )
     costs[FULL_RUN] = full_trials * trial_episodes * steps
     for name, make in makers.items():
