@@ -496,6 +496,13 @@ def main() -> None:
     print(f"written {result_path}")
 
 
+def paired_gain(returns: list[float], base: list[float]) -> dict[str, Any]:
+    """``returns`` against ``base`` on the same episodes: the per-episode differences'
+    `aggregate` (mean, 95 % interval, values) and the episodes ``returns`` wins."""
+    diff = np.asarray(returns, dtype=np.float64) - np.asarray(base, dtype=np.float64)
+    return {**aggregate(diff.tolist()), "wins": int((diff > 0).sum())}
+
+
 def paired(entries: dict[str, dict[str, Any]], best: str) -> dict[str, dict[str, Any]]:
     """The best learned method against every fixed one on the same held-out episodes: the mean
     of the per-episode return differences, its 95 % interval and the episodes it wins."""

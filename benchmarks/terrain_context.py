@@ -52,6 +52,7 @@ from contextual_gait import (  # the benchmarks beside this one
     FIGURES,
     SEARCH_EPISODES,
     learning_steps,
+    paired_gain,
     search,
 )
 from premise import TUNED_FIELDS
@@ -535,13 +536,9 @@ def main() -> None:
         results["policies"][name] = entry
         r = entry["return"]
         print(f"{name:<15} {r['mean']:8.1f} ± {r['ci95']:.1f}, falls {entry['falls']}", flush=True)
-    base = np.array(results["policies"]["mixed_gait"]["returns"])
+    base = results["policies"]["mixed_gait"]["returns"]
     for name, entry in results["policies"].items():
-        difference = np.array(entry["returns"]) - base
-        entry["paired_vs_mixed_gait"] = {
-            **aggregate(difference.tolist()),
-            "wins": int(np.sum(difference > 0)),
-        }
+        entry["paired_vs_mixed_gait"] = paired_gain(entry["returns"], base)
         d = entry["paired_vs_mixed_gait"]
         print(f"{name} - mixed_gait: {d['mean']:+.1f} ± {d['ci95']:.1f} ({d['wins']} better)")
     write_json_atomic(args.out, results)

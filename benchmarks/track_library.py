@@ -56,17 +56,29 @@ import gymnasium as gym
 import numpy as np
 import numpy.typing as npt
 import yaml
-from contextual_gait import SEARCH_EPISODES, evaluate, learning_steps, search, write_configs
+from contextual_gait import (
+    SEARCH_EPISODES,
+    evaluate,
+    learning_steps,
+    paired_gain,
+    search,
+    write_configs,
+)
 from terrain_context import ARS_CONFIG  # the benchmarks beside this one: ARS over a library
-from track_oracle import ENV_ID, FIXED_PRESET, search_specialist, with_env
+from track_oracle import (
+    ENV_ID,
+    FIXED_PRESET,
+    check_command_ranges,
+    search_gait,
+    search_specialist,
+    with_env,
+)
 
 import quadgait_env  # noqa: F401  (registers the ids)
-from agents.evaluation import Policy, aggregate, load_run
+from agents.evaluation import Policy, load_run
 from agents.runs import RunDir
 from agents.training import TrainRequest, train
 from quadgait_env.envs.actions import choice_bin
-from quadgait_env.envs.commands import CommandRanges
-from quadgait_env.errors import ConfigError
 from quadgait_env.gait.params import GaitParams, param_bounds, to_normalized
 from quadgait_env.io import write_json_atomic
 
@@ -80,9 +92,7 @@ LIBRARY = ("specialist", "fixed")
 
 def best_gait(run_dir: Path) -> tuple[dict[str, float], tuple[str, ...]]:
     """A search run's best parameters (of its searched fields) and those fields."""
-    run = RunDir(run_dir)
-    fields = tuple(run.config()["fields"])
-    params = run.best_params()["params"]
+    params, fields = search_gait(run_dir)
     return {f: float(params[f]) for f in fields}, fields
 
 
@@ -132,12 +142,6 @@ def switch_points(policy: Policy, top_mps: float) -> list[dict[str, Any]]:
     return points
 
 
-def paired(returns: list[float], base: list[float]) -> dict[str, Any]:
-    """``returns`` against ``base`` on the same programs: the mean gain, its interval, wins."""
-    gain = [a - b for a, b in zip(returns, base, strict=True)]
-    return {**aggregate(gain), "wins": int(sum(g > 0 for g in gain))}
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -173,12 +177,7 @@ def main() -> None:
     if args.budget is not None and args.budget < 2 * steps * episodes:
         parser.error(f"--budget must leave room for two evaluations: >= {2 * steps * episodes}")
     ranges: dict[str, Any] = args.command_ranges
-    if not isinstance(ranges, dict) or "kinds" in ranges:
-        parser.error(f"--command-ranges must be a JSON object without kinds, got {ranges!r}")
-    try:
-        parsed = CommandRanges.from_value(ranges)
-    except ConfigError as exc:
-        parser.error(f"--command-ranges: {exc}")
+    parsed = check_command_ranges(parser, ranges)
     if parsed.fast_mps * 0.6 <= parsed.vx_mps:
         parser.error("--command-ranges: fast commands (0.6-1.0 of fast_mps) must lie above vx_mps")
     folder = args.out.parent / f"{args.out.stem}_runs"
@@ -274,7 +273,7 @@ def main() -> None:
               f"{figures['fall_rate']:.2f}", flush=True)  # fmt: skip
     for name, figures in results["methods"].items():
         for other in ("fixed", "fixed_full"):
-            figures[f"paired_vs_{other}"] = paired(
+            figures[f"paired_vs_{other}"] = paired_gain(
                 figures["returns"], results["methods"][other]["returns"]
             )
         d = figures["paired_vs_fixed_full"]

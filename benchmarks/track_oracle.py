@@ -59,7 +59,7 @@ ENV_ID = "QuadGait-Track-v0"
 FIXED_PRESET = "trot"
 
 
-def _gait(run_dir: Path) -> tuple[dict[str, float], tuple[str, ...]]:
+def search_gait(run_dir: Path) -> tuple[dict[str, float], tuple[str, ...]]:
     """A search run's best parameters and the fields it searched."""
     run = RunDir(run_dir)
     return run.best_params()["params"], tuple(run.config()["fields"])
@@ -74,6 +74,17 @@ def with_env(base: Path, path: Path, env_kwargs: dict[str, Any], **entry: Any) -
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
+
+
+def check_command_ranges(parser: argparse.ArgumentParser, ranges: Any) -> CommandRanges:
+    """``--command-ranges``' value as `CommandRanges` over the defaults (a JSON object without
+    ``kinds``: the benchmark sets those), or the parser's error naming what is wrong."""
+    if not isinstance(ranges, dict) or "kinds" in ranges:
+        parser.error(f"--command-ranges must be a JSON object without kinds, got {ranges!r}")
+    try:
+        return CommandRanges.from_value(ranges)
+    except ConfigError as exc:
+        parser.error(f"--command-ranges: {exc}")
 
 
 def search_specialist(
@@ -203,12 +214,7 @@ def main() -> None:
     if min(args.trials, args.seeds, args.kind_seeds, args.processes) < 1 or args.seed_base < 0:
         parser.error("--trials, --seeds, --kind-seeds and --processes must be >= 1")
     ranges: dict[str, Any] = args.command_ranges
-    if not isinstance(ranges, dict) or "kinds" in ranges:
-        parser.error(f"--command-ranges must be a JSON object without kinds, got {ranges!r}")
-    try:
-        CommandRanges.from_value(ranges)
-    except ConfigError as exc:
-        parser.error(f"--command-ranges: {exc}")
+    check_command_ranges(parser, ranges)
     presets = sorted(load_gait_presets("ers210"))
     if args.fast_preset is not None and args.fast_preset not in presets:
         parser.error(f"--fast-preset: unknown preset {args.fast_preset!r}; allowed: {presets}")
@@ -220,8 +226,8 @@ def main() -> None:
         if ranges:
             config = with_env(config, folder / "fixed.search.yml", {"command_ranges": ranges})
         search(config, ENV_ID, FIXED_PRESET, args.budget, fixed_run, episodes, args.processes)
-    start, fields = _gait(fixed_run)
-    others = {str(run): _gait(run) for run in args.also_run}
+    start, fields = search_gait(fixed_run)
+    others = {str(run): search_gait(run) for run in args.also_run}
     for run, (_, other_fields) in others.items():
         if other_fields != fields or RunDir(Path(run)).config()["preset"] != FIXED_PRESET:
             parser.error(f"--also-run {run}: not a search of {fields} from {FIXED_PRESET!r}")
@@ -249,7 +255,7 @@ def main() -> None:
             configs["search"], kind, start, fields, args.trials, steps, episodes,
             args.processes, folder, ranges,
         )  # fmt: skip
-        params, _ = _gait(run)
+        params, _ = search_gait(run)
         specialists[kind] = action(params)
         seeds = range(args.seed_base, args.seed_base + args.kind_seeds)
         alone = [play(fixed, fields, s, steps, ranges, [kind]) for s in seeds]
