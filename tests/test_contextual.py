@@ -4,6 +4,7 @@ its fast commands, and the gait pattern as an action."""
 from __future__ import annotations
 
 import math
+import pickle
 
 import gymnasium as gym
 import numpy as np
@@ -216,6 +217,34 @@ def test_a_gait_library_action_chooses_whole_gaits_by_bin() -> None:
     assert again.unwrapped.actions.library == u.actions.library
 
 
+def test_a_library_gait_brings_its_walker_settings_and_a_reset_restores_the_env_s() -> None:
+    record = load_gait_presets("ers210")["record_trot"]
+    settings = {"air_path": "held", "swing_speed_margin": 1.185}
+    fast = {**record.params.to_dict(), "walker": settings}
+    env = gym.make("QuadGait-Track-v0", preset="trot", gait_library=["trot", fast])
+    u = env.unwrapped
+    own = u.walker.config
+    assert own.air_path == "seed" and own.swing_speed_margin == 1.0
+    env.reset(seed=0)
+    for action, config in ((0.5, own.updated(settings)), (-0.5, own), (0.9, own.updated(settings))):
+        for _ in range(5):
+            _, _, terminated, _, _ = env.step(np.array([action]))
+            assert not terminated
+        assert u.walker.config == config
+        assert u.walker.params == (
+            record.params if action > 0 else load_gait_presets()["trot"].params
+        )
+    env.reset(seed=1)
+    assert u.walker.config == own
+    # The library's settings survive the spec's JSON and a pickle.
+    again = gym.make(EnvSpec.from_json(env.spec.to_json())).unwrapped
+    assert again.actions.library_settings == u.actions.library_settings
+    assert pickle.loads(pickle.dumps(u)).actions.library_settings == u.actions.library_settings
+    # Without a walker entry the walker keeps the env's settings whichever gait is chosen.
+    plain = gym.make("QuadGait-Track-v0", preset="trot", gait_library=["trot", "record_trot"])
+    assert plain.unwrapped.actions.library_settings == ()
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
@@ -227,6 +256,20 @@ def test_a_gait_library_action_chooses_whole_gaits_by_bin() -> None:
         ({"gait_library": ["trot", 3]}, "gait_library\\[1\\] must be a preset name"),
         ({"gait_library": ["trot", "crawl"], "pattern_action": True}, "exclude each other"),
         ({"gait_library": ["trot", "crawl"], "action_mode": "command"}, "needs a gait action"),
+        (
+            {"gait_library": ["trot", {"walker": {"max_reach_m": 0.05}}]},
+            r"gait_library\[1\]: walker settings \['max_reach_m'\] cannot change with the gait; "
+            r"allowed: \['swing_speed_margin', 'air_path', 'retarget_swing', 'retarget_until'\]",
+        ),
+        (
+            {"gait_library": ["trot", {"walker": {"air_path": "spline"}}]},
+            r"gait_library\[1\]: unknown air path 'spline'",
+        ),
+        ({"gait_library": ["trot", {"walker": "held"}]}, "walker must be a mapping"),
+        (
+            {"gait_library": ["trot", {"walker": {"air_path": "held"}}], "recover": True},
+            "walker settings need the walker controller",
+        ),
     ],
 )
 def test_bad_gait_libraries_name_what_is_wrong(kwargs: dict, message: str) -> None:

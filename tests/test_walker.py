@@ -448,3 +448,41 @@ def test_a_fast_start_keeps_the_stance_feet_nearer_their_usual_reach() -> None:
     missed, steady_before = farthest_behind(WalkerConfig(**margin, lift_at_reset=False))
     assert steady == steady_before  # the same walk once started
     assert start < 1.9 * steady and missed > 2.4 * steady
+
+
+def test_a_gait_s_walker_settings_switch_while_walking() -> None:
+    """`Walker.set_settings`: a wider swing margin lets the gait walk faster at once (the request
+    re-planned, C¹), the held air path shapes the next lift-offs, a reset keeps the settings,
+    and a setting that does not belong to a gait raises, named."""
+    from quadgait_env.presets import load_gait_presets
+
+    record = load_gait_presets()["record_trot"]
+    walker = Walker(params=record.params, config=WalkerConfig(swing_speed_margin=0.8))
+    walker.request(velocity=(1.0, 0.0, 0.0))  # beyond the gait: it walks its fastest
+    for _ in range(100):
+        walker.tick(DT)
+    narrow = float(walker.target_twist()[0])
+    assert narrow == pytest.approx(float(walker.max_velocity()[0]), rel=1e-9)
+    before, stitches = walker.planned_state(1), walker.counters.stitches
+    held = walker.config.updated({"swing_speed_margin": 1.185, "air_path": "held"})
+    walker.set_settings(held)
+    assert walker.config == held
+    assert float(np.max(np.abs(walker.planned_state(1) - before))) < 1e-12
+    assert walker.counters.stitches == stitches + 1
+    wide = float(walker.target_twist()[0])
+    assert wide == pytest.approx(float(walker.max_velocity()[0]), rel=1e-9)
+    assert wide > 1.3 * narrow
+    # Swings in the air keep their profile; those lifting off from now on are the held
+    # profile's four pieces (the seed's: two). A swing of this trot lasts 0.15 s.
+    pieces: list[set[int]] = [set(), set()]
+    for k in range(60):
+        walker.tick(DT)
+        pieces[k >= 20] |= {len(p.pieces) for p in walker.legs_snapshot().air if p is not None}
+    assert pieces == [{2, 4}, {4}]
+    walker.reset()
+    assert walker.config == held
+    walker.set_settings(held)  # the same settings: nothing happens
+    assert walker.counters.stitches == 0
+    with pytest.raises(ConfigError, match=r"these differ too: \['max_reach_m'\]"):
+        walker.set_settings(held.updated({"max_reach_m": 0.05, "air_path": "seed"}))
+    assert walker.config == held

@@ -40,6 +40,7 @@ from quadgait_env.gait.params import (
     param_bounds,
     to_normalized,
 )
+from quadgait_env.gait.walker_types import WalkerConfig
 
 __all__ = [
     "MOTION_REQUESTS",
@@ -114,6 +115,8 @@ class DecodedAction:
         joint_offsets: (12,) leg joint offsets from the neutral stance, rad.
         motion: the motion state requested.
         rate: ``Σ (a_t − a_{t−1})²``, 0 on an episode's first step.
+        walker: the walker settings that come with ``gait`` (a library gait's; None: the
+            walker keeps its own).
     """
 
     gait: GaitParams | None = None
@@ -122,6 +125,7 @@ class DecodedAction:
     joint_offsets: FloatArray | None = None
     motion: MotionState | None = None
     rate: float = 0.0
+    walker: WalkerConfig | None = None
 
 
 class ActionLayout:
@@ -134,6 +138,8 @@ class ActionLayout:
         max_velocity: (3,) the twist a command residual of ±1 adds, m/s and rad/s.
         library: the gaits of ``config.gait_library``
             (`quadgait_env.envs.library.resolve_gait_library`), in order.
+        library_settings: each library gait's walker settings
+            (`quadgait_env.envs.library.resolve_library_settings`); empty: none carries any.
     """
 
     def __init__(
@@ -142,12 +148,19 @@ class ActionLayout:
         base_params: GaitParams,
         max_velocity: FloatArray,
         library: Sequence[GaitParams] = (),
+        library_settings: Sequence[WalkerConfig] = (),
     ) -> None:
         if len(library) != len(config.gait_library):
             raise ConfigError(
                 f"the layout needs the {len(config.gait_library)} gaits of gait_library "
                 f"resolved (envs.library.resolve_gait_library), got {len(library)}"
             )
+        if library_settings and len(library_settings) != len(library):
+            raise ConfigError(
+                f"library_settings needs one WalkerConfig per library gait ({len(library)}), "
+                f"got {len(library_settings)}"
+            )
+        self.library_settings = tuple(library_settings)
         self.config = config
         self.base_params = base_params
         #: The robot's gait-parameter bounds (`param_bounds`): what ±1 of a gait entry spans.
@@ -219,12 +232,14 @@ class ActionLayout:
         cfg = self.config
         rate = 0.0 if self._last is None else float(np.sum((a - self._last) ** 2))
         self._last = a.copy()
-        gait = gait_norm = residual = offsets = motion = None
+        gait = gait_norm = residual = offsets = motion = settings = None
         if "gait" in self.slices and self.library:
             choice = choice_bin(float(a[self.slices["gait"]][0]), len(self.library))
             if choice != self._last_choice:
                 self._last_choice = choice
                 gait, gait_norm = self.library[choice], self._library_norm[choice].copy()
+                if self.library_settings:
+                    settings = self.library_settings[choice]
         elif "gait" in self.slices:
             x = a[self.slices["gait"]]
             entries = x.tolist()
@@ -256,4 +271,4 @@ class ActionLayout:
         if "motion" in self.slices:
             bins = len(MOTION_REQUESTS)
             motion = MOTION_REQUESTS[choice_bin(float(a[self.slices["motion"]][0]), bins)]
-        return DecodedAction(gait, gait_norm, residual, offsets, motion, rate)
+        return DecodedAction(gait, gait_norm, residual, offsets, motion, rate, settings)

@@ -108,7 +108,11 @@ class EnvConfig:
             gait when the bin changes (smoothly, its pattern over a cycle). Each gait is a
             preset's name (its gait parameters; the walker settings stay the env preset's) or
             a mapping of gait parameters over the env's gait (``gait_overrides`` on the preset;
-            ``pattern`` may name the phase offsets), e.g. a search's best ``params``. At least
+            ``pattern`` may name the phase offsets), e.g. a search's best ``params``; its
+            ``walker`` entry, a mapping of the settings that belong to a gait
+            (`quadgait_env.gait.GAIT_SETTINGS`: swing margin, air path, swing re-planning),
+            over the env's walker settings while that gait is chosen (not with the motion
+            state machine). At least
             two; not with ``pattern_action`` (each gait has its pattern). The ``gait_params``
             observation is then the chosen gait's ``gait_fields``, normalised. Empty (default):
             the gait fields are the action.
@@ -243,7 +247,9 @@ class EnvConfig:
                 "pattern_action needs a gait action (action_mode 'gait' or 'full'), got "
                 f"action_mode {self.action_mode.value!r}"
             )
-        library = check_gait_library(self.gait_library, self.action_mode.value, self.pattern_action)
+        library = check_gait_library(
+            self.gait_library, self.action_mode.value, self.pattern_action, self.uses_motions
+        )
         object.__setattr__(self, "gait_library", library)
         check_in_range("joint_offset_rad", self.joint_offset_rad, 0.0, 3.0)
         check_in_range("servo_speed_scale", self.servo_speed_scale, 1e-3, 10.0)

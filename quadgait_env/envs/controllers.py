@@ -126,6 +126,7 @@ class WalkerController:
 
     def __init__(self, walker: Walker, gait_norm: FloatArray, gait_entry: bool) -> None:
         self.walker = walker
+        self._settings = walker.config  # the env's walker settings, restored at each reset
         self._gait_origin = gait_norm.copy()
         self.gait_norm = gait_norm.copy()
         self._gait_entry = gait_entry
@@ -143,12 +144,15 @@ class WalkerController:
     def reset(self, params: GaitParams) -> tuple[FloatArray, FloatArray | None]:
         self.gait_norm = self._gait_origin.copy()
         self._requested = None
+        self.walker.set_settings(self._settings)  # (a library gait's may be in force)
         return self.stance(params), None
 
     def start(self, command: FloatArray) -> None:
         self._request(command)
 
     def apply(self, action: DecodedAction, command: FloatArray) -> None:
+        if action.walker is not None:
+            self.walker.set_settings(action.walker)
         if action.gait is not None:
             self._set_params(action.gait)
             assert action.gait_norm is not None

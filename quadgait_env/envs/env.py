@@ -27,7 +27,7 @@ from quadgait_env.envs.controllers import (
     MotionController,
     WalkerController,
 )
-from quadgait_env.envs.library import resolve_gait_library
+from quadgait_env.envs.library import resolve_gait_library, resolve_library_settings
 from quadgait_env.envs.observations import ObservationLayout
 from quadgait_env.envs.randomization import (
     Nominal,
@@ -153,7 +153,8 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         walker_config = preset.walker.updated(cfg.walker_overrides)
         max_velocity = np.array(walker_config.path.max_velocity)
         library = resolve_gait_library(cfg.gait_library, self.base_params, presets, robot)
-        self.actions = ActionLayout(cfg, self.base_params, max_velocity, library)
+        settings = resolve_library_settings(cfg.gait_library, walker_config)
+        self.actions = ActionLayout(cfg, self.base_params, max_velocity, library, settings)
         walker = Walker(robot, self.base_params, walker_config)
         self.walker: Walker | None = walker if cfg.uses_walker else None
         self.motion: MotionEngine | None = MotionEngine(walker) if cfg.uses_motions else None

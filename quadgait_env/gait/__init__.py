@@ -44,9 +44,11 @@ from quadgait_env.gait.spline import (
     quintic_hermite,
 )
 from quadgait_env.gait.walker import StitchEvent, Walker, WalkerConfig, WalkerCounters, WalkerOutput
+from quadgait_env.gait.walker_types import GAIT_SETTINGS
 
 __all__ = [
     "GAIT_PATTERNS",
+    "GAIT_SETTINGS",
     "HERMITE_CUBIC",
     "HERMITE_QUINTIC",
     "PARAM_BOUNDS",

@@ -20,14 +20,35 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
+from quadgait_env.frames import to_world_xy
 from quadgait_env.gait.air_path import AirPath
 
-__all__ = ["LegState", "Legs", "LegsSnapshot", "PlanSwing", "start_cycles", "start_phase"]
+__all__ = [
+    "LegState",
+    "Legs",
+    "LegsSnapshot",
+    "PlanSwing",
+    "neutral_feet_w",
+    "start_cycles",
+    "start_phase",
+]
 
 FloatArray = npt.NDArray[np.float64]
 
 #: Plans leg ``i``'s air path at lift-off, ``frac`` cycles into its new cycle already.
 PlanSwing = Callable[[int, float], AirPath]
+
+
+def neutral_feet_w(pose: Sequence[float], neutral: Sequence[tuple[float, float]]) -> FloatArray:
+    """(4, 3) the feet on the ground (z 0) at the ``neutral`` (x, y) points of the body frame
+    (`GaitParams.neutral_rows`), the body at the odometry-frame ``pose`` (x, y, θ)."""
+    x, y, th = pose
+    c, s = math.cos(th), math.sin(th)
+    feet = np.zeros((N_LEGS, 3))
+    for i, (nx, ny) in enumerate(neutral):
+        dx, dy = to_world_xy(nx, ny, c, s)
+        feet[i, :2] = x + dx, y + dy
+    return feet
 
 
 def start_cycles(psi: Sequence[float], air_fraction: float) -> list[int]:

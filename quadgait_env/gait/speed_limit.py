@@ -100,6 +100,19 @@ class GaitSpeedLimit:
         self._sway_factor: dict[tuple[float, ...], float] = {}
         self._no_sway = np.zeros((N_LEGS, 3))
 
+    def max_velocity(self, params: GaitParams) -> FloatArray:
+        """(3,) the largest ``(vx, vy, ω)`` the gait ``params`` walks, each on its own, within
+        the body path's limits, m/s and rad/s (call `update` with ``params`` first)."""
+        limits = np.array(self._config.path.max_velocity)
+        scales = [self.scale(np.eye(3)[i] * limits[i], params) for i in range(3)]
+        return np.asarray(limits * np.array(scales))
+
+    def set_config(self, config: WalkerConfig, params: GaitParams) -> None:
+        """The walker's settings from now (`WalkerConfig.check_switch`: the swing margin or the
+        air path changed), everything re-derived for the gait ``params``."""
+        self._config, self._key = config, None
+        self.update(params)
+
     def update(self, params: GaitParams) -> None:
         """Re-derives the joint rates at the neutral stance of ``params`` if it changed."""
         neutral = params.neutral_rows()

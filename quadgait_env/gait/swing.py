@@ -120,6 +120,10 @@ class SwingPlanner:
         #: Swings re-planned mid-air since the walker's reset.
         self.replanned = 0
 
+    def set_config(self, config: WalkerConfig) -> None:
+        """The walker's settings from now (its next plans and re-plans use them)."""
+        self._config = config
+
     def _placement(self, i: int, params: GaitParams, t1: float, t2: float) -> Placement:
         nx, ny = self._limit.neutral[i]
         path = self._path

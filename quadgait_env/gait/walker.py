@@ -22,14 +22,14 @@ import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError
-from quadgait_env.frames import to_body_xy, to_world_xy
+from quadgait_env.frames import to_body_xy
 from quadgait_env.gait._kernel import OUT, OUT_SIZE, pack_leg_constants, tick_kernel
 from quadgait_env.gait.air_path import AirPath
 from quadgait_env.gait.body_path import BodyPath, StitchReport
 from quadgait_env.gait.clock import GaitClock, SmoothRamp
 from quadgait_env.gait.kinematics import LegKinematics
 from quadgait_env.gait.landing import land_at_servos
-from quadgait_env.gait.legs import Legs, LegsSnapshot, start_cycles, start_phase
+from quadgait_env.gait.legs import Legs, LegsSnapshot, neutral_feet_w, start_cycles, start_phase
 from quadgait_env.gait.params import GaitParams, check_params
 from quadgait_env.gait.schedule import gait_in_force
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
@@ -107,13 +107,8 @@ class Walker:
         self._requested: FloatArray | None = None
         self._prior: GaitParams | None = None  # the gait before a change in progress
         self._change_end = t
-        x, y, th = self._path.evaluate(t)
-        c, s = math.cos(th), math.sin(th)
-        feet_w = np.zeros((N_LEGS, 3))
-        for i, (nx, ny) in enumerate(p.neutral_rows()):
-            dx, dy = to_world_xy(nx, ny, c, s)
-            feet_w[i, :2] = x + dx, y + dy
         psi = self._clock.leg_phases()
+        feet_w = neutral_feet_w(self._path.evaluate(t).tolist(), p.neutral_rows())
         self._legs.reset(feet_w, start_cycles(psi, air))
         self._stitches = self._clamped_requests = self._clamped_ik = self._rate_limited = 0
         self._swings.clamped_placements = self._swings.replanned = 0
@@ -192,15 +187,12 @@ class Walker:
         duration_s: float | None = None,
         end_velocity: npt.ArrayLike = (0.0, 0.0, 0.0),
     ) -> StitchReport:
-        """Stitches a request into the body path now.
+        """Stitches a request into the body path now; returns its `StitchReport`.
 
         Args:
             velocity: ``(vx, vy, ω)`` in the current body frame, m/s and rad/s; or
             pose: an odometry-frame ``(x, y, θ)`` to reach ``duration_s`` from now, continuing
                 with ``end_velocity`` (body frame).
-
-        Returns:
-            The stitch report (accepted twist, whether it was clamped, transition duration).
 
         Raises:
             QuadGaitError: NaN / inf, wrong shapes, or both or neither of velocity and pose;
@@ -272,9 +264,7 @@ class Walker:
         cfg, params = self.config, self.params
         if cfg.schedule != "fixed":
             params = self._base.replace(cycle_time_s=cfg.schedule_cycle_time_s[0])
-        limits = np.array(cfg.path.max_velocity)
-        scales = [self._speed_limit.scale(np.eye(3)[i] * limits[i], params) for i in range(3)]
-        return np.asarray(limits * np.array(scales))
+        return self._speed_limit.max_velocity(params)
 
     def set_params(self, params: GaitParams) -> None:
         """New gait parameters from now.
@@ -295,6 +285,16 @@ class Walker:
         self._retime(timed, not retarget)
         if not self._follow_gait() and retarget:
             self._swings.replan(self._clock, timed, self._t, True)
+
+    def set_settings(self, config: WalkerConfig) -> None:
+        """A gait's walker settings (`GAIT_SETTINGS`; other changes raise `ConfigError`) from now:
+        the speed limit at once, re-planning the request; the air path at each leg's next plan."""
+        self.config.check_switch(config)
+        if config != self.config:
+            self.config = config
+            self._speed_limit.set_config(config, self._base)
+            self._swings.set_config(config)
+            self._follow_gait()
 
     def _follow_gait(self) -> bool:
         """Re-plans the last request if the gait now walks it faster or slower (True: it did)."""

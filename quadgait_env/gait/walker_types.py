@@ -16,6 +16,7 @@ from quadgait_env.schema import check_keys, from_mapping
 
 __all__ = [
     "AIR_PATHS",
+    "GAIT_SETTINGS",
     "WALKER_SEARCH_BOUNDS",
     "WALKER_SEARCH_CHOICES",
     "StitchEvent",
@@ -26,6 +27,12 @@ __all__ = [
 
 #: Air-path profiles (`WalkerConfig.air_path`).
 AIR_PATHS = ("seed", "held")
+
+#: The walker settings that belong to a gait (beside its parameters, as a preset's ``walker``)
+#: and that a walking walker may change (`Walker.set_settings`): its speed limit's swing margin
+#: (in force at once) and its air paths' profile and re-planning (from each leg's next lift-off
+#: or re-plan). A gait library's entries carry them (`EnvConfig.gait_library`).
+GAIT_SETTINGS = ("swing_speed_margin", "air_path", "retarget_swing", "retarget_until")
 
 #: The walker settings a parameter search may vary beside the gait parameters
 #: (`agents.config.SearchConfig.walker_fields`): (low, high) of the numeric ones, within what
@@ -194,6 +201,22 @@ class WalkerConfig:
             else:
                 merged[key] = value
         return cls.from_dict(merged)
+
+    def check_switch(self, other: WalkerConfig) -> None:
+        """Raises `ConfigError` unless ``other`` differs from these settings in `GAIT_SETTINGS`
+        only (what a walker may change while walking), naming the fields that differ."""
+        if not isinstance(other, WalkerConfig):
+            raise ConfigError(f"walker settings must be a WalkerConfig, got {other!r}")
+        fixed = [
+            f.name
+            for f in fields(self)
+            if f.name not in GAIT_SETTINGS and getattr(self, f.name) != getattr(other, f.name)
+        ]
+        if fixed:
+            raise ConfigError(
+                f"a walking walker changes only its gait settings {list(GAIT_SETTINGS)}; "
+                f"these differ too: {fixed}"
+            )
 
     def updated(self, values: Mapping[str, Any]) -> WalkerConfig:
         """These settings with ``values`` over them (``path`` merged key by key), validated as
