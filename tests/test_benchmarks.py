@@ -323,6 +323,15 @@ def test_the_track_library_refuses_bad_arguments_before_any_search(tmp_path: Pat
         (["--command-ranges", '{"fast_mps": -1}'], "fast_mps"),
         (["--train-seeds", "1", "1"], "--train-seeds"),
         (["--budget", "10"], "--budget"),
+        (["--specialist-steps", "5"], "--specialist-steps is the cost of a --specialist-preset"),
+        (["--specialist-preset", "gallop"], "'gallop': no such preset"),
+        (["--specialist-preset", "crawl"], "give its search's env steps with --specialist-steps"),
+        (["--specialist-preset", "record_trot", "--specialist-steps", "-1"], ">= 0, got -1"),
+        (
+            ["--specialist-preset", "record_trot", "--specialist-run", "x"],
+            "--specialist-run and --specialist-preset exclude each other",
+        ),
+        (["--observe", "joint_angles"], "--observe"),
     )
     for extra, named in cases:
         command = [sys.executable, script, "--smoke", *extra]
@@ -330,6 +339,40 @@ def test_the_track_library_refuses_bad_arguments_before_any_search(tmp_path: Pat
         assert done.returncode == 2, done.stderr[-2000:]
         assert named in done.stderr
     assert not (tmp_path / "runs").exists()
+
+
+def test_the_track_library_s_preset_specialist_walks_on_its_own_walker_settings(
+    tmp_path: Path,
+) -> None:
+    """``--specialist-preset``: the preset's gait with its walker's gait settings as the library
+    entry, the velocity switch with the planned twist observed, and every fixed gait given
+    what a learner cost in all."""
+    from quadgait_env.gait import GAIT_SETTINGS
+    from quadgait_env.presets import load_gait_presets
+
+    out = tmp_path / "track_library.json"
+    script = str(ROOT / "benchmarks" / "track_library.py")
+    command = [
+        sys.executable, script, "--smoke", "--specialist-preset", "record_trot",
+        "--observe", "command", "planned_velocity", "--out", str(out),
+    ]  # fmt: skip
+    done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    result = json.loads(out.read_text())
+    record = load_gait_presets("ers210")["record_trot"]
+    specialist = result["gaits"]["specialist"]
+    assert specialist["walker"] == {key: getattr(record.walker, key) for key in GAIT_SETTINGS}
+    assert specialist["beta"] == record.params.beta
+    methods = result["methods"]
+    assert {"velocity_switch", "specialist_full", "fixed_full"} <= set(methods)
+    fixed, cost = methods["fixed"]["env_steps"], result["learner_cost"]
+    assert cost == fixed + methods["specialist"]["env_steps"] + result["learner_budget"]
+    assert methods["fixed_full"]["env_steps"] == methods["specialist_full"]["env_steps"] == cost
+    for figures in methods.values():
+        assert {"paired_vs_fixed", "paired_vs_fixed_full", "paired_vs_specialist_full"} <= set(
+            figures
+        )
+    assert result["observe"] == ["command", "planned_velocity"]
 
 
 def test_track_library_switch_points_read_the_forward_command_of_a_switch() -> None:
@@ -346,6 +389,17 @@ def test_track_library_switch_points_read_the_forward_command_of_a_switch() -> N
     assert points == [
         {"vx_mps": -0.25, "gait": "fixed"},
         {"vx_mps": pytest.approx(0.081, abs=1.5e-3), "gait": "specialist"},
+    ]
+
+    # With the planned twist observed too, both read the probed command (a steady walk).
+    def on_both(obs: np.ndarray) -> np.ndarray:  # the specialist's bin where their mean > 0.06
+        return np.array([(0.06 - 0.5 * (obs[0] + obs[3])) * 10.0], dtype=np.float32)
+
+    structure = {"planned_velocity": [0, 1, 2], "command": [3, 4, 5]}
+    points = track_library.switch_points(Policy("linear", "ars", {}, on_both), 0.25, structure)
+    assert points == [
+        {"vx_mps": -0.25, "gait": "fixed"},
+        {"vx_mps": pytest.approx(0.061, abs=1.5e-3), "gait": "specialist"},
     ]
 
 
