@@ -5,7 +5,8 @@ same budget (25 minutes with 2 processes on 50 held-out programs given ``--fixed
 record_trot`` 30 minutes from nothing; ``--smoke`` in CI).
 
     python benchmarks/track_library.py [--fixed-run DIR] [--specialist-run DIR]
-        [--specialist-preset NAME [--specialist-steps N]] [--observe command planned_velocity]
+        [--specialist-preset NAME [--specialist-steps N] [--specialist-trials N]]
+        [--observe command planned_velocity]
         [--command-ranges JSON] [--trials 20] [--budget STEPS] [--train-seeds 0 1 2]
         [--seeds 20] [--seed-base 100] [--processes 2] [--smoke] [--out FILE]
 
@@ -24,7 +25,9 @@ and that Track widened to fast commands of 0.15-0.25 m/s (``--command-ranges``, 
    ``--specialist-run`` reuses one). Or, with ``--specialist-preset``, a preset's gait on its
    own walker settings (`quadgait_env.gait.GAIT_SETTINGS`: the library entry's ``walker``,
    in force while it is chosen), costing its search's steps (``--specialist-steps``; known
-   for `PRESET_SEARCH_STEPS`): the trot's walker walks no gait fast, the record's does.
+   for `PRESET_SEARCH_STEPS`): the trot's walker walks no gait fast, the record's does; with
+   ``--specialist-trials`` tuned first to the fast commands alone on its walker (CMA-ES, its
+   steps added to the cost).
 3. ``ars_library_seed<k>``: `agents.paired_ars.PairedARS` with a linear policy of the command
    (``observation_entries: [command]``, standardised; `terrain_context.ARS_CONFIG`, its fresh
    policy acting 0 on the border of the two bins, so that a direction's two candidates are
@@ -216,8 +219,8 @@ def check_specialist(parser: argparse.ArgumentParser, args: argparse.Namespace) 
     """The specialist's arguments, or the parser's error naming what is wrong."""
     name, steps = args.specialist_preset, args.specialist_steps
     if name is None:
-        if steps is not None:
-            parser.error("--specialist-steps is the cost of a --specialist-preset's search")
+        if steps is not None or args.specialist_trials:
+            parser.error("--specialist-steps and --specialist-trials go with --specialist-preset")
         return
     if args.specialist_run is not None:
         parser.error("--specialist-run and --specialist-preset exclude each other")
@@ -229,6 +232,8 @@ def check_specialist(parser: argparse.ArgumentParser, args: argparse.Namespace) 
                      f"--specialist-steps (known: {sorted(PRESET_SEARCH_STEPS)})")  # fmt: skip
     if steps is not None and steps < 0:
         parser.error(f"--specialist-steps must be >= 0, got {steps}")
+    if args.specialist_trials < 0:
+        parser.error(f"--specialist-trials must be >= 0, got {args.specialist_trials}")
 
 
 def main() -> None:
@@ -243,6 +248,10 @@ def main() -> None:
         f"{sorted(PRESET_SEARCH_STEPS)})",
     )  # fmt: skip
     parser.add_argument("--specialist-steps", type=int, default=None)
+    parser.add_argument(
+        "--specialist-trials", type=int, default=0, help="with --specialist-preset: CMA-ES "
+        "trials that tune it to the fast commands first, on its walker (default 0: none)",
+    )  # fmt: skip
     parser.add_argument(
         "--observe", nargs="+", default=["command"], choices=OBSERVABLE,
         help="the learner's observation entries",
@@ -298,6 +307,13 @@ def main() -> None:
         specialist_steps = args.specialist_steps or PRESET_SEARCH_STEPS[args.specialist_preset]
         if args.smoke:  # (the search that found it is not re-run: a smoke budget to follow)
             specialist_steps = args.trials * episodes * steps
+        if args.specialist_trials:  # tuned to the fast commands first, on its own walker
+            specialist_run = search_specialist(
+                configs["search"], "fast", specialist, fields, args.specialist_trials, steps,
+                episodes, args.processes, folder, ranges, preset=args.specialist_preset,
+            )  # fmt: skip
+            specialist.update(best_gait(specialist_run)[0])
+            specialist_steps += int(RunDir(specialist_run).result().get("env_steps", 0))
         specialist_cost = specialist_steps
         budget = args.budget or args.trials * episodes * steps
     else:
@@ -329,7 +345,7 @@ def main() -> None:
     full = full_search(configs["search"], FIXED_PRESET, fixed, fields, ranges, full_budget,
                        folder / "fixed_full", episodes, args.processes)  # fmt: skip
     specialist_preset = args.specialist_preset or FIXED_PRESET
-    on_specialist = {} if args.specialist_preset else specialist
+    on_specialist = specialist if specialist_run is not None else {}
     specialist_full = full_search(
         configs["search"], specialist_preset, on_specialist, fields, ranges,
         learner_cost - specialist_cost, folder / "specialist_full", episodes, args.processes,

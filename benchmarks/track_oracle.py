@@ -90,9 +90,11 @@ def check_command_ranges(parser: argparse.ArgumentParser, ranges: Any) -> Comman
 def search_specialist(
     base: Path, kind: str, start: dict[str, float], fields: tuple[str, ...], trials: int,
     steps: int, episodes: int, processes: int, folder: Path, ranges: dict[str, Any],
+    preset: str = FIXED_PRESET,
 ) -> Path:  # fmt: skip
-    """CMA-ES from ``start`` on Track's program of ``kind`` alone (command ranges ``ranges``
-    otherwise); its run directory."""
+    """CMA-ES from ``start`` (its ``fields`` over ``preset``, on the preset's walker) on
+    Track's program of ``kind`` alone (command ranges ``ranges`` otherwise); its run
+    directory."""
     env_kwargs = {
         "command_ranges": {**ranges, "kinds": [kind]},
         "gait_overrides": {f: float(start[f]) for f in fields},
@@ -101,7 +103,7 @@ def search_specialist(
         base, folder / f"{kind}.search.yml", env_kwargs, fields=list(fields), sigma0=0.1
     )
     run_dir = folder / kind
-    search(config, ENV_ID, FIXED_PRESET, trials * episodes * steps, run_dir, episodes, processes)
+    search(config, ENV_ID, preset, trials * episodes * steps, run_dir, episodes, processes)
     return run_dir
 
 

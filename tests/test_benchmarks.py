@@ -323,7 +323,9 @@ def test_the_track_library_refuses_bad_arguments_before_any_search(tmp_path: Pat
         (["--command-ranges", '{"fast_mps": -1}'], "fast_mps"),
         (["--train-seeds", "1", "1"], "--train-seeds"),
         (["--budget", "10"], "--budget"),
-        (["--specialist-steps", "5"], "--specialist-steps is the cost of a --specialist-preset"),
+        (["--specialist-steps", "5"], "go with --specialist-preset"),
+        (["--specialist-trials", "5"], "go with --specialist-preset"),
+        (["--specialist-preset", "record_trot", "--specialist-trials", "-2"], ">= 0, got -2"),
         (["--specialist-preset", "gallop"], "'gallop': no such preset"),
         (["--specialist-preset", "crawl"], "give its search's env steps with --specialist-steps"),
         (["--specialist-preset", "record_trot", "--specialist-steps", "-1"], ">= 0, got -1"),
@@ -354,7 +356,7 @@ def test_the_track_library_s_preset_specialist_walks_on_its_own_walker_settings(
     script = str(ROOT / "benchmarks" / "track_library.py")
     command = [
         sys.executable, script, "--smoke", "--specialist-preset", "record_trot",
-        "--observe", "command", "planned_velocity", "--out", str(out),
+        "--specialist-trials", "2", "--observe", "command", "planned_velocity", "--out", str(out),
     ]  # fmt: skip
     done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
@@ -362,7 +364,9 @@ def test_the_track_library_s_preset_specialist_walks_on_its_own_walker_settings(
     record = load_gait_presets("ers210")["record_trot"]
     specialist = result["gaits"]["specialist"]
     assert specialist["walker"] == {key: getattr(record.walker, key) for key in GAIT_SETTINGS}
-    assert specialist["beta"] == record.params.beta
+    # Tuned on the fast commands over the record's gait: its other parameters stay the record's.
+    assert specialist["neutral_phase"] == record.params.neutral_phase
+    assert result["specialist_run"].endswith("fast")
     methods = result["methods"]
     assert {"velocity_switch", "specialist_full", "fixed_full"} <= set(methods)
     fixed, cost = methods["fixed"]["env_steps"], result["learner_cost"]
