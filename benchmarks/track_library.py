@@ -2,7 +2,7 @@
 between the best fixed gait and a fast-command specialist, against the fixed gaits given the
 same budget (25 minutes with 2 processes on 50 held-out programs given ``--fixed-run`` and
 ``--specialist-run``, each missing run's search 5-10 minutes more; with ``--specialist-preset
-record_trot`` 30 minutes from nothing; ``--smoke`` in CI).
+record_trot`` 30-40 minutes from nothing; ``--smoke`` in CI).
 
     python benchmarks/track_library.py [--fixed-run DIR] [--specialist-run DIR]
         [--specialist-preset NAME [--specialist-steps N] [--specialist-trials N]]
