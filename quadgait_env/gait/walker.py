@@ -289,8 +289,8 @@ class Walker:
     def set_settings(self, config: WalkerConfig) -> None:
         """A gait's walker settings (`GAIT_SETTINGS`; other changes raise `ConfigError`) from now:
         the speed limit at once, re-planning the request; the air path at each leg's next plan."""
-        self.config.check_switch(config)
-        if config != self.config:
+        if config != self.config:  # (the check only for a change: it runs at every env reset)
+            self.config.check_switch(config)
             self.config = config
             self._speed_limit.set_config(config, self._base)
             self._swings.set_config(config)
