@@ -19,6 +19,7 @@ from quadgait_env.envs.config import TRACK_COMMAND_KINDS
 from quadgait_env.envs.tasks.track import Command
 from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.gait.params import GAIT_PATTERNS, GaitParams, param_bounds, to_normalized
+from quadgait_env.gait.walker import Walker
 from quadgait_env.presets import load_gait_presets
 
 
@@ -204,7 +205,10 @@ def test_a_gait_library_action_chooses_whole_gaits_by_bin() -> None:
     # Within a bin the walker keeps its gait: no change is re-requested.
     changes: list[GaitParams] = []
     set_params = u.walker.set_params
-    u.walker.set_params = lambda params, **kw: (changes.append(params), set_params(params, **kw))
+    u.walker.set_params = lambda params, *a, **kw: (
+        changes.append(params),
+        set_params(params, *a, **kw),
+    )
     for action in (0.9, 0.5, 1.0, -0.2):
         env.step(np.array([action]))
     assert changes == [presets["trot"].params]
@@ -243,6 +247,44 @@ def test_a_library_gait_brings_its_walker_settings_and_a_reset_restores_the_env_
     # Without a walker entry the walker keeps the env's settings whichever gait is chosen.
     plain = gym.make("QuadGait-Track-v0", preset="trot", gait_library=["trot", "record_trot"])
     assert plain.unwrapped.actions.library_settings == ()
+
+
+def test_a_library_switch_to_a_slower_gait_waits_for_the_trunk_with_slow_down_before_change() -> (
+    None
+):
+    """The widened Track's command switch (`benchmarks/track_library.py`: the record on its own
+    walker for fast commands, the trot otherwise) chooses the trot while the trunk still walks
+    a fast command; with `slow_down_before_change` the record walks the trunk down to the trot's
+    speed first, and the trot takes over, with the env's walker settings, once it walks it."""
+    record = load_gait_presets("ers210")["record_trot"]
+    fast = {**record.params.to_dict(), "walker": {"air_path": "held", "swing_speed_margin": 1.185}}
+    env = gym.make(
+        "QuadGait-Track-v0",
+        preset="trot",
+        gait_library=[fast, "trot"],
+        command_ranges={"fast_mps": 0.25},
+        observation_entries=["command"],
+        walker_overrides={"slow_down_before_change": True},
+    )
+    u = env.unwrapped
+    own, trot = u.walker.config, load_gait_presets()["trot"].params
+    trot_max = float(Walker(params=trot, config=own).max_velocity()[0])
+    vx = u.observation_structure["command"][0]
+    obs, _ = env.reset(seed=100)
+    held, done = 0, False
+    while not done:
+        action = np.array([-0.5 if obs[vx] > 0.15 else 0.5], np.float32)
+        obs, _, terminated, truncated, info = env.step(action)
+        assert not info["fell"], f"fell at {info['t']:.2f} s"
+        if u.walker.pending_params is not None:  # the trot asked for, the record in force
+            held += 1
+            assert u.walker.pending_params == trot and u.walker.params == record.params
+            assert float(u.walker.planned_velocity()[0]) > trot_max
+        elif u.walker.params == trot:
+            assert u.walker.config == own
+            assert float(u.walker.planned_velocity()[0]) <= trot_max * (1.0 + 1e-9)
+        done = terminated or truncated
+    assert held >= 2, "no switch was held back"
 
 
 @pytest.mark.parametrize(

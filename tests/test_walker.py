@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import gymnasium as gym
@@ -486,3 +487,83 @@ def test_a_gait_s_walker_settings_switch_while_walking() -> None:
     with pytest.raises(ConfigError, match=r"these differ too: \['max_reach_m'\]"):
         walker.set_settings(held.updated({"max_reach_m": 0.05, "air_path": "seed"}))
     assert walker.config == held
+
+
+def test_slow_down_before_change_holds_a_slower_gait_back_until_the_path_has_slowed() -> None:
+    """`WalkerConfig.slow_down_before_change`: a change to a gait that cannot walk the planned
+    twist waits (`pending_params`) while the gait in force walks the body path down to the new
+    gait's speed, C¹; it is made, with its walker settings, at the first tick the new gait walks
+    the planned twist. Without the setting the change is made at once; a change back to the
+    gait in force drops the one held back; a walkable change is made at once."""
+    from quadgait_env.presets import load_gait_presets
+
+    presets = load_gait_presets()
+    record, trot = presets["record_trot"], presets["trot"]
+    slow = WalkerConfig(slow_down_before_change=True)
+    fast = slow.updated({k: getattr(record.walker, k) for k in ("swing_speed_margin", "air_path")})
+
+    def walking_fast(config: WalkerConfig) -> Walker:
+        walker = Walker(params=record.params, config=config)
+        walker.request(velocity=(1.0, 0.0, 0.0))  # beyond the record: it walks its fastest
+        for _ in range(300):
+            walker.tick(DT)
+        return walker
+
+    # The trot's fastest straight walk on its own settings.
+    trot_max = float(Walker(params=trot.params, config=slow).max_velocity()[0])
+    walker = walking_fast(fast)
+    record_max = float(walker.planned_velocity()[0])
+    assert record_max > 2.0 * trot_max  # (0.25 m/s against about 0.1)
+    before = walker.planned_state(1)
+    walker.set_params(trot.params, slow)
+    assert walker.pending_params == trot.params
+    assert walker.params == record.params and walker.config == fast  # the record walks on
+    assert float(np.max(np.abs(walker.planned_state(1) - before))) < 1e-12
+    assert float(walker.target_twist()[0]) == pytest.approx(trot_max, rel=1e-9)
+    walker.set_params(trot.params, slow)  # the same change again: it still waits
+    assert walker.pending_params == trot.params
+    speeds = [float(walker.planned_velocity()[0])]
+    for _ in range(400):
+        walker.tick(DT)
+        if walker.pending_params is None:
+            break
+        speeds.append(float(walker.planned_velocity()[0]))
+        assert walker.params == record.params
+    assert walker.pending_params is None, "the change never came"
+    assert walker.params == trot.params and walker.config == slow
+    assert float(walker.planned_velocity()[0]) <= trot_max * (1.0 + 1e-9)
+    assert speeds[-1] > trot_max  # the tick before, it could not walk the path yet
+    assert all(b <= a + 1e-12 for a, b in itertools.pairwise(speeds))
+    assert 0.1 < DT * len(speeds) < 2.0
+
+    # Without the setting: the trot at once.
+    walker = walking_fast(fast.updated({"slow_down_before_change": False}))
+    walker.set_params(trot.params, WalkerConfig())
+    assert walker.pending_params is None and walker.params == trot.params
+
+    # Back to the gait in force: the change held back is dropped, the record's speed again.
+    walker = walking_fast(fast)
+    walker.set_params(trot.params, slow)
+    for _ in range(5):
+        walker.tick(DT)
+    walker.set_params(record.params, fast)
+    assert walker.pending_params is None and walker.params == record.params
+    assert float(walker.target_twist()[0]) == pytest.approx(record_max, rel=1e-9)
+    walker.reset()  # a reset drops a change held back too
+    walker.request(velocity=(1.0, 0.0, 0.0))
+    for _ in range(300):
+        walker.tick(DT)
+    walker.set_params(trot.params, slow)
+    walker.reset()
+    assert walker.pending_params is None and walker.params == record.params
+
+    # A gait that walks the planned twist: at once.
+    walker = Walker(params=record.params, config=fast)
+    walker.request(velocity=(0.5 * trot_max, 0.0, 0.0))
+    for _ in range(300):
+        walker.tick(DT)
+    walker.set_params(trot.params, slow)
+    assert walker.pending_params is None and walker.params == trot.params
+    with pytest.raises(ConfigError, match=r"these differ too: \['max_reach_m'\]"):
+        walker.set_params(record.params, fast.updated({"max_reach_m": 0.05}))
+    assert walker.params == trot.params and walker.config == slow

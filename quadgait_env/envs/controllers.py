@@ -25,9 +25,10 @@ import numpy.typing as npt
 from quadgait_env.constants import N_LEG_JOINTS
 from quadgait_env.envs.actions import DecodedAction
 from quadgait_env.envs.robot import RobotSim
+from quadgait_env.errors import ConfigError
 from quadgait_env.gait.motion import MotionEngine, MotionOutput, MotionState
 from quadgait_env.gait.params import GaitParams
-from quadgait_env.gait.walker import Walker, WalkerOutput
+from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerOutput
 
 __all__ = ["Controller", "JointsController", "MotionController", "WalkerController"]
 
@@ -151,10 +152,8 @@ class WalkerController:
         self._request(command)
 
     def apply(self, action: DecodedAction, command: FloatArray) -> None:
-        if action.walker is not None:
-            self.walker.set_settings(action.walker)
-        if action.gait is not None:
-            self._set_params(action.gait)
+        if action.gait is not None:  # (with a library gait's walker settings, if it has any)
+            self._set_params(action.gait, action.walker)
             assert action.gait_norm is not None
             self.gait_norm = action.gait_norm
         if action.twist_residual is not None:
@@ -162,8 +161,8 @@ class WalkerController:
         else:
             self._request(command)
 
-    def _set_params(self, params: GaitParams) -> None:
-        self.walker.set_params(params)
+    def _set_params(self, params: GaitParams, settings: WalkerConfig | None = None) -> None:
+        self.walker.set_params(params, settings)
 
     def _request(self, twist: FloatArray, force: bool = False) -> None:
         if force or self._requested is None or twist.tolist() != self._requested.tolist():
@@ -227,7 +226,9 @@ class MotionController(WalkerController):
             self._target = action.motion
         super().apply(action, command)
 
-    def _set_params(self, params: GaitParams) -> None:
+    def _set_params(self, params: GaitParams, settings: WalkerConfig | None = None) -> None:
+        if settings is not None:  # (a gait library's settings do not go with motion requests)
+            raise ConfigError("the motion engine takes no gait library walker settings")
         self.engine.set_params(params)
 
     def _request(self, twist: FloatArray, force: bool = False) -> None:

@@ -20,15 +20,15 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.constants import N_LEGS
 from quadgait_env.errors import ConfigError, QuadGaitError
 from quadgait_env.frames import to_body_xy
-from quadgait_env.gait._kernel import OUT, OUT_SIZE, pack_leg_constants, tick_kernel
+from quadgait_env.gait._kernel import pack_leg_constants
 from quadgait_env.gait.air_path import AirPath
 from quadgait_env.gait.body_path import BodyPath, StitchReport
+from quadgait_env.gait.change import GaitChange
 from quadgait_env.gait.clock import GaitClock, SmoothRamp
+from quadgait_env.gait.joint_targets import JointTargets
 from quadgait_env.gait.kinematics import LegKinematics
-from quadgait_env.gait.landing import land_at_servos
 from quadgait_env.gait.legs import Legs, LegsSnapshot, neutral_feet_w, start_cycles, start_phase
 from quadgait_env.gait.params import GaitParams, check_params
 from quadgait_env.gait.schedule import gait_in_force
@@ -41,10 +41,6 @@ from quadgait_env.robots import RobotDescription, get_robot
 __all__ = ["StitchEvent", "Walker", "WalkerConfig", "WalkerCounters", "WalkerOutput"]
 
 FloatArray = npt.NDArray[np.float64]
-
-_Q, _POSE, _VEL = OUT["joint_targets"], OUT["body_pose"], OUT["body_velocity"]
-_FEET_B, _FEET_W = OUT["feet_b"], OUT["feet_w"]
-_SHIFT, _PHASE = OUT["trunk_offset_b"], OUT["leg_phase"]
 
 
 class Walker:
@@ -76,7 +72,8 @@ class Walker:
         self._leg_constants = pack_leg_constants(self.kinematics)
         self._speed_limit = GaitSpeedLimit(self.kinematics, self.config, self._leg_constants)
         self._swings = SwingPlanner(self._path, self._speed_limit, self.config, self._legs)
-        self._step_dt, self._step_max = 0.0, self.robot.servo_step_max(0.0)[: 3 * N_LEGS]
+        self._changes = GaitChange(self._speed_limit, self.kinematics, self._leg_constants)
+        self._targets = JointTargets(self.kinematics, self._leg_constants)
         #: The gait parameters as set; `params` are those in force (the schedule's β and cycle).
         self._base = params or GaitParams.for_robot(self.robot)
         self.reset(self._base)
@@ -105,17 +102,13 @@ class Walker:
         self._pitch = SmoothRamp(p.body_pitch_rad, t)
         self._sway = Sway(p, t)
         self._requested: FloatArray | None = None
-        self._prior: GaitParams | None = None  # the gait before a change in progress
-        self._change_end = t
+        self._changes.reset()
         psi = self._clock.leg_phases()
         feet_w = neutral_feet_w(self._path.evaluate(t).tolist(), p.neutral_rows())
         self._legs.reset(feet_w, start_cycles(psi, air))
-        self._stitches = self._clamped_requests = self._clamped_ik = self._rate_limited = 0
+        self._stitches = self._clamped_requests = 0
         self._swings.clamped_placements = self._swings.replanned = 0
-        self._q = np.zeros(12)
-        self._has_q = False
-        # The ball-foot rolling's paw radius, 0 when off (the tick kernel rolls when > 0).
-        self._roll_radius = self.robot.paw_radius if cfg.ball_foot_rolling else 0.0
+        self._targets.reset(cfg.ball_foot_rolling)
         return self._output(psi)
 
     @property
@@ -130,6 +123,12 @@ class Walker:
         return self._base
 
     @property
+    def pending_params(self) -> GaitParams | None:
+        """A change held back until the body path has slowed (``slow_down_before_change``)."""
+        pending = self._changes.pending
+        return None if pending is None else pending.params
+
+    @property
     def last(self) -> WalkerOutput:
         """The output of the last tick (or of the reset)."""
         return self._last
@@ -140,8 +139,8 @@ class Walker:
         return WalkerCounters(
             stitches=self._stitches,
             clamped_requests=self._clamped_requests,
-            clamped_ik=self._clamped_ik,
-            rate_limited=self._rate_limited,
+            clamped_ik=self._targets.clamped_ik,
+            rate_limited=self._targets.rate_limited,
             clamped_placements=self._swings.clamped_placements,
             lift_offs=self._legs.lift_offs,
             touch_downs=self._legs.touch_downs,
@@ -252,11 +251,9 @@ class Walker:
     def gait_speed_scale(self, twist: npt.ArrayLike) -> float:
         """The factor (<= 1) by which a body twist must shrink for the current gait to walk it
         (`quadgait_env.gait.speed_limit`); during a change with ``speed_up_after_change``, the
-        slower of the gait's and the one before it (at the new gait's neutral stance)."""
-        scale = self._speed_limit.scale(twist, self.params)
-        if self._prior is not None:
-            scale = min(scale, self._speed_limit.scale(twist, self._prior))
-        return scale
+        slower of the gait's and the one before it (at the new gait's neutral stance); with a
+        change held back (``slow_down_before_change``), the slower of the gait's and its."""
+        return self._changes.scale(twist, self.params, np.asarray(twist, dtype=np.float64))
 
     def max_velocity(self) -> FloatArray:
         """(3,) the largest ``(vx, vy, ω)`` the current gait walks, each on its own, m/s, rad/s
@@ -266,19 +263,37 @@ class Walker:
             params = self._base.replace(cycle_time_s=cfg.schedule_cycle_time_s[0])
         return self._speed_limit.max_velocity(params)
 
-    def set_params(self, params: GaitParams) -> None:
-        """New gait parameters from now.
+    def set_params(self, params: GaitParams, settings: WalkerConfig | None = None) -> None:
+        """New gait parameters from now (with ``settings``: the gait's walker settings too, as
+        `set_settings` changes them).
 
         β and cycle time are interpolated linearly over ``config.param_transition_s``, body
         height, pitch and sway C¹ over it (`clock.SmoothRamp`; the sway's own β and phase
         offsets too, `sway.Sway`); phase offsets over ``config.pattern_transition_cycles``
-        cycles; the rest replace at once and take effect at each leg's next lift-off.
+        cycles; the rest replace at once and take effect at each leg's next lift-off. With
+        ``config.slow_down_before_change`` a change to a gait that cannot walk the planned
+        twist waits until the body path has slowed to it (`gait.change`, `pending_params`).
         """
         check_params(params, self.robot)
+        config = self.config if settings is None else settings
+        if config is not self.config and config != self.config:
+            self.config.check_switch(config)  # (the walker unchanged when it raises)
+        request = np.zeros(3) if self._requested is None else self._requested
+        if self.config.slow_down_before_change and self._changes.hold(
+            params, config, (self._base, self.config), self.planned_velocity(), request
+        ):
+            self._follow_gait()  # (at the slower speed of the change held back, or back)
+            return
+        self._change(params, config)
+
+    def _change(self, params: GaitParams, config: WalkerConfig) -> None:
+        """The gait change of `set_params`, made now."""
+        if config is not self.config:
+            self.set_settings(config)
         self._base = params
         self._speed_limit.update(params)
         request = np.zeros(3) if self._requested is None else self._requested
-        timed = gait_in_force(request, params, self._speed_limit, self.config)
+        timed = gait_in_force(request, params, self._speed_limit, config)
         if timed == self.params:
             return
         retarget = self.config.retarget_swing  # (then swings re-plan once, after the path)
@@ -317,7 +332,7 @@ class Walker:
         cycles = cfg.pattern_transition_cycles * max(params.cycle_time_s, self._clock.cycle_time(t))
         if cfg.speed_up_after_change:
             patterned = params.phase_offsets != self.params.phase_offsets
-            self._prior, self._change_end = self.params, t + max(span, cycles if patterned else 0.0)
+            self._changes.interpolated(self.params, t + max(span, cycles if patterned else 0.0))
         self._clock.set_timing(params.beta, params.cycle_time_s, params.phase_offsets, span, cycles)
         self._height.retarget(t, params.body_height_m, span)
         self._pitch.retarget(t, params.body_pitch_rad, span)
@@ -333,9 +348,14 @@ class Walker:
             raise QuadGaitError(f"dt must be a finite number of seconds > 0, got {dt!r}")
         t = self._t + dt
         self._t = t
-        if self._prior is not None and t >= self._change_end:
-            self._prior = None  # the change is through: the new gait's speed from now
+        changes = self._changes
+        if changes.through(t):  # (speed_up_after_change: the new gait's speed from now)
             self._follow_gait()
+        if changes.pending is not None:  # (slow_down_before_change)
+            request = np.zeros(3) if self._requested is None else self._requested
+            ready = changes.ready(self.planned_velocity(), request)
+            if ready is not None:
+                self._change(ready.params, ready.config)
         clock = self._clock
         clock.advance(t)
         psi = clock.leg_phases()
@@ -348,53 +368,17 @@ class Walker:
         return self._swings.plan(self._clock, self.params, self._t, i, frac)
 
     def _output(self, psi: list[float], dt: float | None = None) -> WalkerOutput:
-        # The per-tick hot path: the numbers go through one compiled kernel, into one buffer of
-        # which each output field is a view (a fresh buffer per tick: outputs never alias).
         t = self._t
-        pose_velocity = self._path.pose_velocity(t)
-        shift_x, shift_y = self._sway(t, self._clock.phase)
-        height, pitch = self._height(t), self._pitch(t)
-        lift = self.robot.paw_radius - height
-        limit = dt is not None and self._has_q
-        if dt is not None and dt != self._step_dt:
-            self._step_dt, self._step_max = dt, self.robot.servo_step_max(dt)[: 3 * N_LEGS]
-        buf, legs = np.empty(OUT_SIZE), self._legs
-        clamped, limited, finite = tick_kernel(
-            legs.feet_w,
-            pose_velocity,
-            shift_x,
-            shift_y,
-            lift,
-            pitch,
-            (psi[0], psi[1], psi[2], psi[3]),
-            self._leg_constants,
-            self._q,
-            self._step_max,
-            limit,
-            buf,
-            self._roll_radius,
-            legs.down_before,
-            legs.down_now,
-        )
-        if not finite:
-            raise QuadGaitError(f"non-finite joint targets at t={t:.4f} s: {buf[_Q].tolist()}")
-        if legs.landed and limit and self.config.land_at_servos:
-            land_at_servos(self.kinematics, legs, buf, lift, pitch)
-        self._has_q = True
-        self._clamped_ik += clamped
-        self._rate_limited += limited
-        self._last = WalkerOutput(
+        self._last = self._targets.output(
             t,
-            buf[_Q],
-            buf[_POSE],
-            buf[_VEL],
-            buf[_FEET_B].reshape(N_LEGS, 3),
-            buf[_FEET_W].reshape(N_LEGS, 3),
-            self._legs.down,
-            buf[_PHASE],
-            buf[_SHIFT],
-            height,
-            pitch,
-            self.counters,
+            self._legs,
+            self._path.pose_velocity(t),
+            self._sway(t, self._clock.phase),
+            self._height(t),
+            self._pitch(t),
+            psi,
+            dt,
+            self.config.land_at_servos,
+            lambda: self.counters,
         )
         return self._last

@@ -110,6 +110,13 @@ class WalkerConfig:
             its speed of them (a crawl switched to a trot on a fast request otherwise speeds
             up while its legs still crawl). Off by default: the path re-plans to the new
             gait's speed at once.
+        slow_down_before_change: a gait change (`Walker.set_params`, with the gait's walker
+            settings) to a gait that cannot walk the planned twist waits until the body path
+            has slowed to what it walks: the request re-planned at its speed at once, the gait
+            in force walking the path down to it (`gait.change`; `Walker.pending_params`).
+            Without it, the new gait's legs walk the faster path until it has slowed (a slow
+            trot taken at the end of a 0.25 m/s command tipped the ERS-210 within a second).
+            Off by default.
         lift_at_reset: at a reset (standing on the neutral stance) a leg whose phase lies in the
             first half of its air window is due in the air: when it is the only one it lifts
             off at the first tick, three feet staying down (the seed's crawl starts with LF at
@@ -149,6 +156,7 @@ class WalkerConfig:
     retarget_swing: bool = True
     retarget_until: float = 1.0
     speed_up_after_change: bool = False
+    slow_down_before_change: bool = False
     lift_at_reset: bool = True
     land_at_servos: bool = False
     first_step_s: float = 0.2
@@ -166,21 +174,14 @@ class WalkerConfig:
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
         check_choice("walker schedule", self.schedule, ("fixed", "seed"))
         check_choice("air path", self.air_path, AIR_PATHS)
-        for name in ("retarget_swing", "lift_at_reset", "land_at_servos"):
+        flags = ("retarget_swing", "lift_at_reset", "land_at_servos", "speed_up_after_change")
+        for name in (*flags, "slow_down_before_change", "ball_foot_rolling"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"{name} must be True or False, got {getattr(self, name)!r}")
         check_in_range("retarget_until", self.retarget_until, 0.0, 1.0)
         check_in_range("first_step_s", self.first_step_s, 0.01, 10.0)
-        if not isinstance(self.speed_up_after_change, bool):
-            raise ConfigError(
-                f"speed_up_after_change must be True or False, got {self.speed_up_after_change!r}"
-            )
         if self.lift_servo_share is not None:
             check_in_range("lift_servo_share", self.lift_servo_share, 0.05, 0.95)
-        if not isinstance(self.ball_foot_rolling, bool):
-            raise ConfigError(
-                f"ball_foot_rolling must be True or False, got {self.ball_foot_rolling!r}"
-            )
         fastest, slowest = as_pair("schedule_cycle_time_s", self.schedule_cycle_time_s)
         check_in_range("schedule_cycle_time_s (fastest)", fastest, 0.3, 2.5)
         check_in_range("schedule_cycle_time_s (slowest)", slowest, fastest, 2.5)
