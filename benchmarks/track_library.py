@@ -6,7 +6,7 @@ record_trot`` 30-40 minutes from nothing; ``--smoke`` in CI).
 
     python benchmarks/track_library.py [--fixed-run DIR] [--specialist-run DIR]
         [--specialist-preset NAME [--specialist-steps N] [--specialist-trials N]]
-        [--observe command planned_velocity]
+        [--observe command planned_velocity] [--slow-down-before-change]
         [--command-ranges JSON] [--trials 20] [--budget STEPS] [--train-seeds 0 1 2]
         [--seeds 20] [--seed-base 100] [--processes 2] [--smoke] [--out FILE]
 
@@ -39,7 +39,10 @@ and that Track widened to fast commands of 0.15-0.25 m/s (``--command-ranges``, 
    once per training seed of ``--train-seeds``: whether learning finds the switch is measured
    over training runs, not one draw. ``--observe`` names its observation entries (default the
    command; ``planned_velocity`` adds the walker's planned twist, which tells a policy that
-   the trunk still moves fast when a fast command ends).
+   the trunk still moves fast when a fast command ends). With ``--slow-down-before-change``
+   the library's walker holds a change to a gait that cannot walk the planned twist back
+   until the trunk has slowed to it (`quadgait_env.gait.change`), for the learners and the
+   switches alike (the fixed gaits never change gait: their searches are the same).
 4. The fixed gaits to beat, given what one learner cost in all (the gaits' searches and its
    own budget), CMA-ES on the whole widened program, σ0 0.1: ``fixed_full`` from the fixed
    gait, ``specialist_full`` from the specialist on its walker settings.
@@ -126,28 +129,33 @@ def preset_gait(name: str) -> dict[str, Any]:
 
 
 def library_kwargs(
-    gaits: dict[str, dict[str, Any]], ranges: dict[str, Any], observe: list[str] | None = None
-) -> dict[str, Any]:
+    gaits: dict[str, dict[str, Any]], ranges: dict[str, Any], observe: list[str] | None = None,
+    slow_down: bool = False,
+) -> dict[str, Any]:  # fmt: skip
     """The env set-up of the library action (the trot's walker, `LIBRARY`'s gaits; a gait's
     ``walker`` entry in force while it is chosen) observing ``observe`` (default the
-    command)."""
-    return {
+    command); ``slow_down``: the walker's ``slow_down_before_change`` on."""
+    kwargs: dict[str, Any] = {
         "action_mode": "gait", "preset": FIXED_PRESET, "command_ranges": ranges,
         "gait_library": [gaits[name] for name in LIBRARY],
         "observation_entries": list(observe or ["command"]),
     }  # fmt: skip
+    if slow_down:
+        kwargs["walker_overrides"] = {"slow_down_before_change": True}
+    return kwargs
 
 
 def train_learner(
     gaits: dict[str, dict[str, Any]], ranges: dict[str, Any], budget: int, steps: int,
     eval_episodes: int, run_dir: Path, seed: int, smoke: bool, observe: list[str],
+    slow_down: bool = False,
 ) -> Policy:  # fmt: skip
     """PairedARS over the library within ``budget`` env steps, its evaluations included (or
     continued where it stopped); the best evaluated policy."""
     every = 200 if smoke else EVAL_FREQ
     learn = learning_steps(budget, every, eval_episodes * steps)
     config = dict(ARS_CONFIG, n_delta=1, n_top=1) if smoke else ARS_CONFIG
-    kwargs = library_kwargs(gaits, ranges, observe)
+    kwargs = library_kwargs(gaits, ranges, observe, slow_down)
     entry = {**config, "n_timesteps": learn, "env_kwargs": kwargs}
     if smoke:
         entry["env_kwargs"]["max_episode_steps"] = steps
@@ -256,6 +264,10 @@ def main() -> None:
         "--observe", nargs="+", default=["command"], choices=OBSERVABLE,
         help="the learner's observation entries",
     )  # fmt: skip
+    parser.add_argument(
+        "--slow-down-before-change", action="store_true", help="the library's walker holds a "
+        "change to a gait that cannot walk the planned twist back until the trunk has slowed",
+    )  # fmt: skip
     parser.add_argument("--fixed-budget", type=int, default=300_000, help="the fixed gait's steps")
     parser.add_argument("--trials", type=int, default=20, help="the specialist's search trials")
     parser.add_argument(
@@ -335,8 +347,9 @@ def main() -> None:
     for seed in args.train_seeds:
         name = f"ars_library_seed{seed}"
         learners[name] = train_learner(
-            gaits, ranges, budget, steps, episodes, folder / name, seed, args.smoke, args.observe
-        )
+            gaits, ranges, budget, steps, episodes, folder / name, seed, args.smoke, args.observe,
+            args.slow_down_before_change,
+        )  # fmt: skip
     # What a learner cost in all: its gaits' searches and its own steps. The fixed gaits given
     # as much: the whole widened program's search from the fixed gait, and from the specialist
     # (on its walker settings), each with what the learner had beyond its start's search.
@@ -350,7 +363,7 @@ def main() -> None:
         configs["search"], specialist_preset, on_specialist, fields, ranges,
         learner_cost - specialist_cost, folder / "specialist_full", episodes, args.processes,
     )  # fmt: skip
-    kwargs = library_kwargs(gaits, ranges, args.observe)
+    kwargs = library_kwargs(gaits, ranges, args.observe, args.slow_down_before_change)
     structure = gym.make(ENV_ID, **kwargs).unwrapped.observation_structure
     bins = {name: np.array([-0.5 if name == LIBRARY[0] else 0.5], np.float32) for name in LIBRARY}
     command = structure["command"][0]  # the command's vx in the observation
@@ -401,6 +414,7 @@ def main() -> None:
         "specialist_run": None if specialist_run is None else str(specialist_run),
         "specialist_preset": args.specialist_preset,
         "observe": args.observe,
+        "slow_down_before_change": args.slow_down_before_change,
         "gaits": {
             "fixed": fixed,
             "specialist": specialist,

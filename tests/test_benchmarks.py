@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 BENCHMARKS = sorted(p.name for p in (ROOT / "benchmarks").glob("*.py"))
@@ -347,8 +348,8 @@ def test_the_track_library_s_preset_specialist_walks_on_its_own_walker_settings(
     tmp_path: Path,
 ) -> None:
     """``--specialist-preset``: the preset's gait with its walker's gait settings as the library
-    entry, the velocity switch with the planned twist observed, and every fixed gait given
-    what a learner cost in all."""
+    entry, the velocity switch with the planned twist observed, every fixed gait given what a
+    learner cost in all, and ``--slow-down-before-change`` in the learners' env."""
     from quadgait_env.gait import GAIT_SETTINGS
     from quadgait_env.presets import load_gait_presets
 
@@ -356,7 +357,8 @@ def test_the_track_library_s_preset_specialist_walks_on_its_own_walker_settings(
     script = str(ROOT / "benchmarks" / "track_library.py")
     command = [
         sys.executable, script, "--smoke", "--specialist-preset", "record_trot",
-        "--specialist-trials", "2", "--observe", "command", "planned_velocity", "--out", str(out),
+        "--specialist-trials", "2", "--observe", "command", "planned_velocity",
+        "--slow-down-before-change", "--out", str(out),
     ]  # fmt: skip
     done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
@@ -377,6 +379,10 @@ def test_the_track_library_s_preset_specialist_walks_on_its_own_walker_settings(
             figures
         )
     assert result["observe"] == ["command", "planned_velocity"]
+    assert result["slow_down_before_change"] is True
+    learner = out.parent / "track_library_runs" / "ars_library_seed0.ars.yml"
+    (entry,) = yaml.safe_load(learner.read_text()).values()
+    assert entry["env_kwargs"]["walker_overrides"] == {"slow_down_before_change": True}
 
 
 def test_track_library_switch_points_read_the_forward_command_of_a_switch() -> None:
