@@ -33,9 +33,16 @@ __all__ = ["RunDir"]
 
 @dataclass(frozen=True)
 class RunDir:
-    """The files of one run, under ``path``."""
+    """The files of one run, under ``path`` (a `Path` or a string)."""
 
     path: Path
+
+    def __post_init__(self) -> None:
+        path: object = self.path
+        if isinstance(path, str):  # (a string path from a caller's script)
+            object.__setattr__(self, "path", Path(path))
+        elif not isinstance(path, Path):
+            raise QuadGaitError(f"a run directory is a path or a string, got {path!r}")
 
     @property
     def config_path(self) -> Path:

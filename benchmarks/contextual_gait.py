@@ -50,6 +50,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import multiprocessing
 import time
 from pathlib import Path
 from typing import Any
@@ -203,9 +204,33 @@ def learning_steps(remaining: int, every: int, episode_steps: int) -> int:
     return max(best, 100)
 
 
-def evaluate(policy: Policy, env_id: str, seeds: list[int], steps: int) -> dict[str, Any]:
-    """The policy's figures over ``seeds``: each metric's mean and 95 % interval."""
-    episodes = [run_episode(policy, env_id, seed, steps) for seed in seeds]
+#: The policy the forked evaluation workers play (`evaluate` with processes > 1): set before the
+#: workers fork, so that a policy need not pickle (its ``act`` is often a closure).
+_EVALUATED: Policy | None = None
+
+
+def _held_out_episode(env_id: str, seed: int, steps: int) -> tuple[dict[str, float], Any]:
+    assert _EVALUATED is not None
+    return run_episode(_EVALUATED, env_id, seed, steps)
+
+
+def evaluate(
+    policy: Policy, env_id: str, seeds: list[int], steps: int, processes: int = 1
+) -> dict[str, Any]:
+    """The policy's figures over ``seeds``: each metric's mean and 95 % interval. With
+    ``processes`` > 1 the episodes run in that many forked workers (each episode alone in
+    its env, from its seed: the figures are the same as in one process)."""
+    global _EVALUATED
+    if processes > 1 and len(seeds) > 1:
+        _EVALUATED = policy
+        try:
+            context = multiprocessing.get_context("fork")
+            with context.Pool(min(processes, len(seeds))) as pool:
+                episodes = pool.starmap(_held_out_episode, [(env_id, s, steps) for s in seeds])
+        finally:
+            _EVALUATED = None
+    else:
+        episodes = [run_episode(policy, env_id, seed, steps) for seed in seeds]
     runs = [metrics for metrics, _ in episodes]
     returns = aggregate([r["episode_return"] for r in runs])
     # Where the return is made and lost: the mean reward per step under each kind of command.

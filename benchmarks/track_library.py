@@ -277,7 +277,9 @@ def main() -> None:
     parser.add_argument("--train-seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--seeds", type=int, default=20, help="held-out whole programs")
     parser.add_argument("--seed-base", type=int, default=100)
-    parser.add_argument("--processes", type=int, default=2, help="for the searches' episodes")
+    parser.add_argument(
+        "--processes", type=int, default=2, help="for the searches' and evaluations' episodes"
+    )
     parser.add_argument(
         "--command-ranges", type=json.loads, default=WIDENED,
         help=f"JSON: Track's command ranges over the defaults (default {json.dumps(WIDENED)})",
@@ -430,7 +432,7 @@ def main() -> None:
         "methods": {},
     }
     for name, (policy, cost) in policies.items():
-        figures = evaluate(policy, ENV_ID, held_out, steps)
+        figures = evaluate(policy, ENV_ID, held_out, steps, args.processes)
         figures["env_steps"] = cost
         results["methods"][name] = figures
         print(f"{name:<20} {figures['return_mean']:8.1f} ± {figures['return_ci95']:.1f}, falls "

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import pytest
 import yaml
 
@@ -439,3 +440,22 @@ def test_on_a_widened_track_the_fast_commands_are_those_above_vx_mps() -> None:
             kinds.append(fast)
     env.close()
     assert any(kinds) and not all(kinds) and len(seen) >= 4
+
+
+def test_an_evaluation_in_forked_workers_gives_the_figures_of_one_process() -> None:
+    """`contextual_gait.evaluate` with processes > 1: the same figures, episode for episode, as
+    in one process, for a policy whose ``act`` is a closure (it is not pickled)."""
+    from agents.evaluation import Policy
+
+    contextual_gait = _benchmark("contextual_gait")
+    kwargs = {"action_mode": "gait", "preset": "trot", "gait_fields": ["beta"]}
+    weights = np.random.default_rng(0).normal(0.0, 1.0, 64)
+
+    def act(obs: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
+        return np.tanh(np.array([weights[: len(obs)] @ obs]), dtype=np.float32)
+
+    policy = Policy("closure", "scripted", kwargs, act)
+    one = contextual_gait.evaluate(policy, "QuadGait-Track-v0", [3, 4, 5], 30)
+    forked = contextual_gait.evaluate(policy, "QuadGait-Track-v0", [3, 4, 5], 30, processes=2)
+    assert forked == one
+    assert len(set(one["returns"])) == 3

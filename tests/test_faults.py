@@ -149,6 +149,10 @@ def test_truncated_or_foreign_files_give_an_error_naming_them(tmp_path: Path) ->
     (run / "config.json").write_text("[1, 2]")
     with pytest.raises(QuadGaitError, match=r"config\.json must hold a JSON object"):
         RunDir(run).config()
+    with pytest.raises(QuadGaitError, match=r"config\.json must hold a JSON object"):
+        RunDir(str(run)).config()  # a string path reads the same files
+    with pytest.raises(QuadGaitError, match=r"a run directory is a path or a string, got 3"):
+        RunDir(3)  # type: ignore[arg-type]
     command = [*TRAIN, "--method", "ppo", "--out", str(run)]
     out = subprocess.run(command, env=ENV, capture_output=True, text=True, timeout=120)
     assert out.returncode == 2 and "config.json" in out.stderr
