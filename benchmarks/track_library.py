@@ -6,7 +6,7 @@ record_trot`` 30-40 minutes from nothing; ``--smoke`` in CI).
 
     python benchmarks/track_library.py [--fixed-run DIR] [--specialist-run DIR]
         [--specialist-preset NAME [--specialist-steps N] [--specialist-trials N]]
-        [--observe command planned_velocity] [--slow-down-before-change]
+        [--observe command planned_velocity] [--slow-down-before-change] [--eval-episodes 4]
         [--command-ranges JSON] [--trials 20] [--budget STEPS] [--train-seeds 0 1 2]
         [--seeds 20] [--seed-base 100] [--processes 2] [--smoke] [--out FILE]
 
@@ -35,7 +35,8 @@ and that Track widened to fast commands of 0.15-0.25 m/s (``--command-ranges``, 
    on the rest) over the two-gait library action
    (``gait_library``: the specialist, then the fixed gait; a fresh policy acts 0, the fixed
    gait's bin), ``--budget`` env steps each (default the specialist's search's, its
-   evaluations on the searches' training episodes included; the best evaluated policy kept),
+   evaluations included: ``--eval-episodes`` training programs each, default the searches'
+   `SEARCH_EPISODES`, on which the best evaluated policy is kept),
    once per training seed of ``--train-seeds``: whether learning finds the switch is measured
    over training runs, not one draw. ``--observe`` names its observation entries (default the
    command; ``planned_velocity`` adds the walker's planned twist, which tells a policy that
@@ -275,6 +276,10 @@ def main() -> None:
         "specialist's search's)",
     )  # fmt: skip
     parser.add_argument("--train-seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument(
+        "--eval-episodes", type=int, default=None, help="training programs of each "
+        f"learner's evaluation, on which it keeps its best policy (default {SEARCH_EPISODES})",
+    )  # fmt: skip
     parser.add_argument("--seeds", type=int, default=20, help="held-out whole programs")
     parser.add_argument("--seed-base", type=int, default=100)
     parser.add_argument(
@@ -294,10 +299,15 @@ def main() -> None:
         args.fixed_budget, args.trials, args.seeds = 160, 2, 2
         args.train_seeds = args.train_seeds[:1]
         steps, episodes = 40, 1
-    if min(args.trials, args.seeds, args.processes) < 1 or args.seed_base < 0:
-        parser.error("--trials, --seeds and --processes must be >= 1, --seed-base >= 0")
-    if args.budget is not None and args.budget < 2 * steps * episodes:
-        parser.error(f"--budget must leave room for two evaluations: >= {2 * steps * episodes}")
+    if args.eval_episodes is None:
+        args.eval_episodes = 1 if args.smoke else SEARCH_EPISODES
+    if min(args.trials, args.seeds, args.processes, args.eval_episodes) < 1 or args.seed_base < 0:
+        parser.error(
+            "--trials, --seeds, --processes and --eval-episodes must be >= 1, --seed-base >= 0"
+        )
+    evaluation = steps * args.eval_episodes
+    if args.budget is not None and args.budget < 2 * evaluation:
+        parser.error(f"--budget must leave room for two evaluations: >= {2 * evaluation}")
     check_specialist(parser, args)
     ranges: dict[str, Any] = args.command_ranges
     parsed = check_command_ranges(parser, ranges)
@@ -349,8 +359,8 @@ def main() -> None:
     for seed in args.train_seeds:
         name = f"ars_library_seed{seed}"
         learners[name] = train_learner(
-            gaits, ranges, budget, steps, episodes, folder / name, seed, args.smoke, args.observe,
-            args.slow_down_before_change,
+            gaits, ranges, budget, steps, args.eval_episodes, folder / name, seed, args.smoke,
+            args.observe, args.slow_down_before_change,
         )  # fmt: skip
     # What a learner cost in all: its gaits' searches and its own steps. The fixed gaits given
     # as much: the whole widened program's search from the fixed gait, and from the specialist
@@ -417,6 +427,7 @@ def main() -> None:
         "specialist_preset": args.specialist_preset,
         "observe": args.observe,
         "slow_down_before_change": args.slow_down_before_change,
+        "eval_episodes": args.eval_episodes,
         "gaits": {
             "fixed": fixed,
             "specialist": specialist,

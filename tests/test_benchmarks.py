@@ -325,6 +325,8 @@ def test_the_track_library_refuses_bad_arguments_before_any_search(tmp_path: Pat
         (["--command-ranges", '{"fast_mps": -1}'], "fast_mps"),
         (["--train-seeds", "1", "1"], "--train-seeds"),
         (["--budget", "10"], "--budget"),
+        (["--eval-episodes", "0"], "--eval-episodes must be >= 1"),
+        (["--eval-episodes", "30", "--budget", "2000"], "room for two evaluations: >= 2400"),
         (["--specialist-steps", "5"], "go with --specialist-preset"),
         (["--specialist-trials", "5"], "go with --specialist-preset"),
         (["--specialist-preset", "record_trot", "--specialist-trials", "-2"], ">= 0, got -2"),
