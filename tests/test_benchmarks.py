@@ -48,6 +48,7 @@ KEYS = {
     "trot_starts.py": {"robot", "seeds", "friction_range", "cases"},
     "track_oracle.py": {"fixed_params", "kinds", "oracle"},
     "track_library.py": {"gaits", "switch_points", "methods", "fixed_full_budget"},
+    "gait_drift.py": {"library", "speed_mps", "cases"},
 }
 
 #: Benchmarks run once more on the second robot.

@@ -1,0 +1,154 @@
+"""Lateral drift and yaw of a gait walking straight: alone, and after taking over from another.
+
+    python benchmarks/gait_drift.py [--library FILE] [--speed 0.08] [--reps 4] [--warm-up 5]
+        [--seconds 2.5] [--smoke] [--out FILE]
+
+Why a gait library's switch tracks y and ω over a cycle worse than the fixed trot
+(`track_library.py`): the two gaits of a ``track_library`` result file (``--library``, default
+`benchmarks/results/track_library_slow_eval12_150k.json`: ``fixed`` on the trot's walker,
+``specialist`` on its own walker settings) walk ``--speed`` m/s straight ahead in `WalkerSim`
+(the walker alone on the simulated robot, no env). After ``--warm-up`` seconds on the fixed gait
+(plus 0.13 s per repetition, so that the change falls at another phase each time) the
+specialist takes over (`Walker.set_params` with its settings); over the ``--seconds`` after
+that instant: the rms of the trunk's lateral velocity (heading frame) and of its yaw rate,
+each averaged over 0.5 s windows (about the cycle window of Track's tracking terms). Cases:
+``fixed`` (no change), ``specialist`` (alone from the start), ``takes_over``, and the take-over
+with one part of the specialist replaced by the fixed gait's: its neutral stance, its β and
+cycle time, its trunk pose (height and pitch), or its walker settings. Writes ``FILE``
+(default ``runs/benchmarks/gait_drift.json``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
+from quadgait_env.gait.params import GaitParams
+from quadgait_env.gait.walker_types import WalkerConfig
+from quadgait_env.io import write_json_atomic
+from quadgait_env.presets import load_gait_presets
+
+#: The library gaits' base preset (`track_library.FIXED_PRESET`).
+BASE_PRESET = "trot"
+#: The window over which velocities are averaged, s.
+WINDOW_S = 0.5
+#: The parts of the specialist the take-over cases replace by the fixed gait's.
+PARTS = {
+    "fixed_stance": (
+        "neutral_front_x_m",
+        "neutral_hind_x_m",
+        "neutral_front_y_m",
+        "neutral_hind_y_m",
+    ),
+    "fixed_beta_cycle": ("beta", "cycle_time_s"),
+    "fixed_pose": ("body_height_m", "body_pitch_rad"),
+}
+DEFAULT_LIBRARY = (
+    Path(__file__).resolve().parent / "results" / "track_library_slow_eval12_150k.json"
+)
+
+
+def library_gaits(path: Path) -> dict[str, tuple[GaitParams, WalkerConfig]]:
+    """The ``fixed`` and ``specialist`` gaits of a track_library result, each on its walker."""
+    try:
+        gaits = json.loads(path.read_text())["gaits"]
+        fixed, specialist = dict(gaits["fixed"]), dict(gaits["specialist"])
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise SystemExit(f"--library {path}: not a track_library result file ({err})") from err
+    base = load_gait_presets("ers210")[BASE_PRESET]
+    settings = specialist.pop("walker", {})
+    specialist = {k: tuple(v) if isinstance(v, list) else v for k, v in specialist.items()}
+    return {
+        "fixed": (base.params.replace(**fixed), base.walker),
+        "specialist": (base.params.replace(**specialist), base.walker.updated(settings)),
+    }
+
+
+def drift(
+    start: tuple[GaitParams, WalkerConfig],
+    then: tuple[GaitParams, WalkerConfig] | None,
+    speed: float,
+    change_s: float,
+    seconds: float,
+    dt: float,
+) -> tuple[float, float]:
+    """The windowed lateral velocity and yaw rate rms over ``seconds`` after ``change_s``, on
+    ``start``'s gait, ``then``'s from ``change_s`` (None: no change)."""
+    sim = WalkerSim(start[0], WalkerSimOptions(walker=start[1]))
+    sim.walker.request(velocity=(speed, 0.0, 0.0))
+    ticks, changed = round((change_s + seconds) / dt), round(change_s / dt)
+    positions, yaws = np.zeros((ticks, 2)), np.zeros(ticks)
+    for k in range(ticks):
+        if then is not None and k == changed:
+            sim.walker.set_params(*then)
+        sim.tick()
+        positions[k], yaws[k] = sim.sim.torso_position()[:2], sim.sim.torso_yaw()
+    yaws = np.unwrap(yaws)
+    w = round(WINDOW_S / dt)
+    lateral, turning = [], []
+    for i in range(changed, ticks - w):
+        dx, dy = (positions[i + w] - positions[i]).tolist()
+        heading = float(yaws[i])
+        lateral.append((-math.sin(heading) * dx + math.cos(heading) * dy) / WINDOW_S)
+        turning.append(float(yaws[i + w] - yaws[i]) / WINDOW_S)
+    return float(np.sqrt(np.mean(np.square(lateral)))), float(np.sqrt(np.mean(np.square(turning))))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--library", type=Path, default=DEFAULT_LIBRARY)
+    parser.add_argument("--speed", type=float, default=0.08, help="forward, m/s")
+    parser.add_argument("--reps", type=int, default=4)
+    parser.add_argument("--warm-up", type=float, default=5.0, help="s on the fixed gait")
+    parser.add_argument("--seconds", type=float, default=2.5, help="measured after the change")
+    parser.add_argument("--smoke", action="store_true", help="seconds: one short repetition")
+    parser.add_argument("--out", type=Path, default=Path("runs/benchmarks/gait_drift.json"))
+    args = parser.parse_args()
+    if args.smoke:
+        args.reps, args.warm_up, args.seconds = 1, 0.3, 0.8
+    if args.reps < 1 or args.warm_up < 0.0 or args.seconds <= WINDOW_S:
+        parser.error(f"--reps must be >= 1, --warm-up >= 0, --seconds > {WINDOW_S}")
+    if not 0.0 < args.speed <= 0.35:
+        parser.error(f"--speed must be in (0, 0.35] m/s, got {args.speed}")
+    gaits = library_gaits(args.library)
+    fixed, (specialist, settings) = gaits["fixed"], gaits["specialist"]
+    cases: dict[str, tuple[tuple[GaitParams, WalkerConfig], Any]] = {
+        "fixed": (fixed, None),
+        "specialist": ((specialist, settings), None),
+        "takes_over": (fixed, (specialist, settings)),
+        **{
+            name: (fixed, (specialist.replace(**{f: getattr(fixed[0], f) for f in part}), settings))
+            for name, part in PARTS.items()
+        },
+        "fixed_settings": (fixed, (specialist, fixed[1])),
+    }
+    dt = WalkerSimOptions().control_dt_s
+    results: dict[str, Any] = {
+        "library": str(args.library),
+        "speed_mps": args.speed,
+        "window_s": WINDOW_S,
+        "reps": args.reps,
+        "cases": {},
+    }
+    for name, (start, then) in cases.items():
+        runs = [
+            drift(start, then, args.speed, args.warm_up + 0.13 * rep, args.seconds, dt)
+            for rep in range(args.reps)
+        ]
+        lateral, turning = np.mean(runs, axis=0).tolist()
+        results["cases"][name] = {"lateral_mps_rms": lateral, "yaw_rate_rms": turning}
+        print(f"{name:<17} lateral {lateral:.4f} m/s  yaw rate {turning:.3f} rad/s", flush=True)
+    write_json_atomic(args.out, results)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
