@@ -59,7 +59,7 @@ class PendingGait:
         """True when ``params`` on ``config`` is this change."""
         return params == self.params and config == self.config
 
-    def scale(self, twist: npt.ArrayLike, request: FloatArray) -> float:
+    def scale(self, twist: npt.ArrayLike, request: npt.ArrayLike) -> float:
         """The factor (<= 1) by which ``twist`` must shrink for this gait, as in force for the
         request ``request`` (the walker's schedule), to walk it."""
         timed = gait_in_force(request, self.params, self._limit, self.config)
@@ -103,7 +103,7 @@ class GaitChange:
             return True
         return False
 
-    def scale(self, twist: npt.ArrayLike, params: GaitParams, request: FloatArray) -> float:
+    def scale(self, twist: npt.ArrayLike, params: GaitParams, request: npt.ArrayLike) -> float:
         """The factor (<= 1) by which ``twist`` must shrink for the gait in force (``params``),
         the one before it and a change held back to walk it (``request``: the walker's)."""
         scale = self._limit.scale(twist, params)

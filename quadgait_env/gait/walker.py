@@ -253,7 +253,7 @@ class Walker:
         (`quadgait_env.gait.speed_limit`); during a change with ``speed_up_after_change``, the
         slower of the gait's and the one before it (at the new gait's neutral stance); with a
         change held back (``slow_down_before_change``), the slower of the gait's and its."""
-        return self._changes.scale(twist, self.params, np.asarray(twist, dtype=np.float64))
+        return self._changes.scale(twist, self.params, twist)  # (a twist is its own request)
 
     def max_velocity(self) -> FloatArray:
         """(3,) the largest ``(vx, vy, ω)`` the current gait walks, each on its own, m/s, rad/s
