@@ -351,17 +351,18 @@ class Walker:
         changes = self._changes
         if changes.through(t):  # (speed_up_after_change: the new gait's speed from now)
             self._follow_gait()
-        if changes.pending is not None:  # (slow_down_before_change)
-            request = np.zeros(3) if self._requested is None else self._requested
-            ready = changes.ready(self.planned_velocity(), request)
-            if ready is not None:
-                self._change(ready.params, ready.config)
         clock = self._clock
         clock.advance(t)
         psi = clock.leg_phases()
         may_lift = 1.0 - clock.beta(t) >= self.config.min_swing_fraction
         self._legs.step(t, psi, may_lift, self._plan_swing)
-        return self._output(psi, dt)
+        out = self._output(psi, dt)
+        if changes.pending is not None:  # (slow_down_before_change: made after the tick, as
+            request = np.zeros(3) if self._requested is None else self._requested  # set_params)
+            ready = changes.ready(self.planned_velocity(), request)
+            if ready is not None:
+                self._change(ready.params, ready.config)
+        return out
 
     def _plan_swing(self, i: int, frac: float) -> AirPath:
         """Leg ``i``'s air path at lift-off; ``frac`` is how far into its cycle it already is."""
