@@ -10,7 +10,9 @@ residual on Track's command, uniform in [-1, 1] (± the body path's largest twis
 probability 1/4, a random corner of that box. Track's own episodes (30 s, commands held 1.5–4 s)
 run back to back from seed 0 until the simulated time is spent. Reported per preset: episodes,
 falls (Track's fall band), the simulated time to each fall and the share of joint-ticks the
-servo-rate limit clipped. The seed's promise is that any request sequence is safe: 0 falls.
+servo-rate limit clipped, and the mean β of the gait in force (which a walker that holds changes
+back, ``slow_down_before_change``, shifts). The seed's promise is that any request sequence is
+safe: 0 falls.
 
 ``--gait-scale S`` adds the gait to the adversary (``action_mode="full"``): the residual gait
 action (Track's six gait fields around the preset) is uniform in [-S, S], a quarter of the
@@ -75,6 +77,8 @@ def adversarial(
     budget_s, spent_s, episodes = 60.0 * minutes, 0.0, 0
     falls: list[dict[str, float]] = []
     limited = ticks = 0
+    betas: list[float] = []
+    walker = env.unwrapped.walker  # type: ignore[attr-defined]
     while spent_s < budget_s:
         env.reset(seed=seed + episodes)
         episodes += 1
@@ -86,12 +90,12 @@ def adversarial(
                 step_gait = _draw(rng, n_gait, gait_scale)  # type: ignore[arg-type]
             action = np.concatenate([step_gait, _draw(rng, 3, 1.0)])
             _, _, terminated, truncated, info = env.step(action.astype(np.float32))
+            betas.append(walker.params.beta)
             t = float(info["t"])
             done = terminated or truncated or spent_s + t >= budget_s
             if info["fell"]:
                 falls.append({"episode_seed": seed + episodes - 1, "t_s": t})
                 done = True
-        walker = env.unwrapped.walker  # type: ignore[attr-defined]
         limited += walker.counters.rate_limited
         ticks += round(t / env.unwrapped.config.control_dt_s)  # type: ignore[attr-defined]
         spent_s += t
@@ -103,6 +107,7 @@ def adversarial(
         "falls": len(falls),
         "fall_events": falls,
         "rate_limited_share": limited / max(12 * ticks, 1),
+        "beta_in_force_mean": float(np.mean(betas)),
     }
 
 
@@ -164,7 +169,7 @@ def main() -> None:
         print(
             f"{name:<11} {r['simulated_s'] / 60:.1f} simulated min, {r['episodes']} episodes:"
             f" {r['falls']} falls; rate-limited {100 * r['rate_limited_share']:.1f} % of"
-            " joint-ticks"
+            f" joint-ticks; β in force {r['beta_in_force_mean']:.3f} on average"
         )
     results["wall_s"] = time.perf_counter() - wall
     write_json_atomic(args.out, results)
