@@ -116,7 +116,9 @@ class WalkerConfig:
             in force walking the path down to it (`gait.change`; `Walker.pending_params`).
             Without it, the new gait's legs walk the faster path until it has slowed (a slow
             trot taken at the end of a 0.25 m/s command tipped the ERS-210 within a second).
-            Off by default.
+            Off by default: it is for deliberate switches; a gait changed at random every agent
+            step has its slow gaits held back and replaced, and walks the fast ones
+            (`benchmarks/adversarial.py`).
         lift_at_reset: at a reset (standing on the neutral stance) a leg whose phase lies in the
             first half of its air window is due in the air: when it is the only one it lifts
             off at the first tick, three feet staying down (the seed's crawl starts with LF at
