@@ -278,12 +278,12 @@ class Walker:
         config = self.config if settings is None else settings
         if config is not self.config and config != self.config:
             self.config.check_switch(config)  # (the walker unchanged when it raises)
-        request = np.zeros(3) if self._requested is None else self._requested
-        if self.config.slow_down_before_change and self._changes.hold(
-            params, config, (self._base, self.config), self.planned_velocity(), request
-        ):
-            self._follow_gait()  # (at the slower speed of the change held back, or back)
-            return
+        if self.config.slow_down_before_change:
+            request = np.zeros(3) if self._requested is None else self._requested
+            now = (self._base, self.config)
+            if self._changes.hold(params, config, now, self.planned_velocity(), request):
+                self._follow_gait()  # (at the slower speed of the change held back, or back)
+                return
         self._change(params, config)
 
     def _change(self, params: GaitParams, config: WalkerConfig) -> None:
