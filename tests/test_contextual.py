@@ -249,13 +249,16 @@ def test_a_library_gait_brings_its_walker_settings_and_a_reset_restores_the_env_
     assert plain.unwrapped.actions.library_settings == ()
 
 
-def test_a_library_switch_to_a_slower_gait_waits_for_the_trunk_with_slow_down_before_change() -> (
-    None
-):
+@pytest.mark.parametrize("decision", ["fixed", "cycle"])
+def test_a_library_switch_to_a_slower_gait_waits_for_the_trunk_with_slow_down_before_change(
+    decision: str,
+) -> None:
     """The widened Track's command switch (`benchmarks/track_library.py`: the record on its own
     walker for fast commands, the trot otherwise) chooses the trot while the trunk still walks
     a fast command; with `slow_down_before_change` the record walks the trunk down to the trot's
-    speed first, and the trot takes over, with the env's walker settings, once it walks it."""
+    speed first, and the trot takes over, with the env's walker settings, once it walks it
+    (with ``decision="cycle"`` too: a cycle's later sub-steps do not bring the settings
+    early)."""
     record = load_gait_presets("ers210")["record_trot"]
     fast = {**record.params.to_dict(), "walker": {"air_path": "held", "swing_speed_margin": 1.185}}
     env = gym.make(
@@ -265,9 +268,11 @@ def test_a_library_switch_to_a_slower_gait_waits_for_the_trunk_with_slow_down_be
         command_ranges={"fast_mps": 0.25},
         observation_entries=["command"],
         walker_overrides={"slow_down_before_change": True},
+        decision=decision,
     )
     u = env.unwrapped
     own, trot = u.walker.config, load_gait_presets()["trot"].params
+    fast_settings = own.updated(fast["walker"])
     trot_max = float(Walker(params=trot, config=own).max_velocity()[0])
     vx = u.observation_structure["command"][0]
     obs, _ = env.reset(seed=100)
@@ -279,6 +284,7 @@ def test_a_library_switch_to_a_slower_gait_waits_for_the_trunk_with_slow_down_be
         if u.walker.pending_params is not None:  # the trot asked for, the record in force
             held += 1
             assert u.walker.pending_params == trot and u.walker.params == record.params
+            assert u.walker.config == fast_settings
             assert float(u.walker.planned_velocity()[0]) > trot_max
         elif u.walker.params == trot:
             assert u.walker.config == own

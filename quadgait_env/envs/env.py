@@ -243,7 +243,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         for k, ticks in enumerate(self._tick_plan()):
             if k > 0:  # the same action, the task's command of the moment
                 command = task.command(sim, self._episode_t)
-                self.controller.apply(dataclasses.replace(decoded, gait=None), command)
+                self.controller.apply(dataclasses.replace(decoded, gait=None, walker=None), command)
             state = self._run(ticks, decoded.rate if k == 0 else 0.0)
             for name, value in weighted_terms(task.terms, task.weights, state, command).items():
                 terms[name] = terms.get(name, 0.0) + value
