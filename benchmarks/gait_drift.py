@@ -54,6 +54,13 @@ DEFAULT_LIBRARY = (
 )
 
 
+def _shown(path: Path) -> str:
+    """``path`` relative to the repository when it lies in it (a result file is machine-free)."""
+    root = DEFAULT_LIBRARY.parents[2]
+    resolved = path.resolve()
+    return str(resolved.relative_to(root)) if resolved.is_relative_to(root) else str(path)
+
+
 def library_gaits(path: Path) -> dict[str, tuple[GaitParams, WalkerConfig]]:
     """The ``fixed`` and ``specialist`` gaits of a track_library result, each on its walker."""
     try:
@@ -132,7 +139,7 @@ def main() -> None:
     }
     dt = WalkerSimOptions().control_dt_s
     results: dict[str, Any] = {
-        "library": str(args.library),
+        "library": _shown(args.library),
         "speed_mps": args.speed,
         "window_s": WINDOW_S,
         "reps": args.reps,
