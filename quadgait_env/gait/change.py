@@ -9,8 +9,9 @@ command at 0.25 m/s tipped the ERS-210 within a second, `benchmarks/track_librar
 
 With `WalkerConfig.slow_down_before_change` such a change waits: the walker re-plans its request
 at the new gait's speed, the gait in force walks the body path down to it (it walks every twist
-below its own limit), and the change is made at the first tick at which the planned twist is one
-the new gait walks, with its walker settings if it brought any. A change to a gait that walks
+below its own limit), and the change is made after the first tick at which the planned twist is
+one the new gait walks (as a `Walker.set_params` between ticks), with its walker settings if it
+brought any. A change to a gait that walks
 the planned twist, or back to the gait in force, is made at once, as without the setting.
 """
 
@@ -65,7 +66,7 @@ class PendingGait:
         timed = gait_in_force(request, self.params, self._limit, self.config)
         return self._limit.scale(twist, timed)
 
-    def walks(self, twist: npt.ArrayLike, request: FloatArray) -> bool:
+    def walks(self, twist: npt.ArrayLike, request: npt.ArrayLike) -> bool:
         """True when this gait walks ``twist`` (body frame) as it is."""
         return self.scale(twist, request) >= 1.0 - WALKS_TOLERANCE
 

@@ -279,12 +279,15 @@ class Walker:
         if config is not self.config and config != self.config:
             self.config.check_switch(config)  # (the walker unchanged when it raises)
         if self.config.slow_down_before_change:
-            request = np.zeros(3) if self._requested is None else self._requested
-            now = (self._base, self.config)
-            if self._changes.hold(params, config, now, self.planned_velocity(), request):
+            now, planned = (self._base, self.config), self.planned_velocity()
+            if self._changes.hold(params, config, now, planned, self._request_now()):
                 self._follow_gait()  # (at the slower speed of the change held back, or back)
                 return
         self._change(params, config)
+
+    def _request_now(self) -> FloatArray:
+        """The twist last requested (zero before any, and after a pose request)."""
+        return np.zeros(3) if self._requested is None else self._requested
 
     def _change(self, params: GaitParams, config: WalkerConfig) -> None:
         """The gait change of `set_params`, made now."""
@@ -292,8 +295,7 @@ class Walker:
             self.set_settings(config)
         self._base = params
         self._speed_limit.update(params)
-        request = np.zeros(3) if self._requested is None else self._requested
-        timed = gait_in_force(request, params, self._speed_limit, config)
+        timed = gait_in_force(self._request_now(), params, self._speed_limit, config)
         if timed == self.params:
             return
         retarget = self.config.retarget_swing  # (then swings re-plan once, after the path)
@@ -358,8 +360,7 @@ class Walker:
         self._legs.step(t, psi, may_lift, self._plan_swing)
         out = self._output(psi, dt)
         if changes.pending is not None:  # (slow_down_before_change: made after the tick, as
-            request = np.zeros(3) if self._requested is None else self._requested  # set_params)
-            ready = changes.ready(self.planned_velocity(), request)
+            ready = changes.ready(self.planned_velocity(), self._request_now())  # set_params)
             if ready is not None:
                 self._change(ready.params, ready.config)
         return out

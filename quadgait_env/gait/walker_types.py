@@ -176,8 +176,14 @@ class WalkerConfig:
         check_in_range("swing_speed_margin", self.swing_speed_margin, 0.05, 5.0)
         check_choice("walker schedule", self.schedule, ("fixed", "seed"))
         check_choice("air path", self.air_path, AIR_PATHS)
-        flags = ("retarget_swing", "lift_at_reset", "land_at_servos", "speed_up_after_change")
-        for name in (*flags, "slow_down_before_change", "ball_foot_rolling"):
+        for name in (
+            "retarget_swing",
+            "lift_at_reset",
+            "land_at_servos",
+            "speed_up_after_change",
+            "slow_down_before_change",
+            "ball_foot_rolling",
+        ):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(f"{name} must be True or False, got {getattr(self, name)!r}")
         check_in_range("retarget_until", self.retarget_until, 0.0, 1.0)
