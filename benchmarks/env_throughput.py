@@ -7,8 +7,9 @@ steps per second (agent steps x ticks x substeps) are compared with
 
 - ``ratio``: a raw ``mj_step`` loop on the same model with constant controls, the robot standing
   as the env leaves it after a reset (the issue's definition);
-- ``ratio_vs_replay``: a raw loop replaying the controls the env produced, so the robot walks as
-  it did in the env: the same physics, none of the env's or the walker's Python.
+- ``ratio_vs_replay``: a raw loop replaying the controls the env produced, each episode from the
+  state its reset left, so the robot walks as it did in the env (checked: it ends each episode
+  where the env's did): the same physics, none of the env's or the walker's Python.
 
 Gymnasium's Ant-v5 (no controller at all) is measured the same way for reference. And, inside
 the env's own steps, the time of the physics (the simulated robot's ``step``) apart from the
@@ -20,6 +21,7 @@ from __future__ import annotations
 import argparse
 import collections
 import copy
+import dataclasses
 import math
 import statistics
 import time
@@ -45,14 +47,33 @@ def raw_rate(model: Any, data: Any, steps: int) -> float:
     return steps / (time.perf_counter() - start)
 
 
-def replay_rate(model: Any, data: Any, controls: list[np.ndarray], substeps: int) -> float:
-    """Physics steps per second of a bare loop replaying recorded controls."""
-    data = copy.copy(data)
-    start = time.perf_counter()
-    for ctrl in controls:
-        data.ctrl[:] = ctrl
-        mujoco.mj_step(model, data, substeps)
-    return len(controls) * substeps / (time.perf_counter() - start)
+@dataclasses.dataclass
+class Episode:
+    """One episode of an env run as a raw loop replays it: the state its reset left, the
+    controls of each control tick, and the joint positions the env's robot ended it with."""
+
+    start: Any
+    controls: list[np.ndarray] = dataclasses.field(default_factory=list)
+    end_qpos: np.ndarray | None = None
+
+
+def replay_rate(model: Any, episodes: list[Episode], substeps: int) -> float:
+    """Physics steps per second of a bare loop replaying recorded controls: each episode from
+    the state its reset left (restoring it is not timed, as the env's resets are not). Raises
+    if the replayed robot does not end an episode where the env's did: a replay that walked
+    another way would time other physics."""
+    elapsed, count = 0.0, 0
+    for episode in episodes:
+        data = copy.copy(episode.start)
+        start = time.perf_counter()
+        for ctrl in episode.controls:
+            data.ctrl[:] = ctrl
+            mujoco.mj_step(model, data, substeps)
+        elapsed += time.perf_counter() - start
+        count += len(episode.controls) * substeps
+        if not np.array_equal(data.qpos, episode.end_qpos):
+            raise RuntimeError("the replay left the env's trajectory; the replay rate is void")
+    return count / elapsed
 
 
 def env_rate(
@@ -162,12 +183,10 @@ def timed_parts(
     return {label: 1e6 * t / steps for label, t in spent.items()}, 1e6 * total / steps
 
 
-def record_controls(env: gym.Env, steps: int, policy: str) -> tuple[Any, list[np.ndarray]]:
-    """The state after a reset, and the controls of each control tick of a run."""
+def record_controls(env: gym.Env, steps: int, policy: str) -> list[Episode]:
+    """The episodes of a run of ``steps`` agent steps (`Episode`), each from its reset."""
     unwrapped: Any = env.unwrapped
-    env.reset(seed=0)
-    start = copy.copy(unwrapped.data)
-    controls: list[np.ndarray] = []
+    episodes: list[Episode] = []
     substeps = unwrapped.loop.n_substeps
     count = 0
 
@@ -175,15 +194,33 @@ def record_controls(env: gym.Env, steps: int, policy: str) -> tuple[Any, list[np
         # The controls are held over a tick's substeps: keep them once per tick.
         nonlocal count
         if count % substeps == 0:
-            controls.append(sim.data.ctrl.copy())
+            episodes[-1].controls.append(sim.data.ctrl.copy())
         count += 1
 
+    def end_episode() -> None:
+        if episodes:
+            episodes[-1].end_qpos = unwrapped.data.qpos.copy()
+
+    inner_reset = env.reset
+
+    def reset(*args: Any, **kwargs: Any) -> Any:
+        nonlocal count
+        end_episode()
+        try:
+            return inner_reset(*args, **kwargs)
+        finally:
+            episodes.append(Episode(copy.copy(unwrapped.data)))
+            count = 0
+
+    env.reset = reset  # type: ignore[method-assign]
     unwrapped.on_substep = after_physics_step
     try:
         env_rate(env, steps, policy, 1)
+        end_episode()
     finally:
         unwrapped.on_substep = None
-    return start, controls
+        del env.reset
+    return [episode for episode in episodes if episode.controls]
 
 
 def _vec_rate(venv: Any, steps: int) -> float:
@@ -319,12 +356,12 @@ def main() -> None:
         model = unwrapped.model
         env.reset(seed=0)
         standing = copy.copy(unwrapped.data)
-        start, controls = record_controls(env, args.steps, policy) if ours else (None, [])
+        episodes = record_controls(env, args.steps, policy) if ours else []
         rows = []
         for _ in range(args.repeats):
             inside = env_rate(env, args.steps, policy, per_step)
             raw = raw_rate(model, standing, args.steps * per_step // 4)
-            replay = replay_rate(model, start, controls, unwrapped.loop.n_substeps) if ours else raw
+            replay = replay_rate(model, episodes, unwrapped.loop.n_substeps) if ours else raw
             rows.append((raw, replay, inside))
         raw, replay, inside = (statistics.median(col) for col in zip(*rows, strict=True))
         physics_us, rest_us = step_split(env, args.steps, policy) if ours else (math.nan,) * 2

@@ -138,6 +138,27 @@ def test_the_step_profile_times_the_walker_s_parts_inside_env_steps() -> None:
     env.close()
 
 
+def test_the_replay_walks_each_episode_as_the_env_did() -> None:
+    """`env_throughput.record_controls` and `replay_rate`: one episode per reset, each replayed
+    from the state its reset left to where the env's robot ended it (a replay run on through a
+    reset falls over and times other physics); a replay that leaves the trajectory raises."""
+    import gymnasium as gym
+
+    env_throughput = _benchmark("env_throughput")
+    env = gym.make("QuadGait-Speed-v0", action_mode="gait", max_episode_steps=15)
+    episodes = env_throughput.record_controls(env, 40, "hold")
+    ticks = env.unwrapped.config.agent_step_ticks  # type: ignore[attr-defined]
+    assert len(episodes) >= 2 and sum(len(e.controls) for e in episodes) == 40 * ticks
+    model = env.unwrapped.model  # type: ignore[attr-defined]
+    substeps = env.unwrapped.loop.n_substeps  # type: ignore[attr-defined]
+    assert env_throughput.replay_rate(model, episodes, substeps) > 0.0
+    episodes[1].controls[3] = episodes[1].controls[3] + 0.5
+    with pytest.raises(RuntimeError, match="left the env's trajectory"):
+        env_throughput.replay_rate(model, episodes, substeps)
+    assert "reset" not in vars(env) and env.unwrapped.on_substep is None  # type: ignore[attr-defined]
+    env.close()
+
+
 def test_the_learned_switch_scores_each_threshold_on_the_logged_episodes() -> None:
     """`terrain_context.switched_return`: the flat gait's rewards until its highest terrain
     sample reaches the threshold, the bumpy gait's from that step; never reached, the flat
