@@ -11,7 +11,10 @@ steps per second (agent steps x ticks x substeps) are compared with
   state its reset left, so the robot walks as it did in the env (checked: it ends each episode
   where the env's did): the same physics, none of the env's or the walker's Python.
 
-Gymnasium's Ant-v5 (no controller at all) is measured the same way for reference. And, inside
+With the gait action held, the env's control loop alone (``loop_only``: the walker's ticks, the
+servo targets and the physics, none of ``env.step``'s own work) is measured against the replay
+too: the least the env could reach with today's walker. Gymnasium's Ant-v5 (no controller at
+all) is measured the same way for reference. And, inside
 the env's own steps, the time of the physics (the simulated robot's ``step``) apart from the
 rest (env and controller), per agent step: the overhead that does not depend on the robot.
 """
@@ -76,16 +79,21 @@ def replay_rate(model: Any, episodes: list[Episode], substeps: int) -> float:
     return count / elapsed
 
 
+def _held_action(env: gym.Env) -> np.ndarray:
+    """The action that holds the preset's gait (0 for residual actions)."""
+    unwrapped: Any = env.unwrapped
+    if getattr(getattr(unwrapped, "config", None), "gait_action", "") == "absolute":
+        fields, bounds = unwrapped.config.gait_fields, unwrapped.actions.bounds
+        return to_normalized(unwrapped.base_params, fields, bounds).astype(np.float32)
+    return np.zeros(env.action_space.shape, dtype=np.float32)
+
+
 def env_rate(
     env: gym.Env, steps: int, policy: str, physics_per_step: int, record: Any = None
 ) -> float:
     rng = np.random.default_rng(0)
     env.reset(seed=0)
-    unwrapped: Any = env.unwrapped
-    hold = np.zeros(env.action_space.shape, dtype=np.float32)
-    if policy == "hold" and getattr(unwrapped.config, "gait_action", "") == "absolute":
-        fields, bounds = unwrapped.config.gait_fields, unwrapped.actions.bounds
-        hold = to_normalized(unwrapped.base_params, fields, bounds).astype(np.float32)
+    hold = _held_action(env)
     elapsed, done_steps = 0.0, 0
     while done_steps < steps:
         action = (
@@ -100,6 +108,26 @@ def env_rate(
         if terminated or truncated:
             env.reset()
     return done_steps * physics_per_step / elapsed
+
+
+def loop_rate(env: gym.Env, steps: int, physics_per_step: int, episode_steps: int = 600) -> float:
+    """Physics steps per second of the env's control loop alone (`ControlLoop.run_ticks`: the
+    controller's ticks, the servo targets, the physics, the power), without ``env.step``'s own
+    work, the gait action held as ``env.step`` applied it once after each reset (untimed), a
+    reset every ``episode_steps`` agent steps: what the walker and the physics cost together."""
+    unwrapped: Any = env.unwrapped
+    ticks = unwrapped.config.agent_step_ticks
+    elapsed, done = 0.0, 0
+    while done < steps:
+        env.reset(seed=done)
+        env.step(_held_action(env))
+        run = min(episode_steps, steps - done)
+        start = time.perf_counter()
+        for _ in range(run):
+            unwrapped.loop.run_ticks(ticks)
+        elapsed += time.perf_counter() - start
+        done += run
+    return done * physics_per_step / elapsed
 
 
 def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
@@ -358,12 +386,14 @@ def main() -> None:
         standing = copy.copy(unwrapped.data)
         episodes = record_controls(env, args.steps, policy) if ours else []
         rows = []
+        looped = ours and policy == "hold"
         for _ in range(args.repeats):
             inside = env_rate(env, args.steps, policy, per_step)
             raw = raw_rate(model, standing, args.steps * per_step // 4)
             replay = replay_rate(model, episodes, unwrapped.loop.n_substeps) if ours else raw
-            rows.append((raw, replay, inside))
-        raw, replay, inside = (statistics.median(col) for col in zip(*rows, strict=True))
+            loop = loop_rate(env, args.steps, per_step) if looped else math.nan
+            rows.append((raw, replay, inside, loop))
+        raw, replay, inside, loop = (statistics.median(col) for col in zip(*rows, strict=True))
         physics_us, rest_us = step_split(env, args.steps, policy) if ours else (math.nan,) * 2
         profile = step_profile(env, args.steps, policy) if ours else {}
         results[label] = {
@@ -374,6 +404,8 @@ def main() -> None:
             "env_physics_steps_per_s": inside,
             "ratio": raw / inside,
             "ratio_vs_replay": replay / inside,
+            "loop_only_physics_steps_per_s": loop,
+            "loop_only_ratio_vs_replay": replay / loop,
             "profile_us_per_step": profile,
         }
         print(
@@ -381,6 +413,11 @@ def main() -> None:
             f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}  per step: physics "
             f"{physics_us:.0f} us, env and controller {rest_us:.0f} us"
         )
+        if looped:
+            print(
+                f"    the control loop alone (walker ticks and physics, no env.step): "
+                f"{loop:7.0f}/s, vs replay {replay / loop:.2f}"
+            )
         for part, us in profile.items():
             print(f"    {part:<54} {us:6.1f} us")
         env.close()
