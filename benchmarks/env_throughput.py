@@ -14,9 +14,9 @@ steps per second (agent steps x ticks x substeps) are compared with
 With the gait action held, the env's control loop alone (``loop_only``: the walker's ticks, the
 servo targets and the physics, none of ``env.step``'s own work) is measured against the replay
 too: the least the env could reach with today's walker. Gymnasium's Ant-v5 (no controller at
-all) is measured the same way for reference. And, inside
-the env's own steps, the time of the physics (the simulated robot's ``step``) apart from the
-rest (env and controller), per agent step: the overhead that does not depend on the robot.
+all) is measured the same way for reference. And, inside the env's own steps, the time of the
+physics (the simulated robot's ``step``) apart from the rest (env and controller), per agent
+step: the overhead that does not depend on the robot.
 """
 
 from __future__ import annotations
