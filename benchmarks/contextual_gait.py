@@ -479,6 +479,11 @@ def main() -> None:
             entry["stopped_by_time_limit"] = result.get("stopped_by_time_limit_s") is not None
             entry["selected"] = result.get("best_eval")
             entry["eval_env_steps"] = result.get("eval_env_steps", 0)
+            # Its learning curve (on its training episodes): when it first reached a return.
+            entry["evaluations"] = [
+                [record["steps"], record["return_mean"]]
+                for record in RunDir(run_dir).evaluations().get("evaluations", [])
+            ]
         results["methods"][method] = entry
         policies[method] = policy
         print(

@@ -3,6 +3,7 @@ the best one as the run's model, its steps charged, a kill at any moment survive
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import signal
@@ -274,4 +275,9 @@ def test_the_contextual_benchmark_scores_the_learners_origin_as_they_start_in_it
     assert result["methods"]["ppo_gait"]["env_steps"] > origin["env_steps"]
     diff = result["paired"]["learner_origin"]
     learned = np.array(result["methods"]["ppo_gait"]["returns"]) - np.array(origin["returns"])
+    # Its learning curve: each periodic evaluation's steps and return, from its start.
+    curve = result["methods"]["ppo_gait"]["evaluations"]
+    records = RunDir(tmp_path / "runs" / "ppo_gait").evaluations()["evaluations"]
+    assert curve == [[r["steps"], r["return_mean"]] for r in records] and curve[0][0] == 0
+    assert len(curve) >= 2 and all(a[0] < b[0] for a, b in itertools.pairwise(curve))
     assert diff["difference_mean"] == pytest.approx(float(learned.mean()))
