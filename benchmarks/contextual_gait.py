@@ -36,7 +36,9 @@ With ``--flat-run`` (on rough) a flat-ground search's gait is evaluated too, as
 "return_ci95", "tracking_rmse_vx", "tracking_rmse_vy", "tracking_rmse_omega", "fall_rate",
 "cost_of_transport", "env_steps", "wall_time_s", "reward_per_step_by_kind", "steps_by_kind",
 ...}}, "best_learned", "paired"}``: the mean reward per step under each kind of command (where a
-method makes and loses its return; the steps each kind held over all the seeds), and the best
+method makes and loses its return; the steps each kind held over all the seeds), for a learner
+its learning curve (``evaluations``: the steps and training-episode return of each periodic
+evaluation, from which the steps it took to reach a return are read), and the best
 learned method's per-episode return differences against each fixed method on the same seeds) and
 ``DIR/schedule.png``: the gait the best learned policy walks (β, cycle time, step height,
 pattern) over the commanded speed, beside the seed's schedule. Runs live in ``DIR/runs/<method>``
@@ -479,7 +481,7 @@ def main() -> None:
             entry["stopped_by_time_limit"] = result.get("stopped_by_time_limit_s") is not None
             entry["selected"] = result.get("best_eval")
             entry["eval_env_steps"] = result.get("eval_env_steps", 0)
-            # Its learning curve (on its training episodes): when it first reached a return.
+            # Its learning curve on its training episodes: steps and return of each evaluation.
             entry["evaluations"] = [
                 [record["steps"], record["return_mean"]]
                 for record in RunDir(run_dir).evaluations().get("evaluations", [])
