@@ -156,8 +156,6 @@ class WalkerController:
             self._set_params(action.gait, action.walker)
             assert action.gait_norm is not None
             self.gait_norm = action.gait_norm
-        elif action.walker is not None:
-            self.walker.set_settings(action.walker)
         if action.twist_residual is not None:
             self._request(command + action.twist_residual, force=True)
         else:
