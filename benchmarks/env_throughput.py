@@ -88,9 +88,9 @@ def _held_action(env: gym.Env) -> np.ndarray:
     return np.zeros(env.action_space.shape, dtype=np.float32)
 
 
-def env_rate(
-    env: gym.Env, steps: int, policy: str, physics_per_step: int, record: Any = None
-) -> float:
+def env_rate(env: gym.Env, steps: int, policy: str, physics_per_step: int) -> float:
+    """Physics steps per second inside ``env.step`` (``physics_per_step`` per agent step) over
+    ``steps`` agent steps of ``policy`` (``hold`` or ``random``), resets not timed."""
     rng = np.random.default_rng(0)
     env.reset(seed=0)
     hold = _held_action(env)
