@@ -67,6 +67,11 @@ class AirPath:
     pieces: tuple[PolySegment, ...] = ()
     lifted_s: float = 0.0
 
+    @property
+    def segments(self) -> tuple[PolySegment, ...]:
+        """The segments `values` evaluates, in time order: ``pieces``, else the two halves."""
+        return self.pieces or (self.first, self.second)
+
     def __call__(self, u: float, nu: int = 0) -> FloatArray:
         """Position (``nu=0``) or velocity per second of planned time (1) at fraction ``u``."""
         return np.array(self.values(u, nu))

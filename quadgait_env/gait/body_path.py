@@ -175,6 +175,12 @@ class BodyPath:
         """The current transition segment, or None once it is over or never planned."""
         return self._segment
 
+    def tail_state(self) -> tuple[float, ...]:
+        """The arc the path follows after its transition segment: (its start time, its start
+        pose (x, y, θ), its body twist (vx, vy, ω)), as the steady tick's plan holds it."""
+        tail = self._tail
+        return (tail.t0, *tail.pose.tolist(), *tail.twist_b.tolist())
+
     @property
     def target_twist_b(self) -> FloatArray:
         """(3,) the body twist the path settles on after its transition segment."""

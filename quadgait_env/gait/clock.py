@@ -75,6 +75,10 @@ class Ramp(_Target):
             return self._start
         return self._start + (self.target - self._start) * (t - self._t0) / self._duration
 
+    def state(self) -> tuple[float, float, float, float]:
+        """(start, target, start time, duration): the ramp as the steady tick's plan holds it."""
+        return self._start, self.target, self._t0, self._duration
+
     def retarget(self, t: float, target: float, duration_s: float) -> None:
         """Ramp from the value at ``t`` (so without a jump) to ``target`` over ``duration_s``."""
         self._start = self(t)
@@ -117,6 +121,11 @@ class SmoothRamp(_Target):
             # (2s³ - 3s² + 1) p0 + (s³ - 2s² + s) m0 + (3s² - 2s³) p1
             return self._start + gap * s * s * (3.0 - 2.0 * s) + m0 * s * (1.0 - s) * (1.0 - s)
         return (6.0 * gap * s * (1.0 - s) + m0 * (1.0 - s) * (1.0 - 3.0 * s)) / d
+
+    def state(self) -> tuple[float, float, float, float, float]:
+        """(start, rate, target, start time, duration): the ramp as the steady tick's plan holds
+        it."""
+        return self._start, self._rate, self.target, self._t0, self._duration
 
     def retarget(self, t: float, target: float, duration_s: float) -> None:
         """Ramp from the value and rate at ``t`` to ``target`` over ``duration_s``."""

@@ -75,9 +75,7 @@ class JointTargets:
         ``land_at_servos_on``: `WalkerConfig.land_at_servos`; ``counters``: the walker's,
         read once this tick's clamped IK and rate-limited joints are counted."""
         lift = self._robot.paw_radius - height
-        limit = dt is not None and self._has_q
-        if dt is not None and dt != self._step_dt:
-            self._step_dt, self._step_max = dt, self._robot.servo_step_max(dt)[: 3 * N_LEGS]
+        prev_q, step_max, limit, roll_radius = self.kernel_state(dt)
         buf = np.empty(OUT_SIZE)
         clamped, limited, finite = tick_kernel(
             legs.feet_w,
@@ -88,18 +86,41 @@ class JointTargets:
             pitch,
             (psi[0], psi[1], psi[2], psi[3]),
             self._consts,
-            self._q,
-            self._step_max,
+            prev_q,
+            step_max,
             limit,
             buf,
-            self._roll_radius,
+            roll_radius,
             legs.down_before,
             legs.down_now,
         )
+        if finite and legs.landed and limit and land_at_servos_on:
+            land_at_servos(self._kin, legs, buf, lift, pitch)
+        return self.finish(t, buf, (clamped, limited, finite), legs, height, pitch, counters)
+
+    def kernel_state(self, dt: float | None) -> tuple[FloatArray, FloatArray, bool, float]:
+        """What the tick kernel takes for a tick of ``dt`` (None: a reset): the last targets
+        (updated in place), each joint's largest step, whether to limit the rate, and the
+        ball-foot rolling's paw radius (0: off)."""
+        if dt is not None and dt != self._step_dt:
+            self._step_dt, self._step_max = dt, self._robot.servo_step_max(dt)[: 3 * N_LEGS]
+        return self._q, self._step_max, dt is not None and self._has_q, self._roll_radius
+
+    def finish(
+        self,
+        t: float,
+        buf: FloatArray,
+        kernel: tuple[int, int, bool],
+        legs: Legs,
+        height: float,
+        pitch: float,
+        counters: Callable[[], WalkerCounters],
+    ) -> WalkerOutput:
+        """The `WalkerOutput` of a tick whose kernel filled ``buf`` and returned ``kernel``
+        (clamped legs, rate-limited joints, all finite); raises on non-finite targets."""
+        clamped, limited, finite = kernel
         if not finite:
             raise QuadGaitError(f"non-finite joint targets at t={t:.4f} s: {buf[_Q].tolist()}")
-        if legs.landed and limit and land_at_servos_on:
-            land_at_servos(self._kin, legs, buf, lift, pitch)
         self._has_q = True
         self.clamped_ik += clamped
         self.rate_limited += limited

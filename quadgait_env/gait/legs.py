@@ -181,6 +181,23 @@ class Legs:
                 self._swing[i] = u
                 self.feet_w[i] = path.values(u)
 
+    def machines(self) -> tuple[list[int], list[float], list[AirPath | None]]:
+        """The state machines as the steady tick's plan holds them: each leg's cycle counter,
+        lift-off time and air path (None on the ground); copies."""
+        return list(self._cycle), list(self._lift_t), list(self._air)
+
+    @property
+    def swing_fractions(self) -> list[float]:
+        """How far along its air path each foot is (0 on the ground); a copy."""
+        return list(self._swing)
+
+    def advanced(self, swing_fractions: list[float]) -> None:
+        """The steady tick moved the feet in the air (``feet_w``, in place) to these fractions
+        of their air paths, and no leg lifted off or landed."""
+        self._swing[:] = swing_fractions
+        if self.landed:
+            self.landed = []
+
     def swing_of(self, i: int, t: float) -> tuple[AirPath, float, int] | None:
         """Leg ``i``'s air path, how far along it the foot is at ``t`` (fraction) and the cycle
         it lifted off in; None for a leg on the ground."""

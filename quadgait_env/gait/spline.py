@@ -109,6 +109,11 @@ class PolySegment:
             self._rows[nu] = rows
         return rows
 
+    def rows(self, nu: int = 0) -> tuple[list[list[float]], float]:
+        """The Horner rows (highest power first) of the ``nu``-th derivative in normalised time,
+        and the factor that turns it into one in time (``1 / duration ** nu``)."""
+        return self._rows_of(nu), self._scale[nu]
+
     @property
     def t1(self) -> float:
         """End time of the interval, s."""

@@ -79,6 +79,17 @@ class Sway:
         ramps = (self._amplitude, self._beta, *self._offsets)
         self._settled_at = max(r.end_time for r in ramps)
 
+    def state(self) -> list[float]:
+        """The steady tick's plan of the sway (`_steady_kernel.PLAN`): when its ramps have all
+        arrived, its amplitude, β and phase-offset ramps (`SmoothRamp.state`), the unit neutral
+        directions."""
+        out = [self._settled_at, *self._amplitude.state(), *self._beta.state()]
+        for ramp in self._offsets:
+            out += ramp.state()
+        for x, y in self._dirs:
+            out += (x, y)
+        return out
+
     def __call__(self, t: float, phase: float) -> tuple[float, float]:
         """Body-frame (x, y) shift at time ``t`` with the clock at ``phase`` (cycles), m."""
         if t >= self._settled_at:  # the per-tick case: no change under way

@@ -8,6 +8,7 @@ Per tick: advance the clock (β, cycle time, phase offsets interpolated); evalua
 let each leg's down/air state machine run (an air path planned at lift-off, its target from the
 future body path and the spread of the turning rate); express the feet in the body frame
 (height, pitch, sway); closed-form IK; and limit each joint target's change to the servo speed.
+A tick in which no leg lifts off or lands runs compiled as a whole (`gait.steady_tick`).
 The body path, clock and legs are the walker's own: callers ask the walker
 (`planned_velocity`, `cycle_time_now`, `all_down`, `target_twist`, `on_stitch`).
 """
@@ -33,6 +34,7 @@ from quadgait_env.gait.legs import Legs, LegsSnapshot, neutral_feet_w, start_cyc
 from quadgait_env.gait.params import GaitParams, check_params
 from quadgait_env.gait.schedule import gait_in_force
 from quadgait_env.gait.speed_limit import GaitSpeedLimit
+from quadgait_env.gait.steady_tick import SteadyPlan
 from quadgait_env.gait.sway import Sway
 from quadgait_env.gait.swing import SwingPlanner
 from quadgait_env.gait.walker_types import StitchEvent, WalkerConfig, WalkerCounters, WalkerOutput
@@ -74,6 +76,7 @@ class Walker:
         self._swings = SwingPlanner(self._path, self._speed_limit, self.config, self._legs)
         self._changes = GaitChange(self._speed_limit, self.kinematics, self._leg_constants)
         self._targets = JointTargets(self.kinematics, self._leg_constants)
+        self._steady = SteadyPlan(self.robot.paw_radius, self._leg_constants)
         #: The gait parameters as set; `params` are those in force (the schedule's β and cycle).
         self._base = params or GaitParams.for_robot(self.robot)
         self.reset(self._base)
@@ -89,6 +92,7 @@ class Walker:
         if params is not None:
             check_params(params, self.robot)
             self._base = params
+        self._steady.invalidate()
         self._speed_limit.update(self._base)
         # With the seed's schedule a robot with no request stands on all four feet (β = 1).
         self.params = p = gait_in_force(np.zeros(3), self._base, self._speed_limit, self.config)
@@ -125,8 +129,7 @@ class Walker:
     @property
     def pending_params(self) -> GaitParams | None:
         """A change held back until the body path has slowed (``slow_down_before_change``)."""
-        pending = self._changes.pending
-        return None if pending is None else pending.params
+        return None if self._changes.pending is None else self._changes.pending.params
 
     @property
     def last(self) -> WalkerOutput:
@@ -237,6 +240,7 @@ class Walker:
 
     def _stitched(self, stitch: Callable[[], StitchReport], replan: bool) -> StitchReport:
         """Runs a body-path request, counts the stitch and reports it to `on_stitch`."""
+        self._steady.invalidate()
         listener = self.on_stitch
         before = self._path.evaluate(self._t, 1) if listener is not None else None
         report = stitch()
@@ -275,6 +279,7 @@ class Walker:
         twist waits until the body path has slowed to it (`gait.change`, `pending_params`).
         """
         check_params(params, self.robot)
+        self._steady.invalidate()
         config = self.config if settings is None else settings
         if config is not self.config and config != self.config:
             self.config.check_switch(config)  # (the walker unchanged when it raises)
@@ -328,6 +333,7 @@ class Walker:
     def _retime(self, params: GaitParams, replan_swings: bool = True) -> None:
         """Gait parameters in force from now, interpolated (`set_params`), no body-path re-plan;
         ``replan_swings``: re-time (and with retarget_swing re-plan) the swings now."""
+        self._steady.invalidate()
         cfg = self.config
         t = self._t
         span = cfg.param_transition_s
@@ -349,6 +355,14 @@ class Walker:
         if not (isinstance(dt, (float, int)) and math.isfinite(dt) and dt > 0.0):
             raise QuadGaitError(f"dt must be a finite number of seconds > 0, got {dt!r}")
         t = self._t + dt
+        steady, parts = self._steady, (self._clock, self._sway, self._height, self._pitch)
+        follows = steady.valid  # (then the last tick was steady too, and nothing changed since)
+        if follows or steady.pack(*parts, self._path, self._legs, self._changes):
+            last = self.last.counters if follows else None  # (compiled: `gait.steady_tick`)
+            out = steady.tick(t, dt, self._targets, last, lambda: self.counters)
+            if out is not None:
+                self._t, self._last = t, out
+                return out
         self._t = t
         changes = self._changes
         if changes.through(t):  # (speed_up_after_change: the new gait's speed from now)

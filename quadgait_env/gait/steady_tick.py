@@ -1,0 +1,187 @@
+"""The walker's steady ticks: the plan the compiled `_steady_kernel.steady_tick` runs from.
+
+A tick without events (no lift-off, new cycle on the ground, landing or end of an interpolated
+gait change) needs nothing of the walker's objects but their numbers: the clock's cycle-time and
+phase-offset ramps, the sway's, height's and pitch's ramps, the body path's transition segment
+and tail, and each foot's air path. `SteadyPlan` packs them into one flat array, once after
+anything changed them (the walker invalidates it on every request, gait change, reset and
+interpreted tick), and ticks from it until the next event. The walker's objects stay the state:
+after each steady tick the walker writes back the clock's time and phase and the feet's swing
+fractions, so an interpreted tick can follow at any moment.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+import numpy as np
+import numpy.typing as npt
+
+from quadgait_env.constants import N_LEGS
+from quadgait_env.gait._kernel import OUT_SIZE
+from quadgait_env.gait._steady_kernel import (
+    MAX_AIR_PIECES,
+    MAX_AIR_ROWS,
+    MAX_PATH_ROWS,
+    PLAN,
+    PLAN_SIZE,
+    steady_tick,
+)
+
+if TYPE_CHECKING:
+    from quadgait_env.gait.body_path import BodyPath
+    from quadgait_env.gait.change import GaitChange
+    from quadgait_env.gait.clock import GaitClock, SmoothRamp
+    from quadgait_env.gait.joint_targets import JointTargets
+    from quadgait_env.gait.legs import Legs
+    from quadgait_env.gait.spline import PolySegment
+    from quadgait_env.gait.sway import Sway
+    from quadgait_env.gait.walker_types import WalkerCounters, WalkerOutput
+
+__all__ = ["SteadyPlan"]
+
+FloatArray = npt.NDArray[np.float64]
+
+_PIECE = PLAN["piece"]
+_DOWN_LEG = [0.0] * (MAX_AIR_PIECES * _PIECE)  # the air-path fields of a leg on the ground
+
+
+def _rows(out: list[float], rows: list[list[float]], most: int) -> None:
+    """Appends ``rows`` (three components each), padded with zeros to ``most`` rows."""
+    for row in rows:
+        out += row
+    out += [0.0] * (3 * (most - len(rows)))
+
+
+class SteadyPlan:
+    """The steady tick's plan of one walker (`_steady_kernel.PLAN`), and the tick from it.
+
+    Args:
+        paw_radius: the robot's paw radius, m.
+        leg_constants: the tick kernel's per-leg constants (`_kernel.pack_leg_constants`).
+    """
+
+    def __init__(self, paw_radius: float, leg_constants: FloatArray) -> None:
+        self._paw, self._consts = float(paw_radius), leg_constants
+        self._clock: GaitClock | None = None
+        self._legs: Legs | None = None
+        #: The plan (`PLAN_SIZE`); the kernel advances its swing fractions in place.
+        self.array = np.zeros(PLAN_SIZE)
+        #: True while the plan holds the walker's state.
+        self.valid = False
+        self._swing = slice(PLAN["swing"], PLAN["swing"] + N_LEGS)
+
+    def invalidate(self) -> None:
+        """The walker's state changed: pack again before the next steady tick."""
+        self.valid = False
+
+    def pack(
+        self,
+        clock: GaitClock,
+        sway: Sway,
+        height: SmoothRamp,
+        pitch: SmoothRamp,
+        path: BodyPath,
+        legs: Legs,
+        changes: GaitChange,
+    ) -> bool:
+        """Packs the walker's parts (the clock and the legs are kept: `tick` advances them);
+        False (the plan stays invalid) while a gait change waits (`GaitChange.pending`, whose
+        readiness only the interpreted tick checks) or a segment has more rows than the plan
+        holds."""
+        if changes.pending is not None:
+            return False
+        out = [self._paw, 1.0 if changes.prior is not None else 0.0, changes.end]
+        out += clock.cycle_time.state()
+        for ramp in clock.offsets:
+            out += ramp.state()
+        out += sway.state()
+        out += height.state()
+        out += pitch.state()
+        if not self._pack_path(out, path.segment):
+            return False
+        out += path.tail_state()
+        cycle, lift_t, air = legs.machines()
+        for i in range(N_LEGS):
+            route = air[i]
+            if route is None:
+                out += (1.0, float(cycle[i]), 0.0, 1.0, 0.0)
+                out += _DOWN_LEG
+                continue
+            pieces = route.segments
+            if len(pieces) > MAX_AIR_PIECES:
+                return False
+            out += (0.0, float(cycle[i]), lift_t[i], route.duration_s, float(len(pieces)))
+            for seg in pieces:
+                rows, _ = seg.rows(0)
+                if len(rows) > MAX_AIR_ROWS or len(rows[0]) != 3:
+                    return False
+                out += (seg.t0, seg.duration, float(len(rows)))
+                _rows(out, rows, MAX_AIR_ROWS)
+            out += [0.0] * (_PIECE * (MAX_AIR_PIECES - len(pieces)))
+        out += legs.swing_fractions
+        self.array[:] = out
+        self._clock, self._legs = clock, legs
+        self.valid = True
+        return True
+
+    @staticmethod
+    def _pack_path(out: list[float], seg: PolySegment | None) -> bool:
+        if seg is None:
+            out += [0.0] * (6 + 6 * MAX_PATH_ROWS)
+            return True
+        rows0, _ = seg.rows(0)
+        rows1, scale1 = seg.rows(1)
+        if len(rows0) > MAX_PATH_ROWS or len(rows0[0]) != 3:
+            return False
+        out += (1.0, seg.t0, seg.duration, scale1, float(len(rows0)), float(len(rows1)))
+        _rows(out, rows0, MAX_PATH_ROWS)
+        _rows(out, rows1, MAX_PATH_ROWS)
+        return True
+
+    def tick(
+        self,
+        t: float,
+        dt: float,
+        targets: JointTargets,
+        last: WalkerCounters | None,
+        counters: Callable[[], WalkerCounters],
+    ) -> WalkerOutput | None:
+        """The walker's tick of ``dt`` to time ``t`` from the (valid) plan, its joint targets
+        by ``targets``; the clock and the legs advanced. None, with nothing changed but the
+        plan invalidated, for a tick with an event. ``last``: the walker's totals at the last
+        tick if it was steady too (they still hold unless this tick clamps or limits), else
+        None; ``counters`` reads them."""
+        clock, legs = self._clock, self._legs
+        assert self.valid and clock is not None and legs is not None, "pack the plan first"
+        q, step_max, limit, roll_radius = targets.kernel_state(dt)
+        buf = np.empty(OUT_SIZE)
+        done, phase, height, pitch, clamped, limited, finite = steady_tick(
+            self.array,
+            t,
+            clock.t,
+            clock.phase,
+            legs.feet_w,
+            self._consts,
+            q,
+            step_max,
+            limit,
+            buf,
+            roll_radius,
+            legs.down_before,
+            legs.down_now,
+        )
+        if not done:
+            self.valid = False
+            return None
+        clock.t, clock.phase = t, phase
+        legs.advanced(self.array[self._swing].tolist())
+        if last is not None and not clamped and not limited:
+            held = last
+
+            def counters() -> WalkerCounters:  # (the totals of the last tick hold)
+                return held
+
+        kernel = (clamped, limited, finite)
+        return targets.finish(t, buf, kernel, legs, height, pitch, counters)

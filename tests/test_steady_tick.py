@@ -1,0 +1,135 @@
+"""The compiled steady tick (`gait.steady_tick`, `gait._steady_kernel`) against the walker's
+interpreted tick: the same outputs to the last bit, and nothing changed on an event tick."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from quadgait_env.gait._kernel import OUT_SIZE
+from quadgait_env.gait._steady_kernel import PLAN_SIZE, steady_tick
+from quadgait_env.gait.body_path import BodyPathLimits, PathOrder
+from quadgait_env.gait.params import GAIT_PATTERNS
+from quadgait_env.gait.program import ProgramPlayer, walker_program
+from quadgait_env.gait.walker import Walker, WalkerOutput
+from quadgait_env.presets import load_gait_presets
+
+DT = 0.008
+
+
+def _interpreted(walker: Walker) -> Walker:
+    """``walker`` with its steady tick off: every tick the interpreted one."""
+    walker._steady_tick = lambda t, dt: None  # type: ignore[method-assign]
+    return walker
+
+
+def _assert_same(a: WalkerOutput, b: WalkerOutput, k: int) -> None:
+    for name, x, y in zip(a._fields, a, b, strict=True):
+        same = x == y if isinstance(x, float | tuple) else np.array_equal(x, y)
+        assert same, f"tick {k}: {name} differs: {x} vs {y}"
+
+
+CASES = {
+    "crawl": ("ers210", "crawl", {}),
+    "trot": ("ers210", "trot", {}),
+    "record_trot": ("ers210", "record_trot", {}),
+    "record_crawl (held air path)": ("ers210", "record_crawl", {}),
+    "quintic path, ball feet": (
+        "ers210",
+        "crawl",
+        {"path": BodyPathLimits(order=PathOrder.QUINTIC), "ball_foot_rolling": True},
+    ),
+    "seed schedule": ("ers210", "crawl_seed", {"schedule": "seed"}),
+    "changes interpolated and held back": (
+        "ers210",
+        "trot",
+        {"speed_up_after_change": True, "slow_down_before_change": True},
+    ),
+    "within the servos": ("ers210", "trot", {"lift_servo_share": 0.5, "land_at_servos": True}),
+    "go1 trot": ("go1", "trot", {}),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_the_steady_tick_is_the_interpreted_tick_to_the_last_bit(case: str) -> None:
+    robot, preset_name, changes = CASES[case]
+    preset = load_gait_presets(robot)[preset_name]
+    config = dataclasses.replace(preset.walker, **changes)
+    fast = Walker(robot, preset.params, config)
+    slow = _interpreted(Walker(robot, preset.params, config))
+    rng = np.random.default_rng(7)
+    # The transition program of the robot's crawl (its gait changes: crawl, trot, β, cycle).
+    crawl = Walker(robot, load_gait_presets(robot)["crawl"].params, config)
+    tour, program = walker_program(crawl, rng, program_s=15.0, tour_s=10.0)
+    players = ProgramPlayer(tour + program), ProgramPlayer(tour + program)
+    steady = 0
+    patterns = list(GAIT_PATTERNS)
+    for k in range(int(25.0 / DT)):
+        for walker, player in zip((fast, slow), players, strict=True):
+            player(walker)
+        if k % 400 == 399:  # a pattern change now and then, both walkers alike
+            pattern = GAIT_PATTERNS[patterns[k // 400 % len(patterns)]]
+            params = fast.base_params.replace(phase_offsets=pattern)
+            fast.set_params(params)
+            slow.set_params(params)
+        valid = fast._steady.valid
+        a, b = fast.tick(DT), slow.tick(DT)
+        steady += valid and fast._steady.valid
+        _assert_same(a, b, k)
+    assert fast.counters == slow.counters
+    # Most ticks run compiled: a lift-off, landing or request re-packs the plan.
+    assert steady > 0.6 * int(25.0 / DT)
+
+
+def test_a_tick_with_an_event_changes_nothing() -> None:
+    walker = Walker()
+    walker.request(velocity=(0.05, 0.0, 0.0))
+    events = 0
+    for _ in range(400):
+        plan = walker._steady
+        plan.invalidate()
+        parts = (walker._sway, walker._height, walker._pitch, walker._path, walker._legs)
+        assert plan.pack(walker._clock, *parts, walker._changes)
+        legs, clock = walker._legs, walker._clock
+        q, step_max, limit, roll = walker._targets.kernel_state(DT)
+        # The kernel's in-place arguments, as copies: the walker ticks on untouched below.
+        state = [plan.array.copy(), legs.feet_w.copy(), q.copy(), legs.down_before.copy()]
+        before = [x.copy() for x in state]
+        done, *_ = steady_tick(
+            state[0],
+            walker.t + DT,
+            clock.t,
+            clock.phase,
+            state[1],
+            walker._leg_constants,
+            state[2],
+            step_max,
+            limit,
+            np.empty(OUT_SIZE),
+            roll,
+            state[3],
+            legs.down_now.copy(),
+        )
+        if not done:
+            events += 1
+            for x, y in zip(before, state, strict=True):
+                np.testing.assert_array_equal(x, y)
+        walker.tick(DT)
+    # The crawl lifts a leg every 0.3 s and lands one as often: events were met.
+    assert events >= 10
+
+
+def test_a_change_held_back_is_left_to_the_interpreted_tick() -> None:
+    preset = load_gait_presets()["record_trot"]
+    config = dataclasses.replace(preset.walker, slow_down_before_change=True)
+    walker = Walker(params=preset.params, config=config)
+    walker.request(velocity=(0.3, 0.0, 0.0))
+    for _ in range(200):
+        walker.tick(DT)
+    walker.set_params(load_gait_presets()["crawl"].params)
+    assert walker.pending_params is not None
+    walker.tick(DT)
+    assert not walker._steady.valid
+    assert walker._steady.array.shape == (PLAN_SIZE,)
