@@ -14,7 +14,10 @@ steps per second (agent steps x ticks x substeps) are compared with
 With the gait action held, the env's control loop alone (``loop_only``: the walker's ticks, the
 servo targets and the physics, none of ``env.step``'s own work) is measured against the replay
 too: the least the env could reach with today's walker. Gymnasium's Ant-v5 (no controller at
-all) is measured the same way for reference. And, inside the env's own steps, the time of the
+all) is measured the same way for reference. Each walker configuration is also stepped with
+every walker tick interpreted (``interpreted_ticks``: the compiled steady tick off, the same
+outputs to the bit), in the same rounds: what the steady tick saves on this host. And, inside
+the env's own steps, the time of the
 physics (the simulated robot's ``step``) apart from the rest (env and controller), per agent
 step: the overhead that does not depend on the robot.
 """
@@ -23,11 +26,13 @@ from __future__ import annotations
 
 import argparse
 import collections
+import contextlib
 import copy
 import dataclasses
 import math
 import statistics
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +42,7 @@ import numpy as np
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from quadgait_env.gait.params import to_normalized
+from quadgait_env.gait.steady_tick import SteadyPlan
 from quadgait_env.io import write_json_atomic
 
 
@@ -128,6 +134,18 @@ def loop_rate(env: gym.Env, steps: int, physics_per_step: int, episode_steps: in
         elapsed += time.perf_counter() - start
         done += run
     return done * physics_per_step / elapsed
+
+
+@contextlib.contextmanager
+def interpreted_ticks() -> Iterator[None]:
+    """Every walker tick the interpreted one (the compiled steady tick off: its plan never
+    packs), for a comparison in the same run; the walker's outputs are the same to the bit."""
+    pack = SteadyPlan.pack
+    SteadyPlan.pack = lambda self, *parts: False  # type: ignore[method-assign,assignment]
+    try:
+        yield
+    finally:
+        SteadyPlan.pack = pack  # type: ignore[method-assign]
 
 
 def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
@@ -387,13 +405,20 @@ def main() -> None:
         episodes = record_controls(env, args.steps, policy) if ours else []
         rows = []
         looped = ours and policy == "hold"
+        walks = ours and unwrapped.walker is not None
         for _ in range(args.repeats):
             inside = env_rate(env, args.steps, policy, per_step)
             raw = raw_rate(model, standing, args.steps * per_step // 4)
             replay = replay_rate(model, episodes, unwrapped.loop.n_substeps) if ours else raw
             loop = loop_rate(env, args.steps, per_step) if looped else math.nan
-            rows.append((raw, replay, inside, loop))
-        raw, replay, inside, loop = (statistics.median(col) for col in zip(*rows, strict=True))
+            interpreted = math.nan
+            if walks:
+                with interpreted_ticks():
+                    interpreted = env_rate(env, args.steps, policy, per_step)
+            rows.append((raw, replay, inside, loop, interpreted))
+        raw, replay, inside, loop, interpreted = (
+            statistics.median(col) for col in zip(*rows, strict=True)
+        )
         physics_us, rest_us = step_split(env, args.steps, policy) if ours else (math.nan,) * 2
         profile = step_profile(env, args.steps, policy) if ours else {}
         results[label] = {
@@ -406,6 +431,9 @@ def main() -> None:
             "ratio_vs_replay": replay / inside,
             "loop_only_physics_steps_per_s": loop,
             "loop_only_ratio_vs_replay": replay / loop,
+            "interpreted_ticks_physics_steps_per_s": interpreted,
+            "interpreted_ticks_ratio_vs_replay": replay / interpreted,
+            "steady_tick_speedup": inside / interpreted,
             "profile_us_per_step": profile,
         }
         print(
@@ -413,6 +441,11 @@ def main() -> None:
             f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}  per step: physics "
             f"{physics_us:.0f} us, env and controller {rest_us:.0f} us"
         )
+        if walks:
+            print(
+                f"    every tick interpreted (no compiled steady tick): {interpreted:7.0f}/s, "
+                f"vs replay {replay / interpreted:.2f}; the steady tick x{inside / interpreted:.2f}"
+            )
         if looped:
             print(
                 f"    the control loop alone (walker ticks and physics, no env.step): "

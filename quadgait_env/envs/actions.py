@@ -22,7 +22,7 @@ changes gait only when the chosen bin changes.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -209,6 +209,9 @@ class ActionLayout:
         self._last: FloatArray | None = None
         self._last_gait: list[float] | None = None
         self._last_choice: int | None = None
+        # The last decoded action, and the same action held (no gait change, rate 0).
+        self._decoded: DecodedAction | None = None
+        self._held: DecodedAction | None = None
 
     def check(self, action: npt.ArrayLike) -> FloatArray:
         """The action as float64, clipped to [-1, 1]; a wrong shape or NaN / inf raises."""
@@ -229,9 +232,15 @@ class ActionLayout:
 
     def decode(self, a: FloatArray) -> DecodedAction:
         """The controllers' view of a checked action (`check`)."""
-        cfg = self.config
-        rate = 0.0 if self._last is None else float(np.sum((a - self._last) ** 2))
-        self._last = a.copy()
+        cfg, last = self.config, self._last
+        rate = 0.0 if last is None else float(np.sum((a - last) ** 2))
+        if rate == 0.0 and self._decoded is not None:  # the action held: decoded as before,
+            if self._held is None:  # with no gait change
+                self._held = replace(
+                    self._decoded, gait=None, gait_norm=None, rate=0.0, walker=None
+                )
+            return self._held
+        self._last, self._held = a.copy(), None
         gait = gait_norm = residual = offsets = motion = settings = None
         if "gait" in self.slices and self.library:
             choice = choice_bin(float(a[self.slices["gait"]][0]), len(self.library))
@@ -271,4 +280,5 @@ class ActionLayout:
         if "motion" in self.slices:
             bins = len(MOTION_REQUESTS)
             motion = MOTION_REQUESTS[choice_bin(float(a[self.slices["motion"]][0]), bins)]
-        return DecodedAction(gait, gait_norm, residual, offsets, motion, rate, settings)
+        self._decoded = DecodedAction(gait, gait_norm, residual, offsets, motion, rate, settings)
+        return self._decoded

@@ -188,7 +188,7 @@ class WalkerController:
         return values
 
     def info(self) -> dict[str, Any]:
-        info: dict[str, Any] = dict(self.walker.counters._asdict())
+        info: dict[str, Any] = self.walker.counters._asdict()  # (a new dict)
         info["gait_params"] = self.gait_norm.copy()
         info["motion_state"] = MotionState.WALK.value
         return info

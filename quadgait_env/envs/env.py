@@ -190,6 +190,7 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._was_fallen = False
         self._next_push_t = math.inf
         self._terrain_seen = 0.0  # the largest |terrain sample| of the episode so far, m
+        self._reward_keys = {name: f"reward_{name}" for name in self.task.terms}
 
     def _controller(self, walker: Walker) -> Controller:
         cfg = self.config
@@ -317,20 +318,10 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             # Recovering episodes run on: a fall counts once, on the step it happens.
             fell, self._was_fallen = fell and not self._was_fallen, fell
         self._last_velocity, self._last_power = velocity, power
+        walker, t = self.walker, sim.time - self._t0
+        cycle = walker.cycle_time_now() if walker is not None else self.base_params.cycle_time_s
         return StepState(
-            sim.time - self._t0,
-            dt,
-            velocity,
-            pos[:2],
-            yaw,
-            upright,
-            z,
-            power,
-            bool(fell),
-            action_rate,
-            self.walker.cycle_time_now()
-            if self.walker is not None
-            else self.base_params.cycle_time_s,
+            t, dt, velocity, pos[:2], yaw, upright, z, power, bool(fell), action_rate, cycle
         )
 
     # ------------------------------------------------------------- observation
@@ -359,13 +350,14 @@ class QuadGaitEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if cfg.obs_noise_std > 0.0:
             s = self.layout.sensor_slice
             obs[s] += self.np_random.normal(0.0, cfg.obs_noise_std, s.stop - s.start)
-        obs.clip(self.layout.low, self.layout.high, out=obs)
+        np.minimum(np.maximum(obs, self.layout.low, out=obs), self.layout.high, out=obs)  # (clip)
         return obs.astype(np.float32)
 
     def _info(
         self, command: FloatArray, state: StepState | None, terms: dict[str, float]
     ) -> dict[str, Any]:
-        info: dict[str, Any] = {f"reward_{name}": value for name, value in terms.items()}
+        keys = self._reward_keys
+        info: dict[str, Any] = {keys[name]: value for name, value in terms.items()}
         info["t"] = self._episode_t
         info["command"] = np.array(command, dtype=np.float64)
         info["trunk_velocity"] = self._last_velocity.copy()

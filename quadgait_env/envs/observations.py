@@ -34,7 +34,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from quadgait_env.errors import ConfigError
+from quadgait_env.errors import ConfigError, QuadGaitError
 
 __all__ = ["ENTRY_BOUNDS", "ObservationLayout"]
 
@@ -93,6 +93,7 @@ class ObservationLayout:
             self.slices[name] = slice(start, start + size)
             start += size
         self.size = start
+        self._names = list(self.slices)
         # The kept sensor entries stay first and together: one slice gets the noise.
         sensor = [self.slices[n] for n in SENSOR_ENTRIES if n in self.slices]
         self.sensor_slice = slice(sensor[0].start, sensor[-1].stop) if sensor else slice(0, 0)
@@ -107,7 +108,8 @@ class ObservationLayout:
 
     def assemble(self, values: dict[str, FloatArray]) -> FloatArray:
         """The observation (float64) from each entry's values."""
-        out = np.empty(self.size)
-        for name, s in self.slices.items():
-            out[s] = values[name]
+        out = np.concatenate([values[name] for name in self._names])
+        if out.shape != (self.size,):
+            sizes = {name: np.shape(values[name]) for name in self._names}
+            raise QuadGaitError(f"observation entries of the wrong sizes {sizes}: {self.entries}")
         return out

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -20,9 +20,9 @@ __all__ = ["RewardTerm", "StepState", "tracking", "weighted_terms"]
 FloatArray = npt.NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class StepState:
-    """What happened over one agent step (measured on the simulated robot).
+class StepState(NamedTuple):
+    """What happened over one agent step (measured on the simulated robot; immutable, a named
+    tuple: one is made at every agent step).
 
     Attributes:
         t: simulation time at the end of the step, s.

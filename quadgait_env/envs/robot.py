@@ -92,12 +92,33 @@ class RobotSim:
         )
         self._target = np.zeros(n)
         self._vel6 = np.zeros(6)
+        self._views()
         #: True when the scene has the ball (``MjcfOptions(ball=True)``).
         self.has_ball = self.options.mjcf.ball
         if self.has_ball:
             ball = m.joint("ball")
             self._ball_qpos = int(m.jnt_qposadr[ball.id])
             self._ball_dof = int(m.jnt_dofadr[ball.id])
+
+    def _views(self) -> None:
+        """Views into the data's arrays that every control tick reads or writes (MjData hands
+        out a new array object at each attribute access); rebuilt after a copy or pickle, whose
+        arrays would no longer view the new data."""
+        d, k = self.data, len(self._target)
+        self._ctrl, self._act = d.ctrl[:k], d.act[:k]
+        self._leg_force = d.actuator_force[:N_LEG_JOINTS]
+        self._leg_velocity = d.actuator_velocity[:N_LEG_JOINTS]
+        self._sensordata = d.sensordata
+
+    def __getstate__(self) -> dict[str, object]:
+        state = dict(self.__dict__)
+        for name in ("_ctrl", "_act", "_leg_force", "_leg_velocity", "_sensordata"):
+            del state[name]
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        self._views()
 
     # ------------------------------------------------------------- reset / step
     def reset(
@@ -143,8 +164,7 @@ class RobotSim:
         target velocity to the actuator's control range). ``on_substep`` (a measurement) is
         called after each physics step; the physics is the same with or without it."""
         d = self.data
-        k = len(self._target)
-        d.ctrl[:k] = (self._target - d.act[:k]) / (n * self.dt)
+        np.divide(np.subtract(self._target, self._act, out=self._ctrl), n * self.dt, out=self._ctrl)
         if on_substep is None:
             mujoco.mj_step(self.model, d, n)
             return
@@ -223,7 +243,7 @@ class RobotSim:
         """Reading of a named sensor (``accelerometer``, ``gyro``, ``velocimeter``, ...)."""
         if name not in self._sensor:
             raise QuadGaitError(f"unknown sensor {name!r}; allowed: {sorted(self._sensor)}")
-        return self.data.sensordata[self._sensor[name]].copy()
+        return self._sensordata[self._sensor[name]].copy()
 
     def accelerometer(self) -> FloatArray:
         """(3,) the G-sensor: specific force in the trunk frame, m/s² (about +9.81 z upright)."""
@@ -235,7 +255,7 @@ class RobotSim:
 
     def paw_contacts(self) -> BoolArray:
         """(4,) paw switches, leg order LF, RF, LH, RH."""
-        return np.asarray(self.data.sensordata[self._touch_adr] > CONTACT_FORCE_N)
+        return np.asarray(self._sensordata[self._touch_adr] > CONTACT_FORCE_N)
 
     def paw_positions(self) -> FloatArray:
         """(4, 3) paw-sphere centres in the world, m."""
@@ -262,7 +282,7 @@ class RobotSim:
 
     def joint_angles(self) -> FloatArray:
         """(12,) leg joint angles, `JOINT_NAMES` order, rad."""
-        return self.data.qpos[self._leg_qpos].copy()
+        return self.data.qpos[self._leg_qpos]  # (indexing by an array copies)
 
     def joint_velocities(self) -> FloatArray:
         """(12,) leg joint velocities, rad/s."""
@@ -270,12 +290,7 @@ class RobotSim:
 
     def leg_power(self) -> float:
         """Mechanical power of the leg servos now, the sum of |τ q̇| over the 12 joints, W."""
-        d = self.data
-        return float(
-            np.dot(
-                np.abs(d.actuator_force[:N_LEG_JOINTS]), np.abs(d.actuator_velocity[:N_LEG_JOINTS])
-            )
-        )
+        return float(np.dot(np.abs(self._leg_force), np.abs(self._leg_velocity)))
 
     def servo_targets(self) -> FloatArray:
         """(12,) the rate-limited leg servo targets now applied, rad."""
