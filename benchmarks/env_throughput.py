@@ -1,6 +1,7 @@
 """Env overhead: physics steps per second inside the env vs raw mj_step loops (same run).
 
     python benchmarks/env_throughput.py [--robot ers210 | go1] [--steps 3000] [--repeats 3]
+        [--rounds 16] [--round-steps 150]
 
 For each configuration the env is stepped (resets excluded from the timing) and its physics
 steps per second (agent steps x ticks x substeps) are compared with
@@ -14,10 +15,12 @@ steps per second (agent steps x ticks x substeps) are compared with
 With the gait action held, the env's control loop alone (``loop_only``: the walker's ticks, the
 servo targets and the physics, none of ``env.step``'s own work) is measured against the replay
 too: the least the env could reach with today's walker. Gymnasium's Ant-v5 (no controller at
-all) is measured the same way for reference. Each walker configuration is also stepped with
-every walker tick interpreted (``interpreted_ticks``: the compiled steady tick off, the same
-outputs to the bit), in the same rounds: what the steady tick saves on this host. And, inside
-the env's own steps, the time of the
+all) is measured the same way for reference. The ratio vs replay is measured a second way,
+robust to a host whose speed drifts (``interleaved``, `interleaved_ratios`): short rounds, each
+a replayed segment, the env over the same segment and the replay again, the median of the
+rounds' ratios; in the same rounds a twin env walks the segment with every walker tick
+interpreted (``interpreted_ticks``: the compiled steady tick off, the same outputs to the bit):
+what the steady tick saves. And, inside the env's own steps, the time of the
 physics (the simulated robot's ``step``) apart from the rest (env and controller), per agent
 step: the overhead that does not depend on the robot.
 """
@@ -94,26 +97,39 @@ def _held_action(env: gym.Env) -> np.ndarray:
     return np.zeros(env.action_space.shape, dtype=np.float32)
 
 
+class EnvRun:
+    """An env stepped by ``policy`` (``hold`` or ``random``) from ``reset(seed=0)``, the random
+    actions from a generator seeded 0, in pieces: every run of one env and policy walks the same
+    trajectory (the one `record_controls` records)."""
+
+    def __init__(self, env: gym.Env, policy: str) -> None:
+        self.env, self.policy = env, policy
+        self._rng = np.random.default_rng(0)
+        env.reset(seed=0)
+        self._hold = _held_action(env)
+
+    def seconds(self, steps: int) -> float:
+        """Seconds inside ``env.step`` over the next ``steps`` agent steps, resets not timed."""
+        env, rng, shape = self.env, self._rng, self.env.action_space.shape
+        elapsed = 0.0
+        for _ in range(steps):
+            action = (
+                self._hold
+                if self.policy == "hold"
+                else rng.uniform(-1, 1, shape).astype(np.float32)
+            )
+            start = time.perf_counter()
+            _, _, terminated, truncated, _ = env.step(action)
+            elapsed += time.perf_counter() - start
+            if terminated or truncated:
+                env.reset()
+        return elapsed
+
+
 def env_rate(env: gym.Env, steps: int, policy: str, physics_per_step: int) -> float:
     """Physics steps per second inside ``env.step`` (``physics_per_step`` per agent step) over
-    ``steps`` agent steps of ``policy`` (``hold`` or ``random``), resets not timed."""
-    rng = np.random.default_rng(0)
-    env.reset(seed=0)
-    hold = _held_action(env)
-    elapsed, done_steps = 0.0, 0
-    while done_steps < steps:
-        action = (
-            hold
-            if policy == "hold"
-            else rng.uniform(-1, 1, env.action_space.shape).astype(np.float32)
-        )
-        start = time.perf_counter()
-        _, _, terminated, truncated, _ = env.step(action)
-        elapsed += time.perf_counter() - start
-        done_steps += 1
-        if terminated or truncated:
-            env.reset()
-    return done_steps * physics_per_step / elapsed
+    ``steps`` agent steps of ``policy`` (``hold`` or ``random``, `EnvRun`), resets not timed."""
+    return steps * physics_per_step / EnvRun(env, policy).seconds(steps)
 
 
 def loop_rate(env: gym.Env, steps: int, physics_per_step: int, episode_steps: int = 600) -> float:
@@ -269,6 +285,86 @@ def record_controls(env: gym.Env, steps: int, policy: str) -> list[Episode]:
     return [episode for episode in episodes if episode.controls]
 
 
+#: One piece of a replayed segment: the state it starts from and its control ticks.
+Piece = tuple[Any, list[np.ndarray]]
+
+
+def replay_segments(
+    model: Any, episodes: list[Episode], substeps: int, ticks: int
+) -> list[list[Piece]]:
+    """The recorded run cut into segments of ``ticks`` control ticks, in order, each as the
+    pieces a raw loop replays (a piece ends where its episode does): the states are found by
+    replaying the run once (checked, as in `replay_rate`, against where each episode ended)."""
+    segments: list[list[Piece]] = [[]]
+    count = 0
+    for episode in episodes:
+        data = copy.copy(episode.start)
+        piece: Piece = (copy.copy(data), [])
+        for ctrl in episode.controls:
+            if count == ticks:
+                segments[-1].append(piece)
+                segments.append([])
+                piece, count = (copy.copy(data), []), 0
+            piece[1].append(ctrl)
+            data.ctrl[:] = ctrl
+            mujoco.mj_step(model, data, substeps)
+            count += 1
+        segments[-1].append(piece)
+        if not np.array_equal(data.qpos, episode.end_qpos):
+            raise RuntimeError("the replay left the env's trajectory; the replay rate is void")
+    return segments
+
+
+def _replay_seconds(model: Any, segment: list[Piece], substeps: int) -> float:
+    elapsed = 0.0
+    for state, controls in segment:
+        data = copy.copy(state)
+        start = time.perf_counter()
+        for ctrl in controls:
+            data.ctrl[:] = ctrl
+            mujoco.mj_step(model, data, substeps)
+        elapsed += time.perf_counter() - start
+    return elapsed
+
+
+def interleaved_ratios(
+    env: gym.Env, twin: gym.Env | None, policy: str, rounds: int, steps: int
+) -> dict[str, Any]:
+    """The env's time over a raw loop's on the same physics, from short rounds: in each, the
+    replay of a segment of ``steps`` agent steps, the env over that segment, ``twin`` (an env of
+    the same config; None: none) over it with every tick interpreted (`interpreted_ticks`),
+    and the replay again; each ratio is the env's seconds over the two replays' mean. A host
+    whose speed drifts over seconds (this one's by up to 2x) moves all of a round alike, which
+    the medians of long runs measured apart do not see."""
+    unwrapped: Any = env.unwrapped
+    model, substeps = unwrapped.model, unwrapped.loop.n_substeps
+    episodes = record_controls(env, rounds * steps, policy)
+    segments = replay_segments(model, episodes, substeps, steps * unwrapped.config.agent_step_ticks)
+    run = EnvRun(env, policy)
+    slow = EnvRun(twin, policy) if twin is not None else None
+    ratios, interpreted = [], []
+    for segment in segments[:rounds]:
+        replay = _replay_seconds(model, segment, substeps)
+        inside = run.seconds(steps)
+        if slow is not None:
+            with interpreted_ticks():
+                interpreted.append(slow.seconds(steps))
+        replay = 0.5 * (replay + _replay_seconds(model, segment, substeps))
+        ratios.append(inside / replay)
+        if slow is not None:
+            interpreted[-1] /= replay
+    out: dict[str, Any] = {
+        "rounds": rounds,
+        "agent_steps_per_round": steps,
+        "ratio_vs_replay_median": statistics.median(ratios),
+        "ratio_vs_replay_range": [min(ratios), max(ratios)],
+    }
+    if interpreted:
+        out["interpreted_ticks_ratio_vs_replay_median"] = statistics.median(interpreted)
+        out["interpreted_ticks_ratio_vs_replay_range"] = [min(interpreted), max(interpreted)]
+    return out
+
+
 def _vec_rate(venv: Any, steps: int) -> float:
     venv.reset()
     action = np.zeros((venv.num_envs, *venv.action_space.shape), dtype=np.float32)
@@ -348,6 +444,8 @@ def main() -> None:
     )
     parser.add_argument("--steps", type=int, default=3000, help="agent steps per measurement")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--rounds", type=int, default=16, help="interleaved rounds")
+    parser.add_argument("--round-steps", type=int, default=150, help="agent steps per round")
     parser.add_argument("--robot", default="ers210", help="robot name (ers210, go1)")
     parser.add_argument("--out", type=Path, default=None, help="default runs/benchmarks/...")
     parser.add_argument(
@@ -357,9 +455,9 @@ def main() -> None:
     suffix = "" if args.robot == "ers210" else f"_{args.robot}"
     args.out = args.out or Path(f"runs/benchmarks/env_throughput{suffix}.json")
     if args.smoke:
-        args.steps, args.repeats = 50, 1
-    if args.steps < 4 or args.repeats < 1:
-        parser.error("--steps must be >= 4 and --repeats >= 1")
+        args.steps, args.repeats, args.rounds, args.round_steps = 50, 1, 2, 10
+    if args.steps < 4 or args.repeats < 1 or args.rounds < 1 or args.round_steps < 1:
+        parser.error("--steps must be >= 4, --repeats, --rounds and --round-steps >= 1")
     results: dict[str, Any] = {"robot": args.robot}
     cases = [
         (
@@ -411,14 +509,14 @@ def main() -> None:
             raw = raw_rate(model, standing, args.steps * per_step // 4)
             replay = replay_rate(model, episodes, unwrapped.loop.n_substeps) if ours else raw
             loop = loop_rate(env, args.steps, per_step) if looped else math.nan
-            interpreted = math.nan
-            if walks:
-                with interpreted_ticks():
-                    interpreted = env_rate(env, args.steps, policy, per_step)
-            rows.append((raw, replay, inside, loop, interpreted))
-        raw, replay, inside, loop, interpreted = (
-            statistics.median(col) for col in zip(*rows, strict=True)
-        )
+            rows.append((raw, replay, inside, loop))
+        raw, replay, inside, loop = (statistics.median(col) for col in zip(*rows, strict=True))
+        interleaved: dict[str, Any] = {}
+        if ours:
+            twin = gym.make(env_id, **kwargs) if walks else None
+            interleaved = interleaved_ratios(env, twin, policy, args.rounds, args.round_steps)
+            if twin is not None:
+                twin.close()
         physics_us, rest_us = step_split(env, args.steps, policy) if ours else (math.nan,) * 2
         profile = step_profile(env, args.steps, policy) if ours else {}
         results[label] = {
@@ -431,9 +529,7 @@ def main() -> None:
             "ratio_vs_replay": replay / inside,
             "loop_only_physics_steps_per_s": loop,
             "loop_only_ratio_vs_replay": replay / loop,
-            "interpreted_ticks_physics_steps_per_s": interpreted,
-            "interpreted_ticks_ratio_vs_replay": replay / interpreted,
-            "steady_tick_speedup": inside / interpreted,
+            "interleaved": interleaved,
             "profile_us_per_step": profile,
         }
         print(
@@ -441,11 +537,16 @@ def main() -> None:
             f"ratio {raw / inside:.2f}  vs replay {replay / inside:.2f}  per step: physics "
             f"{physics_us:.0f} us, env and controller {rest_us:.0f} us"
         )
-        if walks:
-            print(
-                f"    every tick interpreted (no compiled steady tick): {interpreted:7.0f}/s, "
-                f"vs replay {replay / interpreted:.2f}; the steady tick x{inside / interpreted:.2f}"
+        if interleaved:
+            low, high = interleaved["ratio_vs_replay_range"]
+            line = (
+                f"    interleaved rounds ({args.rounds} x {args.round_steps} steps): vs replay "
+                f"{interleaved['ratio_vs_replay_median']:.2f} ({low:.2f}-{high:.2f})"
             )
+            if walks:
+                ratio = interleaved["interpreted_ticks_ratio_vs_replay_median"]
+                line += f"; every tick interpreted {ratio:.2f}"
+            print(line)
         if looped:
             print(
                 f"    the control loop alone (walker ticks and physics, no env.step): "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import importlib
 import json
 import math
@@ -11,6 +12,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import mujoco
 import numpy as np
 import numpy.typing as npt
 import pytest
@@ -157,6 +159,38 @@ def test_the_replay_walks_each_episode_as_the_env_did() -> None:
         env_throughput.replay_rate(model, episodes, substeps)
     assert "reset" not in vars(env) and env.unwrapped.on_substep is None  # type: ignore[attr-defined]
     env.close()
+
+
+def test_the_interleaved_rounds_replay_the_run_segment_by_segment() -> None:
+    """`env_throughput.replay_segments`: the recorded run cut into equal segments (pieces that
+    end with their episodes, each from the state the replay reached there), and
+    `interleaved_ratios`' rounds, one per segment, each ratio within its range."""
+    import gymnasium as gym
+
+    env_throughput = _benchmark("env_throughput")
+    env = gym.make("QuadGait-Speed-v0", action_mode="gait", max_episode_steps=15)
+    unwrapped: Any = env.unwrapped
+    ticks, substeps = unwrapped.config.agent_step_ticks, unwrapped.loop.n_substeps
+    episodes = env_throughput.record_controls(env, 40, "hold")
+    segments = env_throughput.replay_segments(unwrapped.model, episodes, substeps, 8 * ticks)
+    assert len(segments) == 5
+    assert all(sum(len(c) for _, c in segment) == 8 * ticks for segment in segments)
+    assert len(segments[1]) == 2  # an episode of 15 steps ends inside steps 8-16
+    # Each piece starts where the replay stood: the last piece of a segment replayed from its
+    # state lands on the next segment's first state.
+    state, controls = segments[0][-1]
+    data = copy.copy(state)
+    for ctrl in controls:
+        data.ctrl[:] = ctrl
+        mujoco.mj_step(unwrapped.model, data, substeps)
+    np.testing.assert_array_equal(data.qpos, segments[1][0][0].qpos)
+    twin = gym.make("QuadGait-Speed-v0", action_mode="gait", max_episode_steps=15)
+    out = env_throughput.interleaved_ratios(env, twin, "hold", 3, 8)
+    for key in ("ratio_vs_replay", "interpreted_ticks_ratio_vs_replay"):
+        low, high = out[f"{key}_range"]
+        assert 0.0 < low <= out[f"{key}_median"] <= high
+    env.close()
+    twin.close()
 
 
 def test_interpreted_ticks_step_the_env_as_the_steady_tick_does() -> None:
