@@ -19,7 +19,7 @@ all) is measured the same way for reference. The ratio vs replay is measured a s
 robust to a host whose speed drifts (``interleaved``, `interleaved_ratios`): short rounds, each
 a replayed segment, the env over the same segment and the replay again, the median of the
 rounds' ratios; in the same rounds a twin env walks the segment with every walker tick
-interpreted (``interpreted_ticks``: the compiled steady tick off, the same outputs to the bit):
+interpreted (`quadgait_env.gait.steady_tick.interpreted_ticks`, the same outputs to the bit):
 what the steady tick saves. And, inside the env's own steps, the time of the
 physics (the simulated robot's ``step``) apart from the rest (env and controller), per agent
 step: the overhead that does not depend on the robot.
@@ -29,13 +29,11 @@ from __future__ import annotations
 
 import argparse
 import collections
-import contextlib
 import copy
 import dataclasses
 import math
 import statistics
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +43,7 @@ import numpy as np
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from quadgait_env.gait.params import to_normalized
-from quadgait_env.gait.steady_tick import SteadyPlan
+from quadgait_env.gait.steady_tick import interpreted_ticks
 from quadgait_env.io import write_json_atomic
 
 
@@ -150,18 +148,6 @@ def loop_rate(env: gym.Env, steps: int, physics_per_step: int, episode_steps: in
         elapsed += time.perf_counter() - start
         done += run
     return done * physics_per_step / elapsed
-
-
-@contextlib.contextmanager
-def interpreted_ticks() -> Iterator[None]:
-    """Every walker tick the interpreted one (the compiled steady tick off: its plan never
-    packs), for a comparison in the same run; the walker's outputs are the same to the bit."""
-    pack = SteadyPlan.pack
-    SteadyPlan.pack = lambda self, *parts: False  # type: ignore[method-assign,assignment]
-    try:
-        yield
-    finally:
-        SteadyPlan.pack = pack  # type: ignore[method-assign]
 
 
 def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:

@@ -32,6 +32,7 @@ from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
 from quadgait_env.frames import to_body
 from quadgait_env.gait.program import ProgramPlayer, walker_program
+from quadgait_env.gait.steady_tick import interpreted_ticks
 from quadgait_env.io import write_json_atomic
 from quadgait_env.presets import GaitPreset, load_gait_presets
 from quadgait_env.robots import RobotDescription, get_robot
@@ -169,6 +170,15 @@ def _placement_spread(ws: WalkerSim, seconds: float) -> list[float]:
 
 
 def tick_cost(preset: GaitPreset, ticks: int = 3000) -> dict[str, float]:
+    """The walker's tick against the physics of a control period, µs, and the same with every
+    tick interpreted (`interpreted_ticks`, right after, on the same walk)."""
+    out = _tick_cost(preset, ticks)
+    with interpreted_ticks():
+        slow = _tick_cost(preset, ticks)
+    return {**out, **{f"interpreted_{key}": value for key, value in slow.items()}}
+
+
+def _tick_cost(preset: GaitPreset, ticks: int) -> dict[str, float]:
     ws = _sim(preset)
     walker, sim = ws.walker, ws.sim
     walker.request(velocity=_scaled((0.05, 0.0, 0.3)))
@@ -282,7 +292,8 @@ def main() -> None:
     tick_us, physics_us = tc["walker_tick_us"], tc["physics_period_us"]
     print(
         f"walker tick {tick_us:.1f} us vs physics of a control period {physics_us:.1f} us:"
-        f" {100 * tc['ratio']:.0f} %"
+        f" {100 * tc['ratio']:.0f} % (every tick interpreted {tc['interpreted_walker_tick_us']:.1f}"
+        f" us: {100 * tc['interpreted_ratio']:.0f} %)"
     )
     results["wall_s"] = time.perf_counter() - wall
     write_json_atomic(out, results, default=float)

@@ -193,39 +193,6 @@ def test_the_interleaved_rounds_replay_the_run_segment_by_segment() -> None:
     twin.close()
 
 
-def test_interpreted_ticks_step_the_env_as_the_steady_tick_does() -> None:
-    """`env_throughput.interpreted_ticks`: inside it no walker tick runs compiled, the env's
-    observations and rewards are the same to the bit, and on leaving it the steady tick is
-    back."""
-    import gymnasium as gym
-
-    env_throughput = _benchmark("env_throughput")
-    rng = np.random.default_rng(3)
-    actions = [rng.uniform(-1, 1, 6).astype(np.float32) for _ in range(30)]
-
-    def rollout() -> tuple[list[np.ndarray], list[float], bool]:
-        env = gym.make("QuadGait-Speed-v0", action_mode="gait")
-        steady = env.unwrapped.walker._steady  # type: ignore[attr-defined]
-        obs, _ = env.reset(seed=5)
-        seen, rewards, packed = [obs], [], False
-        for k, a in enumerate(actions):
-            obs, reward, *_ = env.step(a if k % 3 else np.zeros(6, np.float32))
-            seen.append(obs)
-            rewards.append(reward)
-            packed = packed or steady.valid
-        env.close()
-        return seen, rewards, packed
-
-    compiled = rollout()
-    with env_throughput.interpreted_ticks():
-        interpreted = rollout()
-    assert compiled[2] and not interpreted[2]
-    for a, b in zip(compiled[0], interpreted[0], strict=True):
-        np.testing.assert_array_equal(a, b)
-    assert compiled[1] == interpreted[1]
-    assert rollout()[2]
-
-
 def test_the_learned_switch_scores_each_threshold_on_the_logged_episodes() -> None:
     """`terrain_context.switched_return`: the flat gait's rewards until its highest terrain
     sample reaches the threshold, the bumpy gait's from that step; never reached, the flat

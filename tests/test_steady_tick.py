@@ -5,24 +5,21 @@ from __future__ import annotations
 
 import dataclasses
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
+import quadgait_env  # noqa: F401  (registers the ids)
 from quadgait_env.gait._kernel import OUT_SIZE
 from quadgait_env.gait._steady_kernel import PLAN_SIZE, steady_tick
 from quadgait_env.gait.body_path import BodyPathLimits, PathOrder
 from quadgait_env.gait.params import GAIT_PATTERNS
 from quadgait_env.gait.program import ProgramPlayer, walker_program
+from quadgait_env.gait.steady_tick import SteadyPlan, interpreted_ticks
 from quadgait_env.gait.walker import Walker, WalkerOutput
 from quadgait_env.presets import load_gait_presets
 
 DT = 0.008
-
-
-def _interpreted(walker: Walker) -> Walker:
-    """``walker`` with its steady tick off: every tick the interpreted one."""
-    walker._steady_tick = lambda t, dt: None  # type: ignore[method-assign]
-    return walker
 
 
 def _assert_same(a: WalkerOutput, b: WalkerOutput, k: int) -> None:
@@ -58,7 +55,7 @@ def test_the_steady_tick_is_the_interpreted_tick_to_the_last_bit(case: str) -> N
     preset = load_gait_presets(robot)[preset_name]
     config = dataclasses.replace(preset.walker, **changes)
     fast = Walker(robot, preset.params, config)
-    slow = _interpreted(Walker(robot, preset.params, config))
+    slow = Walker(robot, preset.params, config)
     rng = np.random.default_rng(7)
     # The transition program of the robot's crawl (its gait changes: crawl, trot, β, cycle).
     crawl = Walker(robot, load_gait_presets(robot)["crawl"].params, config)
@@ -75,7 +72,9 @@ def test_the_steady_tick_is_the_interpreted_tick_to_the_last_bit(case: str) -> N
             fast.set_params(params)
             slow.set_params(params)
         valid = fast._steady.valid
-        a, b = fast.tick(DT), slow.tick(DT)
+        a = fast.tick(DT)
+        with interpreted_ticks():
+            b = slow.tick(DT)
         steady += valid and fast._steady.valid
         _assert_same(a, b, k)
     assert fast.counters == slow.counters
@@ -133,3 +132,35 @@ def test_a_change_held_back_is_left_to_the_interpreted_tick() -> None:
     walker.tick(DT)
     assert not walker._steady.valid
     assert walker._steady.array.shape == (PLAN_SIZE,)
+
+
+def test_interpreted_ticks_step_the_env_as_the_steady_tick_does() -> None:
+    """`interpreted_ticks`: inside it no walker tick runs compiled, the env's observations and
+    rewards are the same to the bit, and on leaving it (an error too) the steady tick is back."""
+    rng = np.random.default_rng(3)
+    actions = [rng.uniform(-1, 1, 6).astype(np.float32) for _ in range(30)]
+
+    def rollout() -> tuple[list[np.ndarray], list[float], bool]:
+        env = gym.make("QuadGait-Speed-v0", action_mode="gait")
+        steady = env.unwrapped.walker._steady  # type: ignore[attr-defined]
+        obs, _ = env.reset(seed=5)
+        seen, rewards, packed = [obs], [], False
+        for k, a in enumerate(actions):
+            obs, reward, *_ = env.step(a if k % 3 else np.zeros(6, np.float32))
+            seen.append(obs)
+            rewards.append(reward)
+            packed = packed or steady.valid
+        env.close()
+        return seen, rewards, packed
+
+    compiled = rollout()
+    with interpreted_ticks():
+        interpreted = rollout()
+    assert compiled[2] and not interpreted[2]
+    for a, b in zip(compiled[0], interpreted[0], strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert compiled[1] == interpreted[1]
+    assert rollout()[2]
+    with pytest.raises(ZeroDivisionError), interpreted_ticks():
+        1 / 0  # noqa: B018
+    assert SteadyPlan.compiled

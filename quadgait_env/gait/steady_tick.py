@@ -12,8 +12,9 @@ fractions, so an interpreted tick can follow at any moment.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import TYPE_CHECKING
+import contextlib
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 import numpy.typing as npt
@@ -39,7 +40,7 @@ if TYPE_CHECKING:
     from quadgait_env.gait.sway import Sway
     from quadgait_env.gait.walker_types import WalkerCounters, WalkerOutput
 
-__all__ = ["SteadyPlan"]
+__all__ = ["SteadyPlan", "interpreted_ticks"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -54,6 +55,18 @@ def _rows(out: list[float], rows: list[list[float]], most: int) -> None:
     out += [0.0] * (3 * (most - len(rows)))
 
 
+@contextlib.contextmanager
+def interpreted_ticks() -> Iterator[None]:
+    """Every walker tick the interpreted one while inside (no plan packs): the baseline the
+    benchmarks time the steady tick against, with the same outputs to the bit."""
+    before = SteadyPlan.compiled
+    SteadyPlan.compiled = False
+    try:
+        yield
+    finally:
+        SteadyPlan.compiled = before
+
+
 class SteadyPlan:
     """The steady tick's plan of one walker (`_steady_kernel.PLAN`), and the tick from it.
 
@@ -61,6 +74,9 @@ class SteadyPlan:
         paw_radius: the robot's paw radius, m.
         leg_constants: the tick kernel's per-leg constants (`_kernel.pack_leg_constants`).
     """
+
+    #: False: no plan packs, every tick is interpreted (`interpreted_ticks`).
+    compiled: ClassVar[bool] = True
 
     def __init__(self, paw_radius: float, leg_constants: FloatArray) -> None:
         self._paw, self._consts = float(paw_radius), leg_constants
@@ -90,7 +106,7 @@ class SteadyPlan:
         False (the plan stays invalid) while a gait change waits (`GaitChange.pending`, whose
         readiness only the interpreted tick checks) or a segment has more rows than the plan
         holds."""
-        if changes.pending is not None:
+        if changes.pending is not None or not SteadyPlan.compiled:
             return False
         out = [self._paw, 1.0 if changes.prior is not None else 0.0, changes.end]
         out += clock.cycle_time.state()
