@@ -164,3 +164,22 @@ def test_interpreted_ticks_step_the_env_as_the_steady_tick_does() -> None:
     with pytest.raises(ZeroDivisionError), interpreted_ticks():
         1 / 0  # noqa: B018
     assert SteadyPlan.compiled
+
+
+def test_a_plan_valid_before_interpreted_ticks_is_not_used_after_them() -> None:
+    """Ticks interpreted with a plan still valid (`interpreted_ticks` entered between two
+    steady ticks) move the walker on: after them the plan is not valid (it is packed afresh),
+    and the walker ticks on as one never compiled."""
+    fast, slow = Walker(), Walker()
+    for walker in (fast, slow):
+        walker.request(velocity=(0.05, 0.0, 0.2))
+    for k in range(600):
+        if k % 50 < 40:
+            a = fast.tick(DT)
+            with interpreted_ticks():
+                b = slow.tick(DT)
+        else:
+            with interpreted_ticks():
+                a, b = fast.tick(DT), slow.tick(DT)
+            assert not fast._steady.valid
+        _assert_same(a, b, k)

@@ -6,8 +6,8 @@ phase-offset ramps, the sway's, height's and pitch's ramps, the body path's tran
 and tail, and each foot's air path. `SteadyPlan` packs them into one flat array, once after
 anything changed them (the walker invalidates it on every request, gait change, reset and
 interpreted tick), and ticks from it until the next event. The walker's objects stay the state:
-after each steady tick the walker writes back the clock's time and phase and the feet's swing
-fractions, so an interpreted tick can follow at any moment.
+each steady tick writes back the clock's time and phase and the feet's swing fractions, so an
+interpreted tick can follow at any moment.
 """
 
 from __future__ import annotations
@@ -57,8 +57,9 @@ def _rows(out: list[float], rows: list[list[float]], most: int) -> None:
 
 @contextlib.contextmanager
 def interpreted_ticks() -> Iterator[None]:
-    """Every walker tick the interpreted one while inside (no plan packs): the baseline the
-    benchmarks time the steady tick against, with the same outputs to the bit."""
+    """Every walker tick the interpreted one while inside (no plan packs or counts as valid):
+    the baseline the benchmarks time the steady tick against, with the same outputs to the
+    bit."""
     before = SteadyPlan.compiled
     SteadyPlan.compiled = False
     try:
@@ -84,13 +85,17 @@ class SteadyPlan:
         self._legs: Legs | None = None
         #: The plan (`PLAN_SIZE`); the kernel advances its swing fractions in place.
         self.array = np.zeros(PLAN_SIZE)
-        #: True while the plan holds the walker's state.
-        self.valid = False
+        self._valid = False
         self._swing = slice(PLAN["swing"], PLAN["swing"] + N_LEGS)
+
+    @property
+    def valid(self) -> bool:
+        """True while the plan holds the walker's state (and ticks run compiled)."""
+        return self._valid and SteadyPlan.compiled
 
     def invalidate(self) -> None:
         """The walker's state changed: pack again before the next steady tick."""
-        self.valid = False
+        self._valid = False
 
     def pack(
         self,
@@ -106,6 +111,7 @@ class SteadyPlan:
         False (the plan stays invalid) while a gait change waits (`GaitChange.pending`, whose
         readiness only the interpreted tick checks) or a segment has more rows than the plan
         holds."""
+        self._valid = False
         if changes.pending is not None or not SteadyPlan.compiled:
             return False
         out = [self._paw, 1.0 if changes.prior is not None else 0.0, changes.end]
@@ -139,7 +145,7 @@ class SteadyPlan:
         out += legs.swing_fractions
         self.array[:] = out
         self._clock, self._legs = clock, legs
-        self.valid = True
+        self._valid = True
         return True
 
     @staticmethod
@@ -189,7 +195,7 @@ class SteadyPlan:
             legs.down_now,
         )
         if not done:
-            self.valid = False
+            self._valid = False
             return None
         clock.t, clock.phase = t, phase
         legs.advanced(self.array[self._swing].tolist())
