@@ -11,7 +11,7 @@ import pytest
 
 import quadgait_env  # noqa: F401  (registers the ids)
 from quadgait_env.gait._kernel import OUT_SIZE
-from quadgait_env.gait._steady_kernel import PLAN_SIZE, steady_tick
+from quadgait_env.gait._steady_kernel import PLAN, PLAN_SIZE, steady_tick
 from quadgait_env.gait.body_path import BodyPathLimits, PathOrder
 from quadgait_env.gait.params import GAIT_PATTERNS
 from quadgait_env.gait.program import ProgramPlayer, walker_program
@@ -183,3 +183,44 @@ def test_a_plan_valid_before_interpreted_ticks_is_not_used_after_them() -> None:
                 a, b = fast.tick(DT), slow.tick(DT)
             assert not fast._steady.valid
         _assert_same(a, b, k)
+
+
+def test_the_plan_holds_each_part_where_its_layout_says() -> None:
+    """`SteadyPlan.pack` writes each part of the walker at its `PLAN` field."""
+    walker = Walker()
+    walker.request(velocity=(0.05, 0.0, 0.3))
+    walker.set_params(walker.params.replace(beta=0.8, body_height_m=0.11))
+    while walker._legs.all_down():
+        walker.tick(DT)
+    walker._steady.invalidate()
+    parts = (walker._sway, walker._height, walker._pitch, walker._path, walker._legs)
+    assert walker._steady.pack(walker._clock, *parts, walker._changes)
+    plan = walker._steady.array
+
+    def at(field: str, n: int) -> list[float]:
+        return plan[PLAN[field] : PLAN[field] + n].tolist()
+
+    assert at("cycle", 4) == list(walker._clock.cycle_time.state())
+    assert at("offsets", 4) == list(walker._clock.offsets[0].state())
+    assert at("height", 5) == list(walker._height.state())
+    assert at("pitch", 5) == list(walker._pitch.state())
+    assert at("sway_settled", 1 + 5 + 5 + 20 + 8) == walker._sway.state()
+    assert at("tail", 7) == list(walker._path.tail_state())
+    segment = walker._path.segment
+    assert segment is not None and at("segment", 3) == [1.0, segment.t0, segment.duration]
+    rows, _ = segment.rows(0)
+    assert at("segment_rows0", 3 * len(rows)) == [v for row in rows for v in row]
+    cycle, lift_t, air = walker._legs.machines()
+    i = next(k for k, path in enumerate(air) if path is not None)
+    leg = PLAN["legs"] + i * PLAN["leg_stride"]
+    route = air[i]
+    assert route is not None
+    assert plan[leg : leg + 5].tolist() == [
+        0.0,
+        float(cycle[i]),
+        lift_t[i],
+        route.duration_s,
+        float(len(route.segments)),
+    ]
+    assert at("swing", 4) == walker._legs.swing_fractions
+    assert PLAN["swing"] + 4 == PLAN_SIZE

@@ -3,7 +3,7 @@
 Most ticks change no leg's state: the clock advances, the feet in the air move along their air
 paths, the body path, sway, height and pitch are evaluated, and the feet go through the tick
 kernel's IK and servo-rate limit (`_kernel.tick_kernel`). `steady_tick` does all of that from a
-flat snapshot of the walker's state (the plan, packed by `gait.steady_tick.SteadyTick` from the
+flat snapshot of the walker's state (the plan, packed by `gait.steady_tick.SteadyPlan` from the
 walker's own objects; its layout is named here once). It stops before changing anything, and
 the walker runs its interpreted tick instead, when the tick has an event: a leg due to lift off
 (or to count a new cycle on the ground), a foot due to land, or the end of an interpolated gait
