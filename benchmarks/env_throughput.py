@@ -74,16 +74,25 @@ def replay_rate(model: Any, episodes: list[Episode], substeps: int) -> float:
     another way would time other physics."""
     elapsed, count = 0.0, 0
     for episode in episodes:
-        data = copy.copy(episode.start)
-        start = time.perf_counter()
-        for ctrl in episode.controls:
-            data.ctrl[:] = ctrl
-            mujoco.mj_step(model, data, substeps)
-        elapsed += time.perf_counter() - start
+        seconds, data = replay_piece(model, episode.start, episode.controls, substeps)
+        elapsed += seconds
         count += len(episode.controls) * substeps
         if not np.array_equal(data.qpos, episode.end_qpos):
             raise RuntimeError("the replay left the env's trajectory; the replay rate is void")
     return count / elapsed
+
+
+def replay_piece(
+    model: Any, state: Any, controls: list[np.ndarray], substeps: int
+) -> tuple[float, Any]:
+    """A bare loop replaying ``controls`` (one per control tick) from a copy of ``state``: the
+    seconds it took (copying the state not timed) and the data it ends with."""
+    data = copy.copy(state)
+    start = time.perf_counter()
+    for ctrl in controls:
+        data.ctrl[:] = ctrl
+        mujoco.mj_step(model, data, substeps)
+    return time.perf_counter() - start, data
 
 
 def _held_action(env: gym.Env) -> np.ndarray:
@@ -302,15 +311,7 @@ def replay_segments(
 
 
 def _replay_seconds(model: Any, segment: list[Piece], substeps: int) -> float:
-    elapsed = 0.0
-    for state, controls in segment:
-        data = copy.copy(state)
-        start = time.perf_counter()
-        for ctrl in controls:
-            data.ctrl[:] = ctrl
-            mujoco.mj_step(model, data, substeps)
-        elapsed += time.perf_counter() - start
-    return elapsed
+    return sum(replay_piece(model, state, controls, substeps)[0] for state, controls in segment)
 
 
 def interleaved_ratios(
