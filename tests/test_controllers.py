@@ -88,6 +88,53 @@ def test_every_controller_drives_the_robot_through_the_same_protocol(kind: str) 
     np.testing.assert_array_equal(again, legs)
 
 
+@pytest.mark.parametrize("kind", sorted(CASES))
+def test_the_loop_writes_planned_ticks_as_it_ticks_one_by_one(kind: str) -> None:
+    """`ControlLoop.run_ticks` without ``on_tick`` writes the targets a controller plans ahead
+    (`Controller.steady_targets`); with it, it ticks the controller every period: the robot
+    ends in the same state to the bit, with the same leg power, and the controller too."""
+    make, action, _ = CASES[kind]
+    runs = []
+    for per_tick in (False, True):
+        sim = RobotSim()
+        controller = make(sim)
+        loop: ControlLoop[object] = ControlLoop(sim, controller, 0.008, 0.3)
+        loop.reset_to_stance(PARAMS, np.zeros(12))
+        command = np.array([0.04, 0.0, 0.2])
+        controller.start(command)
+        powers, seen = [], []
+        for k in range(60):
+            controller.apply(action if k % 7 == 0 else DecodedAction(), command)
+            on_tick = seen.append if per_tick else None
+            powers.append(loop.run_ticks(1 + k % 5, on_tick=on_tick))
+        runs.append((sim.data.qpos.copy(), sim.data.ctrl.copy(), powers, controller.info()))
+        if per_tick:
+            assert len(seen) == sum(1 + k % 5 for k in range(60))
+    (q0, c0, p0, i0), (q1, c1, p1, i1) = runs
+    np.testing.assert_array_equal(q0, q1)
+    np.testing.assert_array_equal(c0, c1)
+    assert p0 == p1
+    assert {k: np.asarray(v).tolist() for k, v in i0.items()} == {
+        k: np.asarray(v).tolist() for k, v in i1.items()
+    }
+
+
+def test_only_an_open_loop_controller_plans_ticks_ahead() -> None:
+    sim = RobotSim()
+    assert _motion(sim).steady_targets(0.008, 4).shape == (0, 12)  # (it reads the G-sensor)
+    joints = _joints(sim)
+    joints.apply(DecodedAction(joint_offsets=np.full(12, 0.05)), np.zeros(3))
+    planned = joints.steady_targets(0.008, 3)
+    assert planned.shape == (3, 12) and (planned == planned[0]).all()
+    walker = _walker(sim)
+    walker.start(np.array([0.05, 0.0, 0.0]))
+    counts = []
+    for _ in range(30):  # (a tick with a lift-off or landing is the controller's own tick)
+        counts.append(len(walker.steady_targets(0.008, 4)))
+        walker.tick(0.008, sim)
+    assert max(counts) == 4 and min(counts) == 0
+
+
 def test_action_layout_decodes_each_mode() -> None:
     base = GaitParams()
     v = np.array([0.35, 0.25, 2.0])

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import quadgait_env  # noqa: F401  (registers the ids)
+from quadgait_env.errors import QuadGaitError
 from quadgait_env.gait._kernel import OUT_SIZE
 from quadgait_env.gait._steady_kernel import PLAN, PLAN_SIZE, steady_tick
 from quadgait_env.gait.body_path import BodyPathLimits, PathOrder
@@ -224,3 +225,49 @@ def test_the_plan_holds_each_part_where_its_layout_says() -> None:
     ]
     assert at("swing", 4) == walker._legs.swing_fractions
     assert PLAN["swing"] + 4 == PLAN_SIZE
+
+
+@pytest.mark.parametrize("case", ["crawl", "record_crawl (held air path)", "seed schedule"])
+def test_steady_ticks_run_many_ticks_as_tick_runs_them_one_by_one(case: str) -> None:
+    """`Walker.steady_ticks` (the control loop's batch): row by row the targets of ticks
+    interpreted one by one, the last output theirs, stopping before each event (the tick then
+    `tick`'s); the walker after them ticks on as the other."""
+    robot, preset_name, changes = CASES[case]
+    preset = load_gait_presets(robot)[preset_name]
+    config = dataclasses.replace(preset.walker, **changes)
+    fast, slow = Walker(robot, preset.params, config), Walker(robot, preset.params, config)
+    crawl = Walker(robot, load_gait_presets(robot)["crawl"].params, config)
+    tour, program = walker_program(crawl, np.random.default_rng(3), program_s=8.0, tour_s=6.0)
+    players = ProgramPlayer(tour + program), ProgramPlayer(tour + program)
+    rng = np.random.default_rng(4)
+    batched = stopped = k = 0
+    while k < int(14.0 / DT):
+        for walker, player in zip((fast, slow), players, strict=True):
+            player(walker)  # (both at the same time: events are fed between batches)
+        n = int(rng.integers(1, 9))
+        targets = fast.steady_ticks(DT, n)
+        assert targets.shape[1:] == (12,) and len(targets) <= n
+        with interpreted_ticks():
+            for row in targets:
+                np.testing.assert_array_equal(row, slow.tick(DT).joint_targets)
+        if len(targets):
+            _assert_same(fast.last, slow.last, k)
+            batched += len(targets)
+        if len(targets) < n:  # the next tick has an event: the interpreted tick runs it
+            stopped += 1
+            a = fast.tick(DT)
+            with interpreted_ticks():
+                _assert_same(a, slow.tick(DT), k)
+            assert not fast._steady.valid
+        k += len(targets) + (len(targets) < n)
+        assert fast.t == slow.t
+    assert fast.counters == slow.counters
+    assert batched > 0.6 * k and stopped > 20
+
+
+def test_steady_ticks_refuse_a_bad_tick_or_count() -> None:
+    walker = Walker()
+    for dt, n in ((0.0, 1), (float("nan"), 1), (DT, 0), (DT, 1.5), (DT, True)):
+        with pytest.raises(QuadGaitError, match=r"dt must be|n must be"):
+            walker.steady_ticks(dt, n)  # type: ignore[arg-type]
+    assert walker.t == 0.0

@@ -33,6 +33,7 @@ from quadgait_env.gait.walker import Walker, WalkerConfig, WalkerOutput
 __all__ = ["Controller", "JointsController", "MotionController", "WalkerController"]
 
 FloatArray = npt.NDArray[np.float64]
+_NO_TARGETS = np.zeros((0, 12))
 
 _MOTION_STATES = list(MotionState)
 
@@ -55,6 +56,12 @@ class Controller(Protocol):
 
     def tick(self, dt: float, sim: RobotSim) -> Any:
         """One control period: writes the servo targets into ``sim``; returns its output."""
+
+    def steady_targets(self, dt: float, n: int) -> FloatArray:
+        """The (k, 12) leg servo targets of up to ``n`` control periods that need nothing of the
+        simulation (a controller that reads it gives none, k = 0), each as `tick` would write
+        it, the controller advanced by the k periods: the control loop writes them one period
+        after another without a `tick`, where no caller reads each period's output."""
 
     def observation(self, t: float) -> dict[str, FloatArray]:
         """The controller's observation entries by name (`obs_entries`), episode time ``t``."""
@@ -102,6 +109,9 @@ class JointsController:
     def tick(self, dt: float, sim: RobotSim) -> FloatArray:
         sim.set_targets(self._targets)
         return self._targets
+
+    def steady_targets(self, dt: float, n: int) -> FloatArray:
+        return np.broadcast_to(self._targets, (n, len(self._targets)))
 
     def observation(self, t: float) -> dict[str, FloatArray]:
         angle = 2.0 * np.pi * t / self._cycle_time_s
@@ -173,6 +183,9 @@ class WalkerController:
         out = self.walker.tick(dt)
         sim.set_targets(out.joint_targets)
         return out
+
+    def steady_targets(self, dt: float, n: int) -> FloatArray:
+        return self.walker.steady_ticks(dt, n)  # (the walker is open loop)
 
     def observation(self, t: float) -> dict[str, FloatArray]:
         phase = 2.0 * np.pi * self.walker.last.leg_phase
@@ -246,6 +259,9 @@ class MotionController(WalkerController):
         out = self.engine.tick(dt, sim.accelerometer())
         sim.set_targets(out.joint_targets, out.neck_targets)
         return out
+
+    def steady_targets(self, dt: float, n: int) -> FloatArray:
+        return _NO_TARGETS  # (the engine reads the G-sensor every tick)
 
     def observation(self, t: float) -> dict[str, FloatArray]:
         values = super().observation(t)

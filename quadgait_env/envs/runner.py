@@ -83,13 +83,25 @@ class ControlLoop(Generic[_Out]):
         on_substep: Callable[[RobotSim], None] | None = None,
         on_tick: Callable[[_Out], None] | None = None,
     ) -> float:
-        """``ticks`` control ticks; returns the mean leg power over them, W."""
-        power = 0.0
-        for _ in range(ticks):
+        """``ticks`` control ticks; returns the mean leg power over them, W. Without ``on_tick``
+        the ticks the controller plans ahead (`Controller.steady_targets`: the walker's steady
+        ticks) are written one after another, the same targets at the same ticks."""
+        sim, substeps, dt = self.sim, self.n_substeps, self.control_dt
+        power, done = 0.0, 0
+        while done < ticks:
+            if on_tick is None:
+                for targets in self.controller.steady_targets(dt, ticks - done):
+                    sim.set_targets(targets)
+                    sim.step(substeps, on_substep)
+                    power += sim.leg_power()
+                    done += 1
+                if done == ticks:
+                    break
             out = self.tick(on_substep)
-            power += self.sim.leg_power()
+            power += sim.leg_power()
             if on_tick is not None:
                 on_tick(out)
+            done += 1
         return power / max(ticks, 1)
 
     def run(self, seconds: float, on_tick: Callable[[_Out], None] | None = None) -> None:
@@ -159,19 +171,18 @@ class WalkerSim(ControlLoop[WalkerOutput]):
         norm = to_normalized(self.walker.params, bounds=param_bounds(self.walker.robot))
         controller = WalkerController(self.walker, norm, gait_entry=False)
         super().__init__(RobotSim(self.walker.robot, o.sim), controller, o.control_dt_s, o.settle_s)
-        self.last: WalkerOutput = self.reset()
+        self.reset()
+
+    @property
+    def last(self) -> WalkerOutput:
+        """The walker's output of the last tick (or of the reset)."""
+        return self.walker.last
 
     def reset(self, params: GaitParams | None = None) -> WalkerOutput:
         """Walker and robot standing on the neutral stance; physics settled for ``settle_s``
         (``params`` None: the walker's own, as set, not as a schedule retimed them)."""
         self.reset_to_stance(params or self.walker.base_params)
-        self.last = self.walker.last
-        return self.last
-
-    def tick(self, on_substep: Callable[[RobotSim], None] | None = None) -> WalkerOutput:
-        """One control tick: the walker plans, the servos get its targets, physics runs."""
-        self.last = super().tick(on_substep)
-        return self.last
+        return self.walker.last
 
 
 class MotionSim(ControlLoop[MotionOutput]):

@@ -7,8 +7,9 @@ flat snapshot of the walker's state (the plan, packed by `gait.steady_tick.Stead
 walker's own objects; its layout is named here once). It stops before changing anything, and
 the walker runs its interpreted tick instead, when the tick has an event: a leg due to lift off
 (or to count a new cycle on the ground), a foot due to land, or the end of an interpolated gait
-change. Each expression is the interpreted one's, in the same order, so the two agree to the
-last bit (`tests/test_steady_tick.py` checks it against the walker's own tick).
+change. `steady_ticks` runs such ticks one after another, up to the first with an event. Each
+expression is the interpreted one's, in the same order, so the two agree to the last bit
+(`tests/test_steady_tick.py` checks it against the walker's own tick).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ __all__ = [
     "PLAN",
     "PLAN_SIZE",
     "steady_tick",
+    "steady_ticks",
 ]
 
 #: Most cubic pieces of an air path, coefficient rows of one piece, rows of a body-path segment
@@ -268,3 +270,62 @@ def steady_tick(
         down_now,
     )
     return True, phase, height, pitch, clamped, limited, finite
+
+
+@numba.njit(cache=True, nogil=True)
+def steady_ticks(
+    p: npt.NDArray[np.float64],
+    n: int,
+    t: float,
+    dt: float,
+    clock_t: float,
+    phase: float,
+    feet_w: npt.NDArray[np.float64],
+    consts: npt.NDArray[np.float64],
+    prev_q: npt.NDArray[np.float64],
+    step_max: npt.NDArray[np.float64],
+    limit_rate: bool,
+    outs: npt.NDArray[np.float64],
+    roll_radius: float,
+    down_before: npt.NDArray[np.bool_],
+    down_now: npt.NDArray[np.bool_],
+) -> tuple[int, float, float, float, float, int, int, bool]:
+    """Up to ``n`` steady ticks of ``dt`` after the walker's time ``t`` (the clock at
+    ``clock_t`` and ``phase``), each as `steady_tick` (tick ``k`` filling ``outs[k]``), stopping
+    before the first with an event, or after one whose targets are not all finite; from the
+    second on the rate limit holds (the first tick's targets are the last ones).
+
+    Returns:
+        (ticks run, the time after them, the clock's phase, the last tick's height and pitch,
+        clamped legs and rate-limited joints over all of them, all finite).
+    """
+    k, clamped, limited = 0, 0, 0
+    height = pitch = 0.0
+    while k < n:
+        t_next = t + dt
+        done, next_phase, h, pt, c, m, finite = steady_tick(
+            p,
+            t_next,
+            clock_t,
+            phase,
+            feet_w,
+            consts,
+            prev_q,
+            step_max,
+            limit_rate,
+            outs[k],
+            roll_radius,
+            down_before,
+            down_now,
+        )
+        if not done:
+            break
+        t = clock_t = t_next
+        phase, height, pitch = next_phase, h, pt
+        clamped += c
+        limited += m
+        k += 1
+        limit_rate = True
+        if not finite:
+            return k, t, phase, height, pitch, clamped, limited, False
+    return k, t, phase, height, pitch, clamped, limited, True

@@ -13,6 +13,7 @@ interpreted tick can follow at any moment.
 from __future__ import annotations
 
 import contextlib
+import math
 from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, ClassVar
 
@@ -20,14 +21,15 @@ import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import N_LEGS
-from quadgait_env.gait._kernel import OUT_SIZE
+from quadgait_env.errors import QuadGaitError
+from quadgait_env.gait._kernel import OUT, OUT_SIZE
 from quadgait_env.gait._steady_kernel import (
     MAX_AIR_PIECES,
     MAX_AIR_ROWS,
     MAX_PATH_ROWS,
     PLAN,
     PLAN_SIZE,
-    steady_tick,
+    steady_ticks,
 )
 
 if TYPE_CHECKING:
@@ -45,6 +47,8 @@ __all__ = ["SteadyPlan", "interpreted_ticks"]
 FloatArray = npt.NDArray[np.float64]
 
 _PIECE = PLAN["piece"]
+_Q = OUT["joint_targets"]
+_NO_TARGETS = np.zeros((0, 3 * N_LEGS))  # (no tick ran)
 _DOWN_LEG = [0.0] * (MAX_AIR_PIECES * _PIECE)  # the air-path fields of a leg on the ground
 
 
@@ -86,6 +90,7 @@ class SteadyPlan:
         #: The plan (`PLAN_SIZE`); the kernel advances its swing fractions in place.
         self.array = np.zeros(PLAN_SIZE)
         self._valid = False
+        self._event_at = math.nan  # (the clock's time when `ticks` stopped before an event)
         self._swing = slice(PLAN["swing"], PLAN["swing"] + N_LEGS)
 
     @property
@@ -95,7 +100,7 @@ class SteadyPlan:
 
     def invalidate(self) -> None:
         """The walker's state changed: pack again before the next steady tick."""
-        self._valid = False
+        self._valid, self._event_at = False, math.nan
 
     def pack(
         self,
@@ -107,12 +112,12 @@ class SteadyPlan:
         legs: Legs,
         changes: GaitChange,
     ) -> bool:
-        """Packs the walker's parts (the clock and the legs are kept: `tick` advances them);
+        """Packs the walker's parts (the clock and the legs are kept: `ticks` advances them);
         False (the plan stays invalid) while a gait change waits (`GaitChange.pending`, whose
-        readiness only the interpreted tick checks) or a segment has more rows than the plan
-        holds."""
+        readiness only the interpreted tick checks), where `ticks` last stopped before an event
+        (the clock still at that time), or when a segment has more rows than the plan holds."""
         self._valid = False
-        if changes.pending is not None or not SteadyPlan.compiled:
+        if clock.t == self._event_at or changes.pending is not None or not SteadyPlan.compiled:
             return False
         out = [self._paw, 1.0 if changes.prior is not None else 0.0, changes.end]
         out += clock.cycle_time.state()
@@ -162,26 +167,61 @@ class SteadyPlan:
         _rows(out, rows1, MAX_PATH_ROWS)
         return True
 
-    def tick(
+    def run(
+        self,
+        parts: tuple[GaitClock, Sway, SmoothRamp, SmoothRamp, BodyPath, Legs],
+        changes: GaitChange,
+        timing: tuple[float, float, int],
+        targets: JointTargets,
+        last: WalkerOutput,
+        counters: Callable[[], WalkerCounters],
+    ) -> tuple[float, WalkerOutput, FloatArray]:
+        """`Walker.steady_ticks`: ``parts`` the walker's clock, sway, height, pitch, body path
+        and legs (as `pack` takes them), ``timing`` its time, the tick ``dt`` and the most
+        ticks ``n`` (both checked), ``last`` its last output; packs the plan unless it is valid,
+        then `ticks`. Returns the walker's time and last output after them, and their (k, 12)
+        joint targets (k = 0: none ran, the walker as it was)."""
+        t, dt, n = timing
+        if not (isinstance(dt, (float, int)) and math.isfinite(dt) and dt > 0.0):
+            raise QuadGaitError(f"dt must be a finite number of seconds > 0, got {dt!r}")
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise QuadGaitError(f"n must be a whole number of ticks >= 1, got {n!r}")
+        follows = self.valid  # (then the last tick was steady too, and nothing changed since)
+        if not (follows or self.pack(*parts, changes)):
+            return t, last, _NO_TARGETS
+        held = last.counters if follows else None
+        t_end, out, joint_targets = self.ticks(t, dt, int(n), targets, held, counters)
+        return (t, last, joint_targets) if out is None else (t_end, out, joint_targets)
+
+    def ticks(
         self,
         t: float,
         dt: float,
+        n: int,
         targets: JointTargets,
         last: WalkerCounters | None,
         counters: Callable[[], WalkerCounters],
-    ) -> WalkerOutput | None:
-        """The walker's tick of ``dt`` to time ``t`` from the (valid) plan, its joint targets
-        by ``targets``; the clock and the legs advanced. None, with nothing changed but the
-        plan invalidated, for a tick with an event. ``last``: the walker's totals at the last
-        tick if it was steady too (they still hold unless this tick clamps or limits), else
-        None; ``counters`` reads them."""
+    ) -> tuple[float, WalkerOutput | None, FloatArray]:
+        """Up to ``n`` of the walker's ticks of ``dt`` after its time ``t`` from the (valid)
+        plan, up to the first with an event (the plan is then invalidated and the next `pack`
+        declines: that tick is the interpreted one's), the joint targets by ``targets``; the
+        clock and the legs advanced. ``last``: the walker's totals at the last tick if it was
+        steady too (they still hold unless these ticks clamp or limit), else None;
+        ``counters`` reads them.
+
+        Returns:
+            (the walker's time after them, the last one's output (None: none ran), the (k, 12)
+            joint targets of the k ticks run, in order).
+        """
         clock, legs = self._clock, self._legs
         assert self.valid and clock is not None and legs is not None, "pack the plan first"
         q, step_max, limit, roll_radius = targets.kernel_state(dt)
-        buf = np.empty(OUT_SIZE)
-        done, phase, height, pitch, clamped, limited, finite = steady_tick(
+        outs = np.empty((n, OUT_SIZE))
+        k, t, phase, height, pitch, clamped, limited, finite = steady_ticks(
             self.array,
+            n,
             t,
+            dt,
             clock.t,
             clock.phase,
             legs.feet_w,
@@ -189,14 +229,15 @@ class SteadyPlan:
             q,
             step_max,
             limit,
-            buf,
+            outs,
             roll_radius,
             legs.down_before,
             legs.down_now,
         )
-        if not done:
-            self._valid = False
-            return None
+        if k < n and finite:  # (the tick after these has an event: no pack before it)
+            self._valid, self._event_at = False, t
+        if k == 0:
+            return t, None, outs[:0, _Q]
         clock.t, clock.phase = t, phase
         legs.advanced(self.array[self._swing].tolist())
         if last is not None and not clamped and not limited:
@@ -206,4 +247,5 @@ class SteadyPlan:
                 return held
 
         kernel = (clamped, limited, finite)
-        return targets.finish(t, buf, kernel, legs, height, pitch, counters)
+        out = targets.finish(t, outs[k - 1], kernel, legs, height, pitch, counters)
+        return t, out, outs[:k, _Q]

@@ -352,18 +352,9 @@ class Walker:
     # ------------------------------------------------------------------ tick
     def tick(self, dt: float) -> WalkerOutput:
         """Advances the walker by ``dt`` seconds and returns the joint targets and plan."""
-        if not (isinstance(dt, (float, int)) and math.isfinite(dt) and dt > 0.0):
-            raise QuadGaitError(f"dt must be a finite number of seconds > 0, got {dt!r}")
-        t = self._t + dt
-        steady, parts = self._steady, (self._clock, self._sway, self._height, self._pitch)
-        follows = steady.valid  # (then the last tick was steady too, and nothing changed since)
-        if follows or steady.pack(*parts, self._path, self._legs, self._changes):
-            last = self.last.counters if follows else None  # (compiled: `gait.steady_tick`)
-            out = steady.tick(t, dt, self._targets, last, lambda: self.counters)
-            if out is not None:
-                self._t, self._last = t, out
-                return out
-        self._t = t
+        if len(self.steady_ticks(dt, 1)):
+            return self._last
+        self._t = t = self._t + dt
         changes = self._changes
         if changes.through(t):  # (speed_up_after_change: the new gait's speed from now)
             self._follow_gait()
@@ -378,6 +369,15 @@ class Walker:
             if ready is not None:
                 self._change(ready.params, ready.config)
         return out
+
+    def steady_ticks(self, dt: float, n: int) -> FloatArray:
+        """Up to ``n`` ticks of ``dt`` compiled (`gait.steady_tick`), stopping before one with an
+        event (`tick`'s): the (k, 12) joint targets of the k ticks run; `last` the k-th's output."""
+        parts = (self._clock, self._sway, self._height, self._pitch, self._path, self._legs)
+        self._t, self._last, targets = self._steady.run(
+            parts, self._changes, (self._t, dt, n), self._targets, self.last, lambda: self.counters
+        )
+        return targets
 
     def _plan_swing(self, i: int, frac: float) -> AirPath:
         """Leg ``i``'s air path at lift-off; ``frac`` is how far into its cycle it already is."""
