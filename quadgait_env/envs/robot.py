@@ -44,6 +44,27 @@ class SimOptions:
     mjcf: MjcfOptions = field(default_factory=MjcfOptions)
 
 
+#: What `RobotSim._views` sets (dropped from a pickle, rebuilt on loading).
+_VIEWS = (
+    "_ctrl",
+    "_act",
+    "_leg_force",
+    "_leg_velocity",
+    "_sensordata",
+    "_accel",
+    "_gyro",
+    "_qpos",
+)
+
+
+def _slice_or(indices: npt.NDArray[np.int_]) -> slice | npt.NDArray[np.int_]:
+    """``indices`` as a slice where they are consecutive and increasing (a view, not a copy)."""
+    start = int(indices[0])
+    if np.array_equal(indices, np.arange(start, start + len(indices))):
+        return slice(start, start + len(indices))
+    return indices
+
+
 class RobotSim:
     """A MuJoCo robot with the walk engine's names.
 
@@ -83,6 +104,7 @@ class RobotSim:
             )
         }
         self._touch_adr = np.array([self._sensor[f"{leg}_paw_touch"].start for leg in LEGS])
+        self._touch_index, self._leg_index = _slice_or(self._touch_adr), _slice_or(self._leg_qpos)
         self._ctrl_ids = np.concatenate([self._leg_ctrl, self._neck_ctrl])
         self._act_ids = np.array([m.actuator_actadr[i] for i in self._ctrl_ids])
         n = len(self._ctrl_ids)
@@ -109,10 +131,13 @@ class RobotSim:
         self._leg_force = d.actuator_force[:N_LEG_JOINTS]
         self._leg_velocity = d.actuator_velocity[:N_LEG_JOINTS]
         self._sensordata = d.sensordata
+        self._accel = d.sensordata[self._sensor["accelerometer"]]
+        self._gyro = d.sensordata[self._sensor["gyro"]]
+        self._qpos = d.qpos
 
     def __getstate__(self) -> dict[str, object]:
         state = dict(self.__dict__)
-        for name in ("_ctrl", "_act", "_leg_force", "_leg_velocity", "_sensordata"):
+        for name in _VIEWS:
             del state[name]
         return state
 
@@ -247,15 +272,15 @@ class RobotSim:
 
     def accelerometer(self) -> FloatArray:
         """(3,) the G-sensor: specific force in the trunk frame, m/s² (about +9.81 z upright)."""
-        return self.sensor("accelerometer")
+        return self._accel.copy()
 
     def gyro(self) -> FloatArray:
         """(3,) trunk angular velocity in the trunk frame, rad/s (a simulation extra)."""
-        return self.sensor("gyro")
+        return self._gyro.copy()
 
     def paw_contacts(self) -> BoolArray:
         """(4,) paw switches, leg order LF, RF, LH, RH."""
-        return np.asarray(self._sensordata[self._touch_adr] > CONTACT_FORCE_N)
+        return self._sensordata[self._touch_index] > CONTACT_FORCE_N
 
     def paw_positions(self) -> FloatArray:
         """(4, 3) paw-sphere centres in the world, m."""
@@ -282,7 +307,7 @@ class RobotSim:
 
     def joint_angles(self) -> FloatArray:
         """(12,) leg joint angles, `JOINT_NAMES` order, rad."""
-        return self.data.qpos[self._leg_qpos]  # (indexing by an array copies)
+        return self._qpos[self._leg_index].copy()
 
     def joint_velocities(self) -> FloatArray:
         """(12,) leg joint velocities, rad/s."""
