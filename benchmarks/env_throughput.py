@@ -172,7 +172,7 @@ def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
 #: attributes from the unwrapped env) and its methods. Indented labels run inside the one above.
 PROFILE_PARTS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("physics (the simulated robot's step)", "sim", ("step",)),
-    ("walker ticks", "walker", ("tick",)),
+    ("controller ticks (and its steady batches)", "controller", ("tick", "steady_targets")),
     ("gait change or request (Walker.set_params, .request)", "walker", ("set_params", "request")),
     ("  speed limit (stance rates, factor)", "walker._speed_limit", ("update", "scale")),
     ("  body-path stitch", "walker._path", ("request_velocity",)),
