@@ -33,6 +33,7 @@ from quadgait_env.gait._steady_kernel import (
 )
 
 if TYPE_CHECKING:
+    from quadgait_env.gait.air_path import AirPath
     from quadgait_env.gait.body_path import BodyPath
     from quadgait_env.gait.change import GaitChange
     from quadgait_env.gait.clock import GaitClock, SmoothRamp
@@ -46,17 +47,16 @@ __all__ = ["SteadyPlan", "interpreted_ticks"]
 
 FloatArray = npt.NDArray[np.float64]
 
-_PIECE = PLAN["piece"]
+_PIECE, _LEGS, _LEG_STRIDE = PLAN["piece"], PLAN["legs"], PLAN["leg_stride"]
+_SEG, _SEG_ROWS1, _TAIL = PLAN["segment"], PLAN["segment_rows1"], PLAN["tail"]
 _Q = OUT["joint_targets"]
 _NO_TARGETS = np.zeros((0, 3 * N_LEGS))  # (no tick ran)
-_DOWN_LEG = [0.0] * (MAX_AIR_PIECES * _PIECE)  # the air-path fields of a leg on the ground
 
 
-def _rows(out: list[float], rows: list[list[float]], most: int) -> None:
-    """Appends ``rows`` (three components each), padded with zeros to ``most`` rows."""
+def _rows(out: list[float], rows: list[list[float]]) -> None:
+    """Appends ``rows`` (three components each)."""
     for row in rows:
         out += row
-    out += [0.0] * (3 * (most - len(rows)))
 
 
 @contextlib.contextmanager
@@ -92,6 +92,8 @@ class SteadyPlan:
         self._valid = False
         self._event_at = math.nan  # (the clock's time when `ticks` stopped before an event)
         self._swing = slice(PLAN["swing"], PLAN["swing"] + N_LEGS)
+        # The air path whose pieces each leg's fields hold (None: none, or not whole).
+        self._routes: list[AirPath | None] = [None] * N_LEGS
 
     @property
     def valid(self) -> bool:
@@ -119,52 +121,59 @@ class SteadyPlan:
         self._valid = False
         if clock.t == self._event_at or changes.pending is not None or not SteadyPlan.compiled:
             return False
-        out = [self._paw, 1.0 if changes.prior is not None else 0.0, changes.end]
-        out += clock.cycle_time.state()
+        plan = self.array
+        head = [self._paw, 1.0 if changes.prior is not None else 0.0, changes.end]
+        head += clock.cycle_time.state()
         for ramp in clock.offsets:
-            out += ramp.state()
-        out += sway.state()
-        out += height.state()
-        out += pitch.state()
-        if not self._pack_path(out, path.segment):
+            head += ramp.state()
+        head += sway.state()
+        head += height.state()
+        head += pitch.state()
+        plan[:_SEG] = head
+        if not self._pack_path(path.segment):
             return False
-        out += path.tail_state()
+        plan[_TAIL : _TAIL + 7] = path.tail_state()
         cycle, lift_t, air = legs.machines()
         for i in range(N_LEGS):
-            route = air[i]
-            if route is None:
-                out += (1.0, float(cycle[i]), 0.0, 1.0, 0.0)
-                out += _DOWN_LEG
+            k, route = _LEGS + i * _LEG_STRIDE, air[i]
+            if route is None:  # (the kernel reads no air path of a leg on the ground)
+                plan[k : k + 5] = (1.0, float(cycle[i]), 0.0, 1.0, 0.0)
                 continue
             pieces = route.segments
             if len(pieces) > MAX_AIR_PIECES:
                 return False
-            out += (0.0, float(cycle[i]), lift_t[i], route.duration_s, float(len(pieces)))
-            for seg in pieces:
-                rows, _ = seg.rows(0)
-                if len(rows) > MAX_AIR_ROWS or len(rows[0]) != 3:
-                    return False
-                out += (seg.t0, seg.duration, float(len(rows)))
-                _rows(out, rows, MAX_AIR_ROWS)
-            out += [0.0] * (_PIECE * (MAX_AIR_PIECES - len(pieces)))
-        out += legs.swing_fractions
-        self.array[:] = out
+            plan[k : k + 5] = (0.0, float(cycle[i]), lift_t[i], route.duration_s, len(pieces))
+            if self._routes[i] is not route:  # (an air path is frozen: packed once)
+                self._routes[i] = None
+                for j, seg in enumerate(pieces):
+                    rows, _ = seg.rows(0)
+                    if len(rows) > MAX_AIR_ROWS or len(rows[0]) != 3:
+                        return False
+                    piece = [seg.t0, seg.duration, float(len(rows))]
+                    _rows(piece, rows)
+                    at = k + 5 + j * _PIECE
+                    plan[at : at + len(piece)] = piece
+                self._routes[i] = route
+        plan[self._swing] = legs.swing_fractions
         self._clock, self._legs = clock, legs
         self._valid = True
         return True
 
-    @staticmethod
-    def _pack_path(out: list[float], seg: PolySegment | None) -> bool:
+    def _pack_path(self, seg: PolySegment | None) -> bool:
+        plan = self.array
         if seg is None:
-            out += [0.0] * (6 + 6 * MAX_PATH_ROWS)
+            plan[_SEG] = 0.0
             return True
         rows0, _ = seg.rows(0)
         rows1, scale1 = seg.rows(1)
         if len(rows0) > MAX_PATH_ROWS or len(rows0[0]) != 3:
             return False
-        out += (1.0, seg.t0, seg.duration, scale1, float(len(rows0)), float(len(rows1)))
-        _rows(out, rows0, MAX_PATH_ROWS)
-        _rows(out, rows1, MAX_PATH_ROWS)
+        out = [1.0, seg.t0, seg.duration, scale1, float(len(rows0)), float(len(rows1))]
+        _rows(out, rows0)
+        plan[_SEG : _SEG + len(out)] = out
+        out = []
+        _rows(out, rows1)
+        plan[_SEG_ROWS1 : _SEG_ROWS1 + len(out)] = out
         return True
 
     def run(
