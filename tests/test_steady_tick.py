@@ -271,3 +271,28 @@ def test_steady_ticks_refuse_a_bad_tick_or_count() -> None:
         with pytest.raises(QuadGaitError, match=r"dt must be|n must be"):
             walker.steady_ticks(dt, n)  # type: ignore[arg-type]
     assert walker.t == 0.0
+
+
+def test_after_a_batch_stops_before_an_event_the_next_tick_is_interpreted_at_once() -> None:
+    """A batch that stops before an event leaves the plan invalid and declines a pack at that
+    clock time (the tick's kernel call would only bail again); once the walker has ticked on,
+    or anything invalidated the plan, it packs again."""
+
+    def pack(walker: Walker) -> bool:
+        parts = (walker._clock, walker._sway, walker._height, walker._pitch, walker._path)
+        return walker._steady.pack(*parts, walker._legs, walker._changes)
+
+    walker = Walker()
+    walker.request(velocity=(0.05, 0.0, 0.0))
+    stops = 0
+    for _ in range(300):
+        if len(walker.steady_ticks(DT, 8)) < 8:
+            stops += 1
+            assert not walker._steady.valid and not pack(walker)
+            walker.tick(DT)  # (the event tick, interpreted)
+            assert pack(walker)
+    assert stops > 20
+    while len(walker.steady_ticks(DT, 8)) == 8:
+        pass
+    walker._steady.invalidate()  # (as a request, gait change or reset does)
+    assert pack(walker)
