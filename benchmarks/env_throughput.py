@@ -19,10 +19,11 @@ all) is measured the same way for reference. The ratio vs replay is measured a s
 robust to a host whose speed drifts (``interleaved``, `interleaved_ratios`): short rounds, each
 a replayed segment, the env over the same segment and the replay again, the median of the
 rounds' ratios; in the same rounds a twin env walks the segment with every walker tick
-interpreted (`quadgait_env.gait.steady_tick.interpreted_ticks`, the same outputs to the bit):
-what the steady tick saves. And, inside the env's own steps, the time of the
-physics (the simulated robot's ``step``) apart from the rest (env and controller), per agent
-step: the overhead that does not depend on the robot.
+interpreted (`quadgait_env.gait.steady_tick.interpreted_ticks`) and every planned control tick
+stepped through the mujoco package (`quadgait_env.envs.robot.interpreted_steps`), the same
+outputs to the bit: what the two compiled paths save. And, inside the env's own steps, the
+time of the physics (the simulated robot's ``step`` and ``step_each``) apart from the rest (env
+and controller), per agent step: the overhead that does not depend on the robot.
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ import mujoco
 import numpy as np
 
 import quadgait_env  # noqa: F401  (registers the ids)
+from quadgait_env.envs.robot import interpreted_steps
 from quadgait_env.gait.params import to_normalized
 from quadgait_env.gait.steady_tick import interpreted_ticks
 from quadgait_env.io import write_json_atomic
@@ -161,17 +163,18 @@ def loop_rate(env: gym.Env, steps: int, physics_per_step: int, episode_steps: in
 
 def step_split(env: gym.Env, steps: int, policy: str) -> tuple[float, float]:
     """(physics, everything else) per agent step, µs, measured inside the same env steps: the
-    simulated robot's ``step`` (the servos' targets and ``mj_step``) is timed apart from the
+    simulated robot's ``step`` and ``step_each`` (the servos' targets and ``mj_step``; the planned
+    ticks' leg powers too) is timed apart from the
     rest of the env and the controller. Resets (and their settling physics) count in neither:
     a gait that falls more often is not charged for its restarts."""
-    parts, total = timed_parts(env, steps, policy, (("physics", "sim", ("step",)),))
+    parts, total = timed_parts(env, steps, policy, (("physics", "sim", ("step", "step_each")),))
     return parts["physics"], total - parts["physics"]
 
 
 #: The parts of an agent step that `step_profile` times: label, the object (a path of
 #: attributes from the unwrapped env) and its methods. Indented labels run inside the one above.
 PROFILE_PARTS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
-    ("physics (the simulated robot's step)", "sim", ("step",)),
+    ("physics (the simulated robot's step, planned ticks)", "sim", ("step", "step_each")),
     ("controller ticks (and its steady batches)", "controller", ("tick", "steady_targets")),
     ("gait change or request (Walker.set_params, .request)", "walker", ("set_params", "request")),
     ("  speed limit (stance rates, factor)", "walker._speed_limit", ("update", "scale")),
@@ -201,6 +204,7 @@ def timed_parts(
     over ``steps`` agent steps; what a reset spends counts in none of them."""
     unwrapped: Any = env.unwrapped
     spent: dict[str, float] = {}
+    running: set[str] = set()
     patched: list[tuple[Any, str]] = []
     for label, path, methods in parts:
         owner = unwrapped
@@ -213,11 +217,15 @@ def timed_parts(
             inner = getattr(owner, method)
 
             def timed(*args: Any, _inner: Any = inner, _label: str = label, **kwargs: Any) -> Any:
+                if _label in running:  # (a part's method inside another of its own: once)
+                    return _inner(*args, **kwargs)
+                running.add(_label)
                 start = time.perf_counter()
                 try:
                     return _inner(*args, **kwargs)
                 finally:
                     spent[_label] += time.perf_counter() - start
+                    running.discard(_label)
 
             setattr(owner, method, timed)
             patched.append((owner, method))
@@ -319,10 +327,11 @@ def interleaved_ratios(
 ) -> dict[str, Any]:
     """The env's time over a raw loop's on the same physics, from short rounds: in each, the
     replay of a segment of ``steps`` agent steps, the env over that segment, ``twin`` (an env of
-    the same config; None: none) over it with every tick interpreted (`interpreted_ticks`),
-    and the replay again; each ratio is the env's seconds over the two replays' mean. A host
-    whose speed drifts over seconds (this one's by up to 2x) moves all of a round alike, which
-    the medians of long runs measured apart do not see."""
+    the same config; None: none) over it with every tick interpreted and stepped in Python
+    (`interpreted_ticks`, `interpreted_steps`), and the replay again; each ratio is the env's
+    seconds over the two replays' mean. A host whose speed drifts over seconds (this one's by up
+    to 2x) moves all of a round alike, which the medians of long runs measured apart do not
+    see."""
     unwrapped: Any = env.unwrapped
     model, substeps = unwrapped.model, unwrapped.loop.n_substeps
     episodes = record_controls(env, rounds * steps, policy)
@@ -334,7 +343,7 @@ def interleaved_ratios(
         replay = _replay_seconds(model, segment, substeps)
         inside = run.seconds(steps)
         if slow is not None:
-            with interpreted_ticks():
+            with interpreted_ticks(), interpreted_steps():
                 interpreted.append(slow.seconds(steps))
         replay = 0.5 * (replay + _replay_seconds(model, segment, substeps))
         ratios.append(inside / replay)

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from quadgait_env.constants import JOINT_NAMES, LEGS, NECK_JOINTS
+from quadgait_env.envs import _servo_kernel
 from quadgait_env.envs.metrics import FootSlipMeter
 from quadgait_env.envs.robot import RobotSim, SimOptions
 from quadgait_env.envs.runner import WalkerSim, WalkerSimOptions
@@ -91,3 +92,48 @@ def test_a_short_walk_moves_forward_without_slipping() -> None:
 def test_control_tick_must_be_a_whole_number_of_physics_steps() -> None:
     with pytest.raises(ConfigError, match="whole multiple"):
         WalkerSimOptions(control_dt_s=0.007, sim=SimOptions(mjcf=MjcfOptions(timestep_s=0.002)))
+
+
+@pytest.mark.parametrize("robot", ["ers210", "go1"])
+def test_planned_ticks_step_compiled_as_they_step_one_by_one(robot: str) -> None:
+    """`RobotSim.step_each` (one compiled call) against set_targets / step / leg_power per row:
+    the same physics and leg powers to the bit, the neck's target kept."""
+    assert _servo_kernel.AVAILABLE  # (else every planned tick would quietly run in Python)
+    rng = np.random.default_rng(3)
+    sims = [RobotSim(robot), RobotSim(robot)]
+    stance = np.tile([0.1, 0.2, 0.9], 4)
+    for s in sims:
+        s.reset(stance, 0.12 if robot == "ers210" else 0.3)
+        s.set_targets(stance, np.full(len(s.robot.neck_joints), 0.2))
+    compiled, loop = sims
+    for k in (1, 5, 9):
+        targets = stance + 0.2 * rng.standard_normal((k, 12))
+        powers = compiled.step_each(targets, 4)
+        expected = []
+        for row in targets:
+            loop.set_targets(row)
+            loop.step(4)
+            expected.append(loop.leg_power())
+        assert powers == expected
+        for name in ("qpos", "qvel", "act", "ctrl", "actuator_force"):
+            np.testing.assert_array_equal(getattr(compiled.data, name), getattr(loop.data, name))
+    np.testing.assert_array_equal(compiled.servo_targets(), loop.servo_targets())
+    assert compiled.step_each(np.zeros((0, 12)), 4) == []
+
+
+def test_planned_ticks_step_in_python_when_the_arena_is_near_full(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A MuJoCo error inside the compiled mj_step would end the process, not raise: without
+    headroom in the data's arena `step_each` goes through the mujoco package (which raises)."""
+
+    def fail(*args: object) -> None:
+        raise AssertionError("the compiled ticks ran")
+
+    sim = RobotSim("ers210")
+    sim.reset(np.tile([0.1, 0.2, 0.9], 4), 0.12)
+    monkeypatch.setattr(_servo_kernel, "servo_ticks", fail)
+    with pytest.raises(AssertionError, match="compiled ticks ran"):
+        sim.step_each(np.zeros((2, 12)), 4)
+    sim._arena_cap = sim.data.maxuse_arena  # (no headroom left)
+    assert len(sim.step_each(np.zeros((2, 12)), 4)) == 2

@@ -10,21 +10,24 @@ integration and the servo run inside ``mj_step``.
 
 from __future__ import annotations
 
+import contextlib
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from quadgait_env.constants import JOINT_NAMES, LEGS, N_LEG_JOINTS
+from quadgait_env.envs import _servo_kernel
 from quadgait_env.errors import QuadGaitError, as_vector
 from quadgait_env.frames import to_body
 from quadgait_env.robots import RobotDescription, get_robot
 from quadgait_env.robots.mjcf import MjcfOptions, build_mjcf
 
-__all__ = ["RobotSim", "SimOptions"]
+__all__ = ["RobotSim", "SimOptions", "interpreted_steps"]
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -54,6 +57,7 @@ _VIEWS = (
     "_accel",
     "_gyro",
     "_qpos",
+    "_addresses",
 )
 
 
@@ -65,6 +69,19 @@ def _slice_or(indices: npt.NDArray[np.int_]) -> slice | npt.NDArray[np.int_]:
     return indices
 
 
+@contextlib.contextmanager
+def interpreted_steps() -> Iterator[None]:
+    """Every planned tick stepped through the ``mujoco`` package while inside (`step_each`'s
+    Python loop): the baseline the benchmarks time the compiled ticks against, the same physics
+    to the bit."""
+    before = RobotSim.compiled
+    RobotSim.compiled = False
+    try:
+        yield
+    finally:
+        RobotSim.compiled = before
+
+
 class RobotSim:
     """A MuJoCo robot with the walk engine's names.
 
@@ -72,6 +89,9 @@ class RobotSim:
         robot: robot name or description.
         options: simulation settings.
     """
+
+    #: False: `step_each` loops in Python (the baseline the benchmarks time it against).
+    compiled: ClassVar[bool] = _servo_kernel.AVAILABLE
 
     def __init__(
         self, robot: str | RobotDescription = "ers210", options: SimOptions | None = None
@@ -114,6 +134,7 @@ class RobotSim:
         )
         self._target = np.zeros(n)
         self._vel6 = np.zeros(6)
+        self._arena_cap = _servo_kernel.ARENA_HEADROOM * m.narena
         self._views()
         #: True when the scene has the ball (``MjcfOptions(ball=True)``).
         self.has_ball = self.options.mjcf.ball
@@ -134,6 +155,7 @@ class RobotSim:
         self._accel = d.sensordata[self._sensor["accelerometer"]]
         self._gyro = d.sensordata[self._sensor["gyro"]]
         self._qpos = d.qpos
+        self._addresses = (self.model._address, d._address)
 
     def __getstate__(self) -> dict[str, object]:
         state = dict(self.__dict__)
@@ -196,6 +218,38 @@ class RobotSim:
         for _ in range(n):
             mujoco.mj_step(self.model, d)
             on_substep(self)
+
+    def step_each(self, targets: FloatArray, n: int) -> list[float]:
+        """For each row of the leg ``targets`` (k, 12): `set_targets` (the neck's kept), `step`
+        ``n`` physics steps, `leg_power`; returns the k leg powers. One compiled call
+        (`_servo_kernel.servo_ticks`, the same physics and powers to the bit) while MuJoCo's
+        library is reachable, `compiled` is set and the data's arena use leaves headroom;
+        otherwise that loop in Python."""
+        if not len(targets):
+            return []
+        if not (RobotSim.compiled and self.data.maxuse_arena < self._arena_cap):
+            powers = []
+            for row in targets:
+                self.set_targets(row)
+                self.step(n)
+                powers.append(self.leg_power())
+            return powers
+        out = np.empty((len(targets), 2, N_LEG_JOINTS))
+        model, data = self._addresses
+        _servo_kernel.servo_ticks(
+            model,
+            data,
+            np.ascontiguousarray(targets, dtype=np.float64),
+            self._target,
+            self._act,
+            self._ctrl,
+            n,
+            n * self.dt,
+            self._leg_force,
+            self._leg_velocity,
+            out,
+        )
+        return [float(np.dot(force, velocity)) for force, velocity in out]
 
     def push_trunk(self, force_w: tuple[float, float, float]) -> None:
         """Applies a constant force (world frame, N) at the trunk's centre of mass from now on;
