@@ -5,7 +5,8 @@ them runs (`Controller.steady_targets`). `servo_ticks` runs those ticks in one c
 targets written, each servo's target velocity set as `RobotSim.step` sets it, ``n`` physics steps
 through MuJoCo's own C ``mj_step`` (the library the ``mujoco`` package loaded, called by symbol),
 and the leg joints' ``|τ|`` and ``|q̇|`` kept for the leg power, which Python sums with the same
-``np.dot`` as `RobotSim.leg_power` (its BLAS summation is in every reward). Each expression is
+BLAS dot as `RobotSim.leg_power` (``np.vecdot`` of the rows calls ``np.dot``'s; its summation
+order is in every reward). Each expression is
 the Python loop's, in the same order: the two agree to the last bit.
 
 The C ``mj_step`` is called without the ``mujoco`` package's error handler around it, so a
@@ -84,7 +85,7 @@ def servo_ticks(
 ) -> None:  # pragma: no cover - compiled
     """For each row of ``targets`` (k, 12): the leg targets into ``target`` (its neck entries
     kept), ``ctrl = (target - act) / span``, ``n`` physics steps, then ``|force|`` and
-    ``|velocity|`` (the leg joints' views) into ``out[j, 0]`` and ``out[j, 1]`` (k, 2, 12)."""
+    ``|velocity|`` (the leg joints' views) into ``out[0, j]`` and ``out[1, j]`` (2, k, 12)."""
     legs = targets.shape[1]
     for j in range(targets.shape[0]):
         target[:legs] = targets[j]
@@ -93,5 +94,5 @@ def servo_ticks(
         for _ in range(n):
             _mj_step(model, data)
         for i in range(legs):
-            out[j, 0, i] = abs(force[i])
-            out[j, 1, i] = abs(velocity[i])
+            out[0, j, i] = abs(force[i])
+            out[1, j, i] = abs(velocity[i])

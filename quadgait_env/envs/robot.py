@@ -32,6 +32,9 @@ __all__ = ["RobotSim", "SimOptions", "interpreted_steps"]
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 
+#: Row-wise dot products by `np.dot`'s own loop (numpy >= 2; before, np.dot row by row).
+_row_dots = getattr(np, "vecdot", None)
+
 #: Paw switch threshold, N: a touch sensor reading above it counts as contact.
 CONTACT_FORCE_N = 0.05
 
@@ -234,7 +237,7 @@ class RobotSim:
                 self.step(n)
                 powers.append(self.leg_power())
             return powers
-        out = np.empty((len(targets), 2, N_LEG_JOINTS))
+        out = np.empty((2, len(targets), N_LEG_JOINTS))
         model, data = self._addresses
         _servo_kernel.servo_ticks(
             model,
@@ -249,7 +252,9 @@ class RobotSim:
             self._leg_velocity,
             out,
         )
-        return [float(np.dot(force, velocity)) for force, velocity in out]
+        if _row_dots is not None:
+            return _row_dots(out[0], out[1]).tolist()
+        return [float(np.dot(force, velocity)) for force, velocity in zip(*out, strict=True)]
 
     def push_trunk(self, force_w: tuple[float, float, float]) -> None:
         """Applies a constant force (world frame, N) at the trunk's centre of mass from now on;
