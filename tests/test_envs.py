@@ -189,6 +189,26 @@ def test_out_of_range_actions_are_clipped() -> None:
     np.testing.assert_array_equal(results[0], results[1])
 
 
+def test_a_checked_action_is_the_callers_copy_and_a_held_one_costs_no_rate() -> None:
+    """`ActionLayout.check` never hands back the caller's array (the layout keeps the last
+    action); the same entries again decode as held (rate 0), whatever their dtype."""
+    env = gym.make("QuadGait-Track-v0", action_mode="full")
+    env.reset(seed=2)
+    layout = env.unwrapped.actions
+    action = np.full(layout.size, 0.25)
+    checked = layout.check(action)
+    assert checked is not action
+    checked[0] = 0.5
+    assert action[0] == 0.25
+    first = layout.decode(layout.check(action))
+    assert first.gait is not None and first.rate == 0.0  # (the first action has no rate)
+    again = layout.decode(layout.check(action.astype(np.float32)))
+    assert again.gait is None and again.rate == 0.0
+    moved = action.copy()
+    moved[0] = -0.25
+    assert layout.decode(layout.check(moved)).rate == pytest.approx(0.25)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [

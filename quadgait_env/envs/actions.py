@@ -21,6 +21,7 @@ changes gait only when the chosen bin changes.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
@@ -207,6 +208,7 @@ class ActionLayout:
     def reset(self) -> None:
         """A new episode: no previous action."""
         self._last: FloatArray | None = None
+        self._last_entries: list[float] | None = None
         self._last_gait: list[float] | None = None
         self._last_choice: int | None = None
         # The last decoded action, and the same action held (no gait change, rate 0).
@@ -226,21 +228,28 @@ class ActionLayout:
                 f"action must have shape ({self.size},) for action_mode "
                 f"{self.config.action_mode.value!r}, got {a.shape}"
             )
-        if not np.isfinite(a).all():
-            raise QuadGaitError(f"action must be finite, got {a.tolist()}")
+        values = a.tolist()  # (plain floats: cheaper than numpy's calls on a few entries)
+        if not all(map(math.isfinite, values)):
+            raise QuadGaitError(f"action must be finite, got {values}")
+        if not values or (min(values) >= -1.0 and max(values) <= 1.0):
+            return a.copy() if a is action else a  # (within the box: the clip would copy it)
         return a.clip(-1.0, 1.0)
 
     def decode(self, a: FloatArray) -> DecodedAction:
         """The controllers' view of a checked action (`check`)."""
         cfg, last = self.config, self._last
-        rate = 0.0 if last is None else float(np.sum((a - last) ** 2))
+        entries = a.tolist()
+        if last is None or entries == self._last_entries:  # (equal entries: the sum is 0.0)
+            rate = 0.0
+        else:
+            rate = float(np.sum((a - last) ** 2))
         if rate == 0.0 and self._decoded is not None:  # the action held: decoded as before,
             if self._held is None:  # with no gait change
                 self._held = replace(
                     self._decoded, gait=None, gait_norm=None, rate=0.0, walker=None
                 )
             return self._held
-        self._last, self._held = a.copy(), None
+        self._last, self._last_entries, self._held = a.copy(), entries, None
         gait = gait_norm = residual = offsets = motion = settings = None
         if "gait" in self.slices and self.library:
             choice = choice_bin(float(a[self.slices["gait"]][0]), len(self.library))
