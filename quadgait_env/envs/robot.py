@@ -230,7 +230,8 @@ class RobotSim:
         otherwise that loop in Python."""
         if not len(targets):
             return []
-        if not (RobotSim.compiled and self.data.maxuse_arena < self._arena_cap):
+        compiled = RobotSim.compiled and _servo_kernel.AVAILABLE  # (set by hand: not without)
+        if not (compiled and self.data.maxuse_arena < self._arena_cap):
             powers = []
             for row in targets:
                 self.set_targets(row)
