@@ -121,7 +121,7 @@ def test_planned_ticks_step_compiled_as_they_step_one_by_one(robot: str) -> None
     assert compiled.step_each(np.zeros((0, 12)), 4) == []
 
 
-def test_planned_ticks_step_in_python_when_the_arena_is_near_full(
+def test_planned_ticks_step_in_python_without_arena_headroom_or_library(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """A MuJoCo error inside the compiled mj_step would end the process, not raise: without
@@ -135,5 +135,9 @@ def test_planned_ticks_step_in_python_when_the_arena_is_near_full(
     monkeypatch.setattr(_servo_kernel, "servo_ticks", fail)
     with pytest.raises(AssertionError, match="compiled ticks ran"):
         sim.step_each(np.zeros((2, 12)), 4)
+    cap = sim._arena_cap
     sim._arena_cap = sim.data.maxuse_arena  # (no headroom left)
+    assert len(sim.step_each(np.zeros((2, 12)), 4)) == 2
+    sim._arena_cap = cap  # and where MuJoCo's library did not load, RobotSim.compiled or not
+    monkeypatch.setattr(_servo_kernel, "AVAILABLE", False)
     assert len(sim.step_each(np.zeros((2, 12)), 4)) == 2

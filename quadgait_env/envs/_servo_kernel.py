@@ -57,7 +57,7 @@ def _load() -> bool:
         binding.load_library_permanently(path)
     except (OSError, RuntimeError):
         return False
-    return True
+    return binding.address_of_symbol("mj_step") is not None  # (what the kernel links to)
 
 
 #: True when the compiled ticks can call MuJoCo's ``mj_step``.
