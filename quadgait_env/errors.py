@@ -114,7 +114,7 @@ def as_vector(name: str, value: Any, size: int, labels: str = "") -> npt.NDArray
     else:
         if arr.shape != (size,):
             problem = f"must have {size} entries, got {arr.shape[0]}: {value!r}"
-        elif not np.isfinite(arr).all():
+        elif not all(map(math.isfinite, arr.tolist())):  # (plain floats: a few entries)
             problem = f"must be finite, got {arr.tolist()}"
         else:
             return arr

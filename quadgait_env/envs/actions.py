@@ -242,7 +242,7 @@ class ActionLayout:
         if last is None or entries == self._last_entries:  # (equal entries: the sum is 0.0)
             rate = 0.0
         else:
-            rate = float(np.sum((a - last) ** 2))
+            rate = float(np.add.reduce((a - last) ** 2))  # (np.sum's reduction, no wrapper)
         if rate == 0.0 and self._decoded is not None:  # the action held: decoded as before,
             if self._held is None:  # with no gait change
                 self._held = replace(
