@@ -132,11 +132,31 @@ def test_the_step_profile_times_the_walker_s_parts_inside_env_steps() -> None:
     inner = [v for k, v in random.items() if k.startswith("  ")]
     assert len(inner) == 4 and all(v > 0.0 for v in inner)
     assert random[change] > sum(inner)
-    assert random["physics (the simulated robot's step)"] > 0.0
+    assert random["physics (the simulated robot's step, planned ticks)"] > 0.0
     held = env_throughput.step_profile(env, 40, "hold")
     assert held["  swing re-plans"] == 0.0 and held["  body-path stitch"] == 0.0
     assert not {"set_params", "request", "tick"} & set(vars(walker))
-    assert "step" not in vars(env.unwrapped.sim) and "reset" not in vars(env)  # type: ignore[attr-defined]
+    sim = vars(env.unwrapped.sim)  # type: ignore[attr-defined]
+    assert "step" not in sim and "step_each" not in sim and "reset" not in vars(env)
+    env.close()
+
+
+def test_a_part_s_methods_called_inside_each_other_are_timed_once() -> None:
+    """`env_throughput.timed_parts`: stepped in Python, `RobotSim.step_each` runs `step` for each
+    tick; the physics part times the outer call only: about what `step` alone times (counted
+    twice it would be twice that)."""
+    import gymnasium as gym
+
+    from quadgait_env.envs.robot import interpreted_steps
+
+    env_throughput = _benchmark("env_throughput")
+    env = gym.make("QuadGait-Speed-v0", action_mode="gait")
+    with interpreted_steps():
+        both, _ = env_throughput.timed_parts(
+            env, 60, "hold", (("physics", "sim", ("step", "step_each")),)
+        )
+        inner, _ = env_throughput.timed_parts(env, 60, "hold", (("physics", "sim", ("step",)),))
+    assert 0.8 * inner["physics"] < both["physics"] < 1.5 * inner["physics"]
     env.close()
 
 
