@@ -51,6 +51,7 @@ KEYS = {
     "track_oracle.py": {"fixed_params", "kinds", "oracle"},
     "track_library.py": {"gaits", "switch_points", "methods", "fixed_full_budget"},
     "gait_drift.py": {"library", "speed_mps", "cases"},
+    "switch_tracking.py": {"library", "seeds", "policies"},
 }
 
 #: Benchmarks run once more on the second robot.
