@@ -1,7 +1,7 @@
 """Lateral drift and yaw of a gait walking straight: alone, and after taking over from another.
 
-    python benchmarks/gait_drift.py [--library FILE] [--speed 0.08] [--reps 4] [--warm-up 5]
-        [--seconds 2.5] [--smoke] [--out FILE]
+    python benchmarks/gait_drift.py [--library FILE] [--speed 0.08] [--fast-speed 0.2] [--reps 4]
+        [--warm-up 5] [--seconds 2.5] [--smoke] [--out FILE]
 
 Why a gait library's switch tracks y and ω over a cycle worse than the fixed trot
 (`track_library.py`): the two gaits of a ``track_library`` result file (``--library``, default
@@ -14,8 +14,12 @@ that instant: the rms of the trunk's lateral velocity (heading frame) and of its
 each averaged over 0.5 s windows (about the cycle window of Track's tracking terms). Cases:
 ``fixed`` (no change), ``specialist`` (alone from the start), ``takes_over``, and the take-over
 with one part of the specialist replaced by the fixed gait's: its neutral stance, its β and
-cycle time, its trunk pose (height and pitch), or its walker settings. Writes ``FILE``
-(default ``runs/benchmarks/gait_drift.json``).
+cycle time, its trunk pose (height and pitch), or its walker settings. And as on Track's fast
+commands, the request raised to ``--fast-speed`` at that instant: ``takes_over_to_fast`` (the
+change with it), ``specialist_to_fast`` and ``fixed_to_fast`` (no change, either gait alone).
+Each case also keeps each repetition's figures and the heading turned over the seconds
+measured: how much the instant of the change within the cycle matters. Writes ``FILE`` (default
+``runs/benchmarks/gait_drift.json``).
 """
 
 from __future__ import annotations
@@ -84,9 +88,11 @@ def drift(
     change_s: float,
     seconds: float,
     dt: float,
-) -> tuple[float, float]:
-    """The windowed lateral velocity and yaw rate rms over ``seconds`` after ``change_s``, on
-    ``start``'s gait, ``then``'s from ``change_s`` (None: no change)."""
+    then_speed: float | None = None,
+) -> tuple[float, float, float]:
+    """The windowed lateral velocity and yaw rate rms over ``seconds`` after ``change_s``, and
+    the heading turned over them (rad), on ``start``'s gait, ``then``'s from ``change_s`` (None:
+    no change), the request raised to ``then_speed`` then (None: kept)."""
     sim = WalkerSim(start[0], WalkerSimOptions(walker=start[1]))
     sim.walker.request(velocity=(speed, 0.0, 0.0))
     ticks, changed = round((change_s + seconds) / dt), round(change_s / dt)
@@ -94,6 +100,8 @@ def drift(
     for k in range(ticks):
         if then is not None and k == changed:
             sim.walker.set_params(*then)
+        if then_speed is not None and k == changed:
+            sim.walker.request(velocity=(then_speed, 0.0, 0.0))
         sim.tick()
         positions[k], yaws[k] = sim.sim.torso_position()[:2], sim.sim.torso_yaw()
     yaws = np.unwrap(yaws)
@@ -104,7 +112,8 @@ def drift(
         heading = float(yaws[i])
         lateral.append((-math.sin(heading) * dx + math.cos(heading) * dy) / WINDOW_S)
         turning.append(float(yaws[i + w] - yaws[i]) / WINDOW_S)
-    return float(np.sqrt(np.mean(np.square(lateral)))), float(np.sqrt(np.mean(np.square(turning))))
+    lateral_rms = float(np.sqrt(np.mean(np.square(lateral))))
+    return lateral_rms, float(np.sqrt(np.mean(np.square(turning)))), float(yaws[-1] - yaws[changed])
 
 
 def main() -> None:
@@ -113,6 +122,7 @@ def main() -> None:
     )
     parser.add_argument("--library", type=Path, default=DEFAULT_LIBRARY)
     parser.add_argument("--speed", type=float, default=0.08, help="forward, m/s")
+    parser.add_argument("--fast-speed", type=float, default=0.2, help="the fast request, m/s")
     parser.add_argument("--reps", type=int, default=4)
     parser.add_argument("--warm-up", type=float, default=5.0, help="s on the fixed gait")
     parser.add_argument("--seconds", type=float, default=2.5, help="measured after the change")
@@ -123,36 +133,54 @@ def main() -> None:
         args.reps, args.warm_up, args.seconds = 1, 0.3, 0.8
     if args.reps < 1 or args.warm_up < 0.0 or args.seconds <= WINDOW_S:
         parser.error(f"--reps must be >= 1, --warm-up >= 0, --seconds > {WINDOW_S}")
-    if not 0.0 < args.speed <= 0.35:
-        parser.error(f"--speed must be in (0, 0.35] m/s, got {args.speed}")
+    for name, value in (("--speed", args.speed), ("--fast-speed", args.fast_speed)):
+        if not 0.0 < value <= 0.35:
+            parser.error(f"{name} must be in (0, 0.35] m/s, got {value}")
     gaits = library_gaits(args.library)
     fixed, (specialist, settings) = gaits["fixed"], gaits["specialist"]
-    cases: dict[str, tuple[tuple[GaitParams, WalkerConfig], Any]] = {
-        "fixed": (fixed, None),
-        "specialist": ((specialist, settings), None),
-        "takes_over": (fixed, (specialist, settings)),
+    fast = args.fast_speed
+    cases: dict[str, tuple[tuple[GaitParams, WalkerConfig], Any, float | None]] = {
+        "fixed": (fixed, None, None),
+        "specialist": ((specialist, settings), None, None),
+        "takes_over": (fixed, (specialist, settings), None),
         **{
-            name: (fixed, (specialist.replace(**{f: getattr(fixed[0], f) for f in part}), settings))
+            name: (
+                fixed,
+                (specialist.replace(**{f: getattr(fixed[0], f) for f in part}), settings),
+                None,
+            )
             for name, part in PARTS.items()
         },
-        "fixed_settings": (fixed, (specialist, fixed[1])),
+        "fixed_settings": (fixed, (specialist, fixed[1]), None),
+        "takes_over_to_fast": (fixed, (specialist, settings), fast),
+        "specialist_to_fast": ((specialist, settings), None, fast),
+        "fixed_to_fast": (fixed, None, fast),
     }
     dt = WalkerSimOptions().control_dt_s
     results: dict[str, Any] = {
         "library": _shown(args.library),
         "speed_mps": args.speed,
+        "fast_speed_mps": fast,
         "window_s": WINDOW_S,
         "reps": args.reps,
         "cases": {},
     }
-    for name, (start, then) in cases.items():
+    for name, (start, then, then_speed) in cases.items():
         runs = [
-            drift(start, then, args.speed, args.warm_up + 0.13 * rep, args.seconds, dt)
+            drift(start, then, args.speed, args.warm_up + 0.13 * rep, args.seconds, dt, then_speed)
             for rep in range(args.reps)
         ]
-        lateral, turning = np.mean(runs, axis=0).tolist()
-        results["cases"][name] = {"lateral_mps_rms": lateral, "yaw_rate_rms": turning}
-        print(f"{name:<17} lateral {lateral:.4f} m/s  yaw rate {turning:.3f} rad/s", flush=True)
+        lateral, turning, _ = np.mean(runs, axis=0).tolist()
+        turned = [abs(run[2]) for run in runs]
+        results["cases"][name] = {
+            "lateral_mps_rms": lateral,
+            "yaw_rate_rms": turning,
+            "yaw_rate_rms_reps": [run[1] for run in runs],
+            "heading_turned_rad_reps": [run[2] for run in runs],
+        }
+        print(f"{name:<19} lateral {lateral:.4f} m/s  yaw rate {turning:.3f} rad/s "
+              f"(repetitions {min(r[1] for r in runs):.3f}-{max(r[1] for r in runs):.3f}), "
+              f"heading turned up to {max(turned):.3f} rad", flush=True)  # fmt: skip
     write_json_atomic(args.out, results)
     print(f"wrote {args.out}")
 
