@@ -207,8 +207,7 @@ class ActionLayout:
 
     def reset(self) -> None:
         """A new episode: no previous action."""
-        self._last: FloatArray | None = None
-        self._last_entries: list[float] | None = None
+        self._last: list[float] | None = None
         self._last_gait: list[float] | None = None
         self._last_choice: int | None = None
         # The last decoded action, and the same action held (no gait change, rate 0).
@@ -239,17 +238,17 @@ class ActionLayout:
         """The controllers' view of a checked action (`check`)."""
         cfg, last = self.config, self._last
         entries = a.tolist()
-        if last is None or entries == self._last_entries:  # (equal entries: the sum is 0.0)
+        if last is None or entries == last:  # (equal entries: the sum is 0.0)
             rate = 0.0
         else:
-            rate = float(np.add.reduce((a - last) ** 2))  # (np.sum's reduction, no wrapper)
+            rate = float(np.add.reduce((a - np.array(last)) ** 2))  # (np.sum's, no wrapper)
         if rate == 0.0 and self._decoded is not None:  # the action held: decoded as before,
             if self._held is None:  # with no gait change
                 self._held = replace(
                     self._decoded, gait=None, gait_norm=None, rate=0.0, walker=None
                 )
             return self._held
-        self._last, self._last_entries, self._held = a.copy(), entries, None
+        self._last, self._held = entries, None
         gait = gait_norm = residual = offsets = motion = settings = None
         if "gait" in self.slices and self.library:
             choice = choice_bin(float(a[self.slices["gait"]][0]), len(self.library))
@@ -259,10 +258,9 @@ class ActionLayout:
                 if self.library_settings:
                     settings = self.library_settings[choice]
         elif "gait" in self.slices:
-            x = a[self.slices["gait"]]
-            entries = x.tolist()
-            if self._last_gait is None or entries != self._last_gait:
-                self._last_gait = entries
+            x, gait_entries = a[self.slices["gait"]], entries[self.slices["gait"]]
+            if self._last_gait is None or gait_entries != self._last_gait:
+                self._last_gait = gait_entries
                 k = len(cfg.gait_fields)
                 if cfg.gait_action == "residual":
                     x = x * self._residual_scale + self.gait_origin
