@@ -121,7 +121,7 @@ def test_planned_ticks_step_compiled_as_they_step_one_by_one(robot: str) -> None
     assert compiled.step_each(np.zeros((0, 12)), 4) == []
 
 
-def test_planned_ticks_step_in_python_without_arena_headroom_or_library(
+def test_planned_ticks_step_in_python_without_headroom_library_or_with_a_measurement(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """A MuJoCo error inside the compiled mj_step would end the process, not raise: without
@@ -139,5 +139,8 @@ def test_planned_ticks_step_in_python_without_arena_headroom_or_library(
     sim._arena_cap = sim.data.maxuse_arena  # (no headroom left)
     assert len(sim.step_each(np.zeros((2, 12)), 4)) == 2
     sim._arena_cap = cap  # and where MuJoCo's library did not load, RobotSim.compiled or not
+    measured: list[float] = []  # a measurement after each physics step: stepped in Python too
+    assert len(sim.step_each(np.zeros((2, 12)), 4, lambda s: measured.append(s.time))) == 2
+    assert len(measured) == 8
     monkeypatch.setattr(_servo_kernel, "AVAILABLE", False)
     assert len(sim.step_each(np.zeros((2, 12)), 4)) == 2

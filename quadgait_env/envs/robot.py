@@ -222,20 +222,25 @@ class RobotSim:
             mujoco.mj_step(self.model, d)
             on_substep(self)
 
-    def step_each(self, targets: FloatArray, n: int) -> list[float]:
+    def step_each(
+        self,
+        targets: FloatArray,
+        n: int,
+        on_substep: Callable[[RobotSim], None] | None = None,
+    ) -> list[float]:
         """For each row of the leg ``targets`` (k, 12): `set_targets` (the neck's kept), `step`
-        ``n`` physics steps, `leg_power`; returns the k leg powers. One compiled call
-        (`_servo_kernel.servo_ticks`, the same physics and powers to the bit) while MuJoCo's
-        library is reachable, `compiled` is set and the data's arena use leaves headroom;
-        otherwise that loop in Python."""
+        ``n`` physics steps (``on_substep`` after each), `leg_power`; returns the k leg powers.
+        One compiled call (`_servo_kernel.servo_ticks`, the same physics and powers to the bit)
+        while MuJoCo's library is reachable, `compiled` is set, the data's arena use leaves
+        headroom and nothing measures each physics step; otherwise that loop in Python."""
         if not len(targets):
             return []
         compiled = RobotSim.compiled and _servo_kernel.AVAILABLE  # (set by hand: not without)
-        if not (compiled and self.data.maxuse_arena < self._arena_cap):
+        if on_substep is not None or not (compiled and self.data.maxuse_arena < self._arena_cap):
             powers = []
             for row in targets:
                 self.set_targets(row)
-                self.step(n)
+                self.step(n, on_substep)
                 powers.append(self.leg_power())
             return powers
         out = np.empty((2, len(targets), N_LEG_JOINTS))

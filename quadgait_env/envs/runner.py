@@ -91,11 +91,7 @@ class ControlLoop(Generic[_Out]):
         while done < ticks:
             if on_tick is None:
                 planned = self.controller.steady_targets(dt, ticks - done)
-                if on_substep is None:  # (one compiled call)
-                    powers = sim.step_each(planned, substeps)
-                else:
-                    powers = [self._step(row, on_substep) for row in planned]
-                for p in powers:
+                for p in sim.step_each(planned, substeps, on_substep):
                     power += p
                 done += len(planned)
                 if done == ticks:
@@ -106,12 +102,6 @@ class ControlLoop(Generic[_Out]):
                 on_tick(out)
             done += 1
         return power / max(ticks, 1)
-
-    def _step(self, targets: FloatArray, on_substep: Callable[[RobotSim], None]) -> float:
-        """One planned tick measured after each physics step; its leg power."""
-        self.sim.set_targets(targets)
-        self.sim.step(self.n_substeps, on_substep)
-        return self.sim.leg_power()
 
     def run(self, seconds: float, on_tick: Callable[[_Out], None] | None = None) -> None:
         """Ticks for ``seconds`` of simulated time."""
